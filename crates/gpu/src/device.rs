@@ -1,0 +1,369 @@
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use crate::{GpuError, Instance, Result};
+
+/// The environment variable that picks a device by index or by part of its name
+/// (for example `FRANKENLAB_DEVICE=llvmpipe`).
+pub const DEVICE_ENV: &str = "FRANKENLAB_DEVICE";
+
+/// What the chosen physical device is and offers.
+#[derive(Clone, Debug)]
+pub struct DeviceInfo {
+    pub name: String,
+    pub kind: vk::PhysicalDeviceType,
+    pub api_version: u32,
+    /// The MSAA sample count used for colour and depth targets (1 where MSAA is missing).
+    pub msaa_samples: vk::SampleCountFlags,
+    /// Nanoseconds per timestamp tick; `None` where timestamps are not supported.
+    pub timestamp_period_ns: Option<f32>,
+    pub max_push_constants_size: u32,
+}
+
+/// The logical device, its one graphics+compute queue and the memory allocator.
+/// Every GPU object holds an `Arc<Device>`, so the device is destroyed after them.
+pub struct Device {
+    pub(crate) instance: Arc<Instance>,
+    pub(crate) physical: vk::PhysicalDevice,
+    pub(crate) raw: ash::Device,
+    pub(crate) queue_family: u32,
+    queue: Mutex<vk::Queue>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    upload_pool: Mutex<vk::CommandPool>,
+    info: DeviceInfo,
+}
+
+struct Candidate {
+    physical: vk::PhysicalDevice,
+    name: String,
+    kind: vk::PhysicalDeviceType,
+    queue_family: Option<u32>,
+}
+
+impl Device {
+    /// Picks a device (the `FRANKENLAB_DEVICE` choice, else discrete, integrated,
+    /// virtual, CPU in that order) with a queue family for graphics and compute that
+    /// can also present to `surface` when one is given.
+    pub fn new(instance: &Arc<Instance>, surface: Option<&crate::Surface>) -> Result<Arc<Self>> {
+        let candidates = candidates(instance, surface)?;
+        let wanted = std::env::var(DEVICE_ENV).ok().filter(|w| !w.is_empty());
+        let chosen = match &wanted {
+            Some(wanted) => candidates
+                .iter()
+                .enumerate()
+                .find(|(i, c)| {
+                    wanted.parse::<usize>() == Ok(*i)
+                        || c.name.to_lowercase().contains(&wanted.to_lowercase())
+                })
+                .map(|(_, c)| c)
+                .ok_or_else(|| GpuError::DeviceNotFound {
+                    wanted: wanted.clone(),
+                    available: candidates
+                        .iter()
+                        .enumerate()
+                        .map(|(i, c)| format!("{i}: {}", c.name))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })?,
+            None => candidates
+                .iter()
+                .filter(|c| c.queue_family.is_some())
+                .min_by_key(|c| kind_rank(c.kind))
+                .ok_or(GpuError::NoDevice)?,
+        };
+        let queue_family = chosen.queue_family.ok_or_else(|| GpuError::Unsupported {
+            name: chosen.name.clone(),
+            missing: "a queue family with graphics, compute and present".into(),
+        })?;
+        Self::create(instance, chosen, queue_family)
+    }
+
+    fn create(
+        instance: &Arc<Instance>,
+        chosen: &Candidate,
+        queue_family: u32,
+    ) -> Result<Arc<Self>> {
+        let info = device_info(instance, chosen, queue_family)?;
+        let priorities = [1.0];
+        let queue_info = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities)];
+        let extensions = [ash::khr::swapchain::NAME.as_ptr()];
+        let supports_swapchain =
+            supports_extension(instance, chosen.physical, ash::khr::swapchain::NAME)?;
+        let extensions: &[*const i8] = if supports_swapchain { &extensions } else { &[] };
+
+        let core = vk::PhysicalDeviceFeatures::default().fill_mode_non_solid(true);
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true)
+            .maintenance4(true);
+        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().host_query_reset(true);
+        let create_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(extensions)
+            .enabled_features(&core)
+            .push_next(&mut v12)
+            .push_next(&mut v13);
+        // SAFETY: the physical device came from this instance; features were checked.
+        let raw = unsafe {
+            instance
+                .raw
+                .create_device(chosen.physical, &create_info, None)?
+        };
+        // SAFETY: family and index 0 were requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: raw.clone(),
+            physical_device: chosen.physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: gpu_allocator::AllocationSizes::new(64 << 20, 16 << 20),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing was created from the device.
+                unsafe { raw.destroy_device(None) };
+                return Err(e.into());
+            }
+        };
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        // SAFETY: valid device.
+        let upload_pool = unsafe { raw.create_command_pool(&pool_info, None)? };
+
+        Ok(Arc::new(Self {
+            instance: instance.clone(),
+            physical: chosen.physical,
+            raw,
+            queue_family,
+            queue: Mutex::new(queue),
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            upload_pool: Mutex::new(upload_pool),
+            info,
+        }))
+    }
+
+    pub fn info(&self) -> &DeviceInfo {
+        &self.info
+    }
+
+    pub fn instance(&self) -> &Arc<Instance> {
+        &self.instance
+    }
+
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    pub(crate) fn queue(&self) -> MutexGuard<'_, vk::Queue> {
+        self.queue.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Waits until the device has finished all submitted work (start-up, resize and
+    /// shutdown only; never per frame).
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: valid device; the queue lock serialises against submits.
+        let _queue = self.queue();
+        unsafe { self.raw.device_wait_idle()? };
+        Ok(())
+    }
+
+    /// Records `record` into a one-off command buffer, submits it and waits for it.
+    /// For uploads and readbacks, not for frames.
+    pub fn immediate_submit(
+        self: &Arc<Self>,
+        record: impl FnOnce(&crate::Recorder<'_>),
+    ) -> Result<()> {
+        let pool = self.upload_pool.lock().unwrap_or_else(|p| p.into_inner());
+        let alloc_info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(*pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool belongs to this device and is locked.
+        let cmd = unsafe { self.raw.allocate_command_buffers(&alloc_info)?[0] };
+        let result = (|| {
+            let begin = vk::CommandBufferBeginInfo::default()
+                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            // SAFETY: freshly allocated command buffer.
+            unsafe { self.raw.begin_command_buffer(cmd, &begin)? };
+            record(&crate::Recorder::new(self, cmd));
+            // SAFETY: recording began above.
+            unsafe { self.raw.end_command_buffer(cmd)? };
+            let fence = crate::Fence::new(self, false)?;
+            let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+            let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmds)];
+            {
+                let queue = self.queue();
+                // SAFETY: the command buffer is complete; the queue is locked.
+                unsafe { self.raw.queue_submit2(*queue, &submit, fence.raw)? };
+            }
+            fence.wait()
+        })();
+        // SAFETY: the fence wait finished (or submit failed), so the buffer is idle.
+        unsafe { self.raw.free_command_buffers(*pool, &[cmd]) };
+        result
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: all objects holding an Arc<Device> are gone; wait, then destroy.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            let pool = self
+                .upload_pool
+                .get_mut()
+                .map(|p| *p)
+                .unwrap_or_else(|p| *p.into_inner());
+            self.raw.destroy_command_pool(pool, None);
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+        }
+    }
+}
+
+fn kind_rank(kind: vk::PhysicalDeviceType) -> u8 {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+fn candidates(instance: &Instance, surface: Option<&crate::Surface>) -> Result<Vec<Candidate>> {
+    // SAFETY: plain queries on a valid instance.
+    let physicals = unsafe { instance.raw.enumerate_physical_devices()? };
+    let mut out = Vec::new();
+    for physical in physicals {
+        // SAFETY: as above.
+        let props = unsafe { instance.raw.get_physical_device_properties(physical) };
+        if props.api_version < vk::API_VERSION_1_3 {
+            continue;
+        }
+        let name = props
+            .device_name_as_c_str()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        // SAFETY: as above.
+        let families = unsafe {
+            instance
+                .raw
+                .get_physical_device_queue_family_properties(physical)
+        };
+        let mut queue_family = None;
+        for (index, family) in families.iter().enumerate() {
+            let flags = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+            if !family.queue_flags.contains(flags) {
+                continue;
+            }
+            let presents = match surface {
+                Some(s) => s.supports(physical, index as u32)?,
+                None => true,
+            };
+            if presents {
+                queue_family = Some(index as u32);
+                break;
+            }
+        }
+        out.push(Candidate {
+            physical,
+            name,
+            kind: props.device_type,
+            queue_family,
+        });
+    }
+    if out.is_empty() {
+        return Err(GpuError::NoDevice);
+    }
+    Ok(out)
+}
+
+fn supports_extension(
+    instance: &Instance,
+    physical: vk::PhysicalDevice,
+    name: &std::ffi::CStr,
+) -> Result<bool> {
+    // SAFETY: plain query.
+    let extensions = unsafe {
+        instance
+            .raw
+            .enumerate_device_extension_properties(physical)?
+    };
+    Ok(extensions
+        .iter()
+        .any(|e| e.extension_name_as_c_str() == Ok(name)))
+}
+
+fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Result<DeviceInfo> {
+    let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
+    let mut v12 = vk::PhysicalDeviceVulkan12Features::default();
+    let core = {
+        let mut features = vk::PhysicalDeviceFeatures2::default()
+            .push_next(&mut v12)
+            .push_next(&mut v13);
+        // SAFETY: plain query.
+        unsafe {
+            instance
+                .raw
+                .get_physical_device_features2(chosen.physical, &mut features)
+        };
+        features.features
+    };
+    // SAFETY: plain queries.
+    let (props, families) = unsafe {
+        (
+            instance.raw.get_physical_device_properties(chosen.physical),
+            instance
+                .raw
+                .get_physical_device_queue_family_properties(chosen.physical),
+        )
+    };
+    let mut missing = Vec::new();
+    if v13.dynamic_rendering == 0 {
+        missing.push("dynamicRendering");
+    }
+    if v13.synchronization2 == 0 {
+        missing.push("synchronization2");
+    }
+    if v13.maintenance4 == 0 {
+        missing.push("maintenance4");
+    }
+    if v12.host_query_reset == 0 {
+        missing.push("hostQueryReset");
+    }
+    if core.fill_mode_non_solid == 0 {
+        missing.push("fillModeNonSolid");
+    }
+    if !missing.is_empty() {
+        return Err(GpuError::Unsupported {
+            name: chosen.name.clone(),
+            missing: missing.join(", "),
+        });
+    }
+    let limits = props.limits;
+    let counts = limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts;
+    let msaa_samples = [vk::SampleCountFlags::TYPE_4, vk::SampleCountFlags::TYPE_2]
+        .into_iter()
+        .find(|s| counts.contains(*s))
+        .unwrap_or(vk::SampleCountFlags::TYPE_1);
+    let timestamps = families[queue_family as usize].timestamp_valid_bits > 0
+        && limits.timestamp_compute_and_graphics != 0;
+    Ok(DeviceInfo {
+        name: chosen.name.clone(),
+        kind: chosen.kind,
+        api_version: props.api_version,
+        msaa_samples,
+        timestamp_period_ns: timestamps.then_some(limits.timestamp_period),
+        max_push_constants_size: limits.max_push_constants_size,
+    })
+}

@@ -1,0 +1,59 @@
+//! A small Vulkan 1.3 core on ash: everything frankenlab's programs need from the
+//! GPU, and the only crate in the workspace with `unsafe` in it.
+//!
+//! How the pieces fit:
+//! - [`Instance`] loads Vulkan and, with validation on, installs a debug messenger
+//!   that counts every warning and error into a [`ValidationLog`].
+//! - [`Device`] picks a physical device (discrete first, lavapipe last, or
+//!   `FRANKENLAB_DEVICE`), enables dynamic rendering, synchronization2 and
+//!   maintenance4, and owns the one queue and the gpu-allocator.
+//! - Resources ([`Buffer`], [`Image`], [`ShaderModule`], [`GraphicsPipeline`],
+//!   [`ComputePipeline`], descriptor sets, [`TimestampQueries`]) each hold an
+//!   `Arc<Device>`, so the device outlives them and the instance outlives the device.
+//! - [`Frames`] holds the frames in flight; [`Recorder`] is the safe face of a command
+//!   buffer; [`ImageUse`] turns "from this use to that one" into a barrier.
+//! - Output goes either to a [`Swapchain`] on a [`Surface`] or to an offscreen image
+//!   read back with a [`Readback`]; both render through the same [`RenderTargets`]
+//!   (MSAA colour and depth).
+
+mod buffer;
+mod descriptor;
+mod device;
+mod error;
+mod frames;
+mod image;
+mod image_use;
+mod instance;
+mod pipeline;
+mod query;
+mod readback;
+mod recorder;
+mod shader;
+mod surface;
+mod swapchain;
+mod sync;
+mod targets;
+mod validation;
+
+pub use ash::vk;
+pub use buffer::Buffer;
+pub use descriptor::{DescriptorPool, DescriptorSet, DescriptorSetLayout};
+pub use device::{DEVICE_ENV, Device, DeviceInfo};
+pub use error::{GpuError, Result};
+pub use frames::{FRAMES_IN_FLIGHT, Frames};
+pub use gpu_allocator::MemoryLocation;
+pub use image::{Image, ImageDesc, ImageDimension, ImageHandle};
+pub use image_use::ImageUse;
+pub use instance::{Instance, InstanceDesc};
+pub use pipeline::{
+    Blend, ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout, VertexAttribute,
+};
+pub use query::TimestampQueries;
+pub use readback::{ROW_ALIGNMENT, Readback};
+pub use recorder::Recorder;
+pub use shader::ShaderModule;
+pub use surface::Surface;
+pub use swapchain::{Acquired, PresentPreference, Swapchain};
+pub use sync::{Fence, Semaphore};
+pub use targets::{DEPTH_FORMAT, RenderTargets};
+pub use validation::ValidationLog;
