@@ -78,13 +78,14 @@ impl Device {
             name: chosen.name.clone(),
             missing: "a queue family with graphics, compute and present".into(),
         })?;
-        Self::create(instance, chosen, queue_family)
+        Self::create(instance, chosen, queue_family, surface.is_some())
     }
 
     fn create(
         instance: &Arc<Instance>,
         chosen: &Candidate,
         queue_family: u32,
+        presents: bool,
     ) -> Result<Arc<Self>> {
         let info = device_info(instance, chosen, queue_family)?;
         let priorities = [1.0];
@@ -92,9 +93,14 @@ impl Device {
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
         let extensions = [ash::khr::swapchain::NAME.as_ptr()];
-        let supports_swapchain =
-            supports_extension(instance, chosen.physical, ash::khr::swapchain::NAME)?;
-        let extensions: &[*const i8] = if supports_swapchain { &extensions } else { &[] };
+        if presents && !supports_extension(instance, chosen.physical, ash::khr::swapchain::NAME)? {
+            return Err(GpuError::Unsupported {
+                name: chosen.name.clone(),
+                missing: "VK_KHR_swapchain".into(),
+            });
+        }
+        // Swapchains only for windows: a headless instance has no surface extension.
+        let extensions: &[*const i8] = if presents { &extensions } else { &[] };
 
         let core = vk::PhysicalDeviceFeatures::default().fill_mode_non_solid(true);
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default()

@@ -38,7 +38,10 @@ impl ImageUse {
         match self {
             // Waiting on the colour output stage chains to the acquire semaphore's
             // wait stage and to any earlier frame that used the same attachment.
-            Self::Undefined => (S::COLOR_ATTACHMENT_OUTPUT | S::LATE_FRAGMENT_TESTS, A::NONE),
+            Self::Undefined => (
+                S::COLOR_ATTACHMENT_OUTPUT | S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
+                A::COLOR_ATTACHMENT_WRITE | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
             Self::ColorAttachment => (
                 S::COLOR_ATTACHMENT_OUTPUT,
                 A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,

@@ -1,0 +1,74 @@
+use glam::{Mat4, Vec3};
+
+/// Psi stays this far (radians) from the poles so the view never flips.
+pub const PSI_LIMIT: f32 = std::f32::consts::FRAC_PI_2 - 0.01;
+pub const MIN_RADIUS: f32 = 0.1;
+
+/// A camera on a sphere about the origin, looking at it: `theta` turns about the y
+/// axis (0 on +z, increasing towards +x), `psi` lifts above the xz plane, `radius` is
+/// the distance from the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphericalCamera {
+    pub theta: f32,
+    pub psi: f32,
+    pub radius: f32,
+}
+
+impl SphericalCamera {
+    pub fn new(theta: f32, psi: f32, radius: f32) -> Self {
+        let mut camera = Self { theta, psi, radius };
+        camera.clamp();
+        camera
+    }
+
+    /// Keeps psi short of the poles and the radius positive.
+    pub fn clamp(&mut self) {
+        self.psi = self.psi.clamp(-PSI_LIMIT, PSI_LIMIT);
+        self.radius = self.radius.max(MIN_RADIUS);
+    }
+
+    pub fn eye(&self) -> Vec3 {
+        self.radius
+            * Vec3::new(
+                self.psi.cos() * self.theta.sin(),
+                self.psi.sin(),
+                self.psi.cos() * self.theta.cos(),
+            )
+    }
+
+    pub fn view(&self) -> Mat4 {
+        glam::camera::rh::view::look_at_mat4(self.eye(), Vec3::ZERO, Vec3::Y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eye_is_at_the_radius_and_the_view_looks_at_the_origin() {
+        let c = SphericalCamera::new(0.7, 0.4, 5.0);
+        assert!((c.eye().length() - 5.0).abs() < 1e-5);
+        let origin_in_view = c.view().transform_point3(Vec3::ZERO);
+        assert!(origin_in_view.x.abs() < 1e-5 && origin_in_view.y.abs() < 1e-5);
+        assert!(
+            (origin_in_view.z + 5.0).abs() < 1e-4,
+            "origin is in front (-z)"
+        );
+    }
+
+    #[test]
+    fn clamps_psi_and_radius() {
+        let c = SphericalCamera::new(0.0, 3.0, -1.0);
+        assert_eq!(c.psi, PSI_LIMIT);
+        assert_eq!(c.radius, MIN_RADIUS);
+    }
+
+    #[test]
+    fn theta_zero_is_on_plus_z_and_psi_lifts() {
+        let c = SphericalCamera::new(0.0, 0.0, 2.0);
+        assert!(c.eye().abs_diff_eq(Vec3::new(0.0, 0.0, 2.0), 1e-6));
+        assert!(SphericalCamera::new(0.0, 0.5, 2.0).eye().y > 0.0);
+        assert!(SphericalCamera::new(0.5, 0.0, 2.0).eye().x > 0.0);
+    }
+}

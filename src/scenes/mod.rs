@@ -1,0 +1,3 @@
+//! Scene descriptions of the exercises, as plain data.
+
+pub mod towers;
