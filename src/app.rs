@@ -10,6 +10,7 @@ use anyhow::Context;
 use gpu::ValidationLog;
 
 use crate::cli::{self, Command, Options};
+use crate::context::Validation;
 use crate::exercise::Exercise;
 use crate::headless::{FrameContent, Headless};
 use crate::scene::ViewOptions;
@@ -72,10 +73,11 @@ pub fn check_validation(log: &ValidationLog) -> anyhow::Result<()> {
 pub fn render_headless(
     exercise: &mut dyn Exercise,
     options: &Options,
+    validation: Validation,
     mut sink: impl FnMut(u64, &image::RgbaImage) -> anyhow::Result<()>,
 ) -> anyhow::Result<Arc<ValidationLog>> {
     let mut scene = exercise.scene(options.seed)?;
-    let mut headless = Headless::new(&scene, options.width, options.height)?;
+    let mut headless = Headless::new(&scene, options.width, options.height, validation)?;
     let log = headless.validation_log();
     let view = ViewOptions::default();
     let mut deliver = |finished: crate::headless::Finished| match finished.image {
@@ -106,7 +108,7 @@ fn write_headless(exercise: &mut dyn Exercise, options: &Options) -> anyhow::Res
     let name = exercise.name();
     std::fs::create_dir_all(&options.out)
         .with_context(|| format!("creating {}", options.out.display()))?;
-    let log = render_headless(exercise, options, |index, image| {
+    let log = render_headless(exercise, options, Validation::from_env(), |index, image| {
         let path = frame_path(&options.out, name, index);
         crate::png::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
         println!("{}", path.display());

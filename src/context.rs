@@ -9,11 +9,34 @@ use gpu::{GpuError, Instance, InstanceDesc};
 /// debug builds use it when it is installed.
 pub const VALIDATION_ENV: &str = "FRANKENLAB_VALIDATION";
 
-pub fn create_instance(extensions: Vec<&'static CStr>) -> Result<Arc<Instance>, GpuError> {
-    let choice = std::env::var(VALIDATION_ENV).ok();
-    let required = matches!(choice.as_deref(), Some("1" | "true" | "on"));
-    let off = matches!(choice.as_deref(), Some("0" | "false" | "off"));
-    let wanted = required || (!off && cfg!(debug_assertions));
+/// Whether the Khronos validation layer runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Validation {
+    /// Must run: an error if the layer is not installed (tests).
+    Required,
+    /// Runs when installed.
+    IfInstalled,
+    Off,
+}
+
+impl Validation {
+    /// The choice from `FRANKENLAB_VALIDATION`, else on in debug builds.
+    pub fn from_env() -> Self {
+        match std::env::var(VALIDATION_ENV).ok().as_deref() {
+            Some("1" | "true" | "on") => Self::Required,
+            Some("0" | "false" | "off") => Self::Off,
+            _ if cfg!(debug_assertions) => Self::IfInstalled,
+            _ => Self::Off,
+        }
+    }
+}
+
+pub fn create_instance(
+    extensions: Vec<&'static CStr>,
+    validation: Validation,
+) -> Result<Arc<Instance>, GpuError> {
+    let required = validation == Validation::Required;
+    let wanted = validation != Validation::Off;
     let desc = InstanceDesc {
         validation: wanted,
         extensions,

@@ -11,7 +11,7 @@ use gpu::{
 };
 
 use crate::camera::Projection;
-use crate::context;
+use crate::context::{self, Validation};
 use crate::renderer::{CameraView, Renderer};
 use crate::scene::{Scene, ViewOptions};
 
@@ -57,8 +57,13 @@ pub struct Headless {
 }
 
 impl Headless {
-    pub fn new(scene: &Scene, width: u32, height: u32) -> anyhow::Result<Self> {
-        let instance = context::create_instance(Vec::new())?;
+    pub fn new(
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        validation: Validation,
+    ) -> anyhow::Result<Self> {
+        let instance = context::create_instance(Vec::new(), validation)?;
         let log = instance.validation_log().clone();
         let device = Device::new(&instance, None)?;
         let samples = device.info().msaa_samples;

@@ -198,7 +198,10 @@ struct WindowState {
 
 impl WindowState {
     fn new(window: Arc<Window>, scene: &Scene) -> anyhow::Result<Self> {
-        let instance = context::create_instance(Surface::required_extensions(window.as_ref())?)?;
+        let instance = context::create_instance(
+            Surface::required_extensions(window.as_ref())?,
+            context::Validation::from_env(),
+        )?;
         let log = instance.validation_log().clone();
         let surface = Surface::new(&instance, window.as_ref())?;
         let device = Device::new(&instance, Some(&surface))?;

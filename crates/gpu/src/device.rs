@@ -373,3 +373,37 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         max_push_constants_size: limits.max_push_constants_size,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::InstanceDesc;
+
+    /// The zero that the tests check at teardown means something: a raw object left
+    /// alive when the device is destroyed is reported by the validation layer.
+    #[test]
+    fn validation_reports_an_object_leaked_at_device_destruction() {
+        let desc = InstanceDesc {
+            validation: true,
+            extensions: Vec::new(),
+        };
+        let instance = match Instance::new(&desc) {
+            Ok(i) => i,
+            Err(e) if std::env::var("CI").is_ok_and(|v| v == "true") => {
+                panic!("CI=true and no Vulkan: {e}")
+            }
+            Err(e) => return eprintln!("skipping: {e}"),
+        };
+        let log = instance.validation_log().clone();
+        let device = Device::new(&instance, None).unwrap();
+        // SAFETY: a valid device; the semaphore is deliberately never destroyed.
+        unsafe {
+            device
+                .raw
+                .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+        }
+        .unwrap();
+        drop(device);
+        assert!(log.errors() > 0, "the leaked semaphore went unreported");
+    }
+}

@@ -60,7 +60,11 @@ impl Instance {
             create_info = create_info.push_next(&mut messenger_info);
         }
         // SAFETY: every pointer in create_info outlives the call.
-        let raw = unsafe { entry.create_instance(&create_info, None)? };
+        let raw = match unsafe { entry.create_instance(&create_info, None) } {
+            Ok(raw) => raw,
+            Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => return Err(GpuError::NoDevice),
+            Err(e) => return Err(e.into()),
+        };
 
         let debug = if desc.validation {
             let loader = debug_utils::Instance::new(&entry, &raw);

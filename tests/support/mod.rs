@@ -1,0 +1,61 @@
+//! Shared by the integration tests: Vulkan presence, rendering ex1 in-process, and
+//! image comparison against committed references.
+#![allow(dead_code)]
+
+pub mod compare;
+
+use std::path::PathBuf;
+
+use frankenlab::cli::Options;
+use frankenlab::context::Validation;
+use frankenlab::exercise::Exercise;
+
+/// Where tests write their images.
+pub fn output_dir() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
+    std::fs::create_dir_all(&dir).expect("creating target/test-output");
+    dir
+}
+
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0")
+}
+
+/// Whether a Vulkan driver is reachable. Outside CI a missing driver skips the test
+/// (returns false after saying so); in CI it fails it.
+pub fn vulkan_available() -> bool {
+    let probe = gpu::Instance::new(&gpu::InstanceDesc::default())
+        .and_then(|i| gpu::Device::new(&i, None).map(|_| ()));
+    match probe {
+        Ok(()) => true,
+        Err(e) if in_ci() => panic!("CI=true and no usable Vulkan device: {e}"),
+        Err(e) => {
+            eprintln!("skipping: no usable Vulkan device ({e}); install mesa-vulkan-drivers");
+            false
+        }
+    }
+}
+
+/// Renders frames of `exercise` headless with validation required, asserting the
+/// layer reported nothing (leaks at device destruction included).
+pub fn render(exercise: &mut dyn Exercise, options: &Options) -> Vec<image::RgbaImage> {
+    let mut images = Vec::new();
+    let log =
+        frankenlab::app::render_headless(exercise, options, Validation::Required, |_, image| {
+            images.push(image.clone());
+            Ok(())
+        })
+        .expect("headless render");
+    assert_eq!(log.count(), 0, "validation messages: {:#?}", log.messages());
+    images
+}
+
+pub fn headless(width: u32, height: u32) -> Options {
+    Options {
+        headless: true,
+        width,
+        height,
+        frames: Some(1),
+        ..Options::default()
+    }
+}
