@@ -3,11 +3,38 @@
 use std::ffi::CStr;
 use std::sync::Arc;
 
-use gpu::{GpuError, Instance, InstanceDesc};
+use gpu::{Device, GpuError, Instance, InstanceDesc, vk};
 
 /// `FRANKENLAB_VALIDATION=1` requires the validation layer, `0` turns it off; unset,
 /// debug builds use it when it is installed.
 pub const VALIDATION_ENV: &str = "FRANKENLAB_VALIDATION";
+
+/// `FRANKENLAB_MSAA=1|2|4` sets the MSAA sample count (capped by the device).
+pub const MSAA_ENV: &str = "FRANKENLAB_MSAA";
+
+/// The MSAA sample count to render with: `wanted` if given, else `FRANKENLAB_MSAA`,
+/// else 4 on GPUs and 1 on CPU implementations such as lavapipe, where 4x MSAA makes
+/// an ex1 frame several times slower (docs/PERFORMANCE.md). Capped by the device.
+pub fn msaa_samples(device: &Device, wanted: Option<u32>) -> vk::SampleCountFlags {
+    let info = device.info();
+    let from_env = || {
+        std::env::var(MSAA_ENV)
+            .ok()
+            .and_then(|v| v.parse::<u32>().ok())
+    };
+    let wanted = match wanted.or_else(from_env) {
+        Some(n) => n,
+        None if info.kind == vk::PhysicalDeviceType::CPU => 1,
+        None => 4,
+    };
+    let max = info.max_msaa_samples.as_raw();
+    vk::SampleCountFlags::from_raw(
+        [4, 2, 1]
+            .into_iter()
+            .find(|&n| n <= wanted && n <= max)
+            .unwrap_or(1),
+    )
+}
 
 /// Whether the Khronos validation layer runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

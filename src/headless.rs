@@ -57,16 +57,28 @@ pub struct Headless {
 }
 
 impl Headless {
+    /// An offscreen target of `width` x `height` with the MSAA of `context::msaa_samples`.
     pub fn new(
         scene: &Scene,
         width: u32,
         height: u32,
         validation: Validation,
     ) -> anyhow::Result<Self> {
+        Self::with_samples(scene, width, height, validation, None)
+    }
+
+    /// As `new`, with `samples` MSAA samples when given (capped by the device).
+    pub fn with_samples(
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        validation: Validation,
+        samples: Option<u32>,
+    ) -> anyhow::Result<Self> {
         let instance = context::create_instance(Vec::new(), validation)?;
         let log = instance.validation_log().clone();
         let device = Device::new(&instance, None)?;
-        let samples = device.info().msaa_samples;
+        let samples = context::msaa_samples(&device, samples);
         let extent = vk::Extent2D { width, height };
         let renderer = Renderer::new(&device, scene, OUTPUT_FORMAT, samples)?;
         let targets = RenderTargets::new(&device, extent, OUTPUT_FORMAT, samples)?;

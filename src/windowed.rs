@@ -194,6 +194,7 @@ struct WindowState {
     window: Arc<Window>,
     needs_recreate: bool,
     present: PresentPreference,
+    samples: vk::SampleCountFlags,
 }
 
 impl WindowState {
@@ -210,7 +211,7 @@ impl WindowState {
         let format = swapchain
             .as_ref()
             .map_or(vk::Format::B8G8R8A8_SRGB, Swapchain::format);
-        let samples = device.info().msaa_samples;
+        let samples = context::msaa_samples(&device, None);
         let targets = match &swapchain {
             Some(s) => Some(RenderTargets::new(&device, s.extent(), format, samples)?),
             None => None,
@@ -228,6 +229,7 @@ impl WindowState {
             window,
             needs_recreate: false,
             present,
+            samples,
         })
     }
 
@@ -243,12 +245,11 @@ impl WindowState {
         )?;
         self.swapchain = swapchain;
         if let Some(s) = &self.swapchain {
-            let samples = self.device.info().msaa_samples;
             self.targets = Some(RenderTargets::new(
                 &self.device,
                 s.extent(),
                 s.format(),
-                samples,
+                self.samples,
             )?);
         }
         Ok(())

@@ -83,6 +83,11 @@ impl LitPipelines {
 
 const MARKER_RADIUS: f32 = 0.12;
 const AXES_LENGTH: f32 = 3.0;
+/// The x and z axes lie in the ground plane; lifting them a hair keeps them from
+/// z-fighting with it.
+const AXES_LIFT: Mat4 = Mat4::from_cols_array(&[
+    1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.005, 0.0, 1.0,
+]);
 
 pub struct Renderer {
     device: Arc<Device>,
@@ -279,7 +284,7 @@ impl Renderer {
             recorder.bind_graphics_pipeline(&self.lines);
             recorder.push_constants(
                 &self.layout,
-                &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
+                &DrawPush::new(AXES_LIFT, &Material::emissive(Vec3::ONE)),
             );
             recorder.bind_vertex_buffer(&self.axes);
             recorder.draw(self.axes_vertex_count, 0);

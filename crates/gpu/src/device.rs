@@ -16,8 +16,8 @@ pub struct DeviceInfo {
     pub name: String,
     pub kind: vk::PhysicalDeviceType,
     pub api_version: u32,
-    /// The MSAA sample count used for colour and depth targets (1 where MSAA is missing).
-    pub msaa_samples: vk::SampleCountFlags,
+    /// The largest of 4, 2 and 1 samples that colour and depth targets both support.
+    pub max_msaa_samples: vk::SampleCountFlags,
     /// Nanoseconds per timestamp tick; `None` where timestamps are not supported.
     pub timestamp_period_ns: Option<f32>,
     pub max_push_constants_size: u32,
@@ -358,7 +358,7 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
     }
     let limits = props.limits;
     let counts = limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts;
-    let msaa_samples = [vk::SampleCountFlags::TYPE_4, vk::SampleCountFlags::TYPE_2]
+    let max_msaa_samples = [vk::SampleCountFlags::TYPE_4, vk::SampleCountFlags::TYPE_2]
         .into_iter()
         .find(|s| counts.contains(*s))
         .unwrap_or(vk::SampleCountFlags::TYPE_1);
@@ -368,7 +368,7 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         name: chosen.name.clone(),
         kind: chosen.kind,
         api_version: props.api_version,
-        msaa_samples,
+        max_msaa_samples,
         timestamp_period_ns: timestamps.then_some(limits.timestamp_period),
         max_push_constants_size: limits.max_push_constants_size,
     })
