@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
-packages=(mesa-vulkan-drivers libvulkan1 vulkan-tools vulkan-validationlayers
+packages=(gcc binutils mesa-vulkan-drivers libvulkan1 vulkan-tools vulkan-validationlayers
   libshaderc-dev glslang-dev spirv-tools xvfb xauth xdotool
   libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon-x11-0)
 missing=()
@@ -23,6 +23,12 @@ if ! command -v cargo >/dev/null 2>&1; then
   echo "setup: cargo not found; install Rust 1.88 or newer with rustup (https://rustup.rs) and run this again" >&2
   exit 1
 fi
+for tool in fmt clippy; do
+  if ! cargo "$tool" --version >/dev/null 2>&1; then
+    echo "setup: adding the rustup component for cargo $tool"
+    rustup component add "$([ "$tool" = fmt ] && echo rustfmt || echo clippy)"
+  fi
+done
 
 # Debian's libshaderc.so lacks its glslang/SPIRV-Tools dependencies and does not link:
 # merge the static archives into one libshaderc_combined.a that shaderc-sys links against
