@@ -64,6 +64,8 @@ pub enum PolygonMode {
 /// What is drawn besides the scene's objects, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ViewOptions {
+    /// O: solid objects as a flat fill with their edges drawn over it.
+    pub outline: bool,
     pub axes: bool,
     pub light_markers: bool,
     pub polygon_mode: PolygonMode,
@@ -72,6 +74,7 @@ pub struct ViewOptions {
 impl Default for ViewOptions {
     fn default() -> Self {
         Self {
+            outline: false,
             axes: true,
             light_markers: true,
             polygon_mode: PolygonMode::Fill,

@@ -1,7 +1,11 @@
 //! Cameras: plain maths, no Vulkan.
 
 mod projection;
+mod rig;
 mod spherical;
+mod ypr;
 
 pub use projection::Projection;
+pub use rig::{ActiveCamera, CameraRig};
 pub use spherical::SphericalCamera;
+pub use ypr::YawPitchRollCamera;
