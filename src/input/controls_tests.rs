@@ -129,7 +129,7 @@ fn held_keys_move_at_a_rate_per_second_not_per_event() {
     assert!((a.rig.spherical.theta - 0.3 - ANGLE_RATE).abs() < 1e-5);
 }
 
-fn drag(c: &mut Controls, light: &mut SphericalCamera, modifiers: &[Key], dx: f32, dy: f32) {
+fn drag(c: &mut Controls, modifiers: &[Key], dx: f32, dy: f32) {
     for &k in modifiers {
         c.handle(InputEvent::KeyDown(k));
     }
@@ -153,7 +153,8 @@ fn drag(c: &mut Controls, light: &mut SphericalCamera, modifiers: &[Key], dx: f3
 
 #[test]
 fn every_mouse_row() {
-    let rows: &[(ActiveCamera, &[Key], (f32, f32), &[Change])] = &[
+    type Row = (ActiveCamera, &'static [Key], (f32, f32), &'static [Change]);
+    let rows: &[Row] = &[
         // Grab the world: dragging right turns the scene right, so the camera goes left.
         (Sph, &[], (20.0, 0.0), &[Theta(-1.0)]),
         (Sph, &[], (0.0, 20.0), &[Psi(1.0)]),
@@ -168,9 +169,9 @@ fn every_mouse_row() {
         (Ypr, &[Shift, Ctrl], (20.0, 0.0), &[Roll(1.0)]),
     ];
     for &(active, modifiers, (dx, dy), expected) in rows {
-        let (mut c, mut light) = controls(active);
+        let (mut c, light) = controls(active);
         let (before, before_light, ypr) = (c.clone(), light, c.rig.ypr);
-        drag(&mut c, &mut light, modifiers, dx, dy);
+        drag(&mut c, modifiers, dx, dy);
         assert_eq!(
             changes((&before, &before_light), (&c, &light), &ypr),
             expected.to_vec(),
@@ -181,7 +182,7 @@ fn every_mouse_row() {
 
 #[test]
 fn moving_without_the_button_does_nothing() {
-    let (mut c, mut light) = controls(Sph);
+    let (mut c, _) = controls(Sph);
     let before = c.rig;
     c.handle(InputEvent::MouseMove { x: 1.0, y: 1.0 });
     c.handle(InputEvent::MouseMove { x: 90.0, y: 40.0 });
@@ -190,13 +191,13 @@ fn moving_without_the_button_does_nothing() {
 
 #[test]
 fn wheel_rows() {
-    let (mut c, mut light) = controls(Sph);
+    let (mut c, _) = controls(Sph);
     c.handle(InputEvent::Wheel { dy: 1.0 });
     assert!(
         c.rig.spherical.radius < 10.0,
         "wheel away from the user moves in"
     );
-    let (mut c, mut light) = controls(Ypr);
+    let (mut c, _) = controls(Ypr);
     let ypr = c.rig.ypr;
     c.handle(InputEvent::Wheel { dy: 1.0 });
     assert!((c.rig.ypr.position - ypr.position).dot(ypr.forward()) > 0.0);
@@ -206,8 +207,8 @@ fn wheel_rows() {
 
 #[test]
 fn toggles_and_commands() {
-    let (mut c, mut light) = controls(Sph);
-    let mut press = |c: &mut Controls, k: Key| {
+    let (mut c, _) = controls(Sph);
+    let press = |c: &mut Controls, k: Key| {
         let r = c.handle(InputEvent::KeyDown(k));
         c.handle(InputEvent::KeyUp(k));
         r
@@ -236,7 +237,7 @@ fn toggles_and_commands() {
 
 #[test]
 fn a_held_toggle_key_toggles_once() {
-    let (mut c, mut light) = controls(Sph);
+    let (mut c, _) = controls(Sph);
     for _ in 0..5 {
         c.handle(InputEvent::KeyDown(L));
     }
