@@ -17,8 +17,24 @@ pub struct Options {
     pub fps: f64,
     /// Simulated time of the first frame, in seconds.
     pub at: f64,
-    pub out: PathBuf,
+    /// Where headless frames go (default `frames`) and where screenshots go (default:
+    /// the current directory).
+    pub out: Option<PathBuf>,
     pub seed: u64,
+    /// Timed input events (`input::script`).
+    pub script: Option<PathBuf>,
+}
+
+impl Options {
+    /// The folder for headless frames.
+    pub fn frames_dir(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| PathBuf::from("frames"))
+    }
+
+    /// The folder for F12 screenshots.
+    pub fn screenshot_dir(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| PathBuf::from("."))
+    }
 }
 
 impl Default for Options {
@@ -30,8 +46,9 @@ impl Default for Options {
             frames: None,
             fps: 60.0,
             at: 0.0,
-            out: PathBuf::from("frames"),
+            out: None,
             seed: 0,
+            script: None,
         }
     }
 }
@@ -59,15 +76,22 @@ pub enum CliError {
 
 pub fn usage(program: &str) -> String {
     format!(
-        "usage: {program} [--headless] [--size WxH] [--frames N] [--fps F] [--at T] [--out DIR] [--seed N]
+        "usage: {program} [--headless] [--size WxH] [--frames N] [--fps F] [--at T] [--out DIR] [--seed N] [--script FILE]
 
   --headless    render offscreen to numbered PNGs in --out (no window needed)
   --size WxH    image or window size in pixels (default 1280x720, at most {MAX_SIDE} a side)
   --frames N    frames to render (headless default 1; windowed default: until Escape)
   --fps F       simulated frames per second of a headless run (default 60)
   --at T        simulated time of the first frame in seconds (default 0)
-  --out DIR     where headless PNGs go (default ./frames)
+  --out DIR     where headless PNGs go (default ./frames) and F12 screenshots (default .)
   --seed N      random seed (default 0); the same seed, time and size give the same image
+  --script FILE timed key and mouse events, one a line: `T key NAME`, `T down NAME`,
+                `T up NAME`, `T move X Y`, `T button left|right|middle down|up`, `T wheel DY`
+                (T in seconds from the start; # comments); the same in both modes
+
+keys: Escape quit, C camera, O outline, L axes, K light markers, F1/F2/F3 fill/line/point,
+F4 60 FPS cap, F12 screenshot, arrows move the camera (Ctrl or Z, Shift or S: other
+motions), Alt or X + arrows move the light; see docs/CONTROLS.md
 
 environment: FRANKENLAB_VALIDATION=1|0 forces the Vulkan validation layer on or off
 (default: on in debug builds); FRANKENLAB_DEVICE=NAME|INDEX picks the Vulkan device."
@@ -128,7 +152,14 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Command, CliError
                 if dir.is_empty() {
                     return Err(bad("--out", "a directory", dir));
                 }
-                options.out = PathBuf::from(dir);
+                options.out = Some(PathBuf::from(dir));
+            }
+            "--script" => {
+                let file = value("--script")?;
+                if file.is_empty() {
+                    return Err(bad("--script", "a file", file));
+                }
+                options.script = Some(PathBuf::from(file));
             }
             "--seed" => {
                 options.seed = parse_number("--seed", "a whole number from 0", &value("--seed")?)?
@@ -199,12 +230,15 @@ mod tests {
             "x",
             "--seed",
             "7",
+            "--script",
+            "s.txt",
         ])
         .unwrap();
         assert!(o.headless);
         assert_eq!((o.width, o.height, o.frames), (640, 480, Some(5)));
         assert_eq!((o.fps, o.at, o.seed), (24.0, 2.5, 7));
-        assert_eq!(o.out, PathBuf::from("x"));
+        assert_eq!(o.out, Some(PathBuf::from("x")));
+        assert_eq!(o.script, Some(PathBuf::from("s.txt")));
     }
 
     #[test]
@@ -222,6 +256,7 @@ mod tests {
             &["--at", "inf"],
             &["--seed", "-1"],
             &["--out", ""],
+            &["--script"],
             &["--frames"],
             &["--bogus"],
             &["--headless=yes"],

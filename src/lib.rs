@@ -20,4 +20,5 @@ pub mod scene;
 pub mod scenes;
 pub mod session;
 pub mod shaders;
+pub mod window_keys;
 pub mod windowed;

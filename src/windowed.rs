@@ -1,32 +1,36 @@
 //! The windowed run: winit window, swapchain recreated on resize (lavapipe never
 //! reports OUT_OF_DATE on resize, so the window's resize event is acted on too),
-//! nothing rendered while the window has no area.
+//! nothing rendered while the window has no area, a frame limiter for the 60 FPS cap
+//! (FIFO is not vsync-limited under Xvfb), F12 screenshots of the presented image.
 
+use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use gpu::{
-    Acquired, Device, Frames, ImageUse, PresentPreference, RenderTargets, Surface, Swapchain,
-    ValidationLog, vk,
+    Acquired, Device, Frames, ImageUse, PresentPreference, Readback, RenderTargets, Surface,
+    Swapchain, ValidationLog, vk,
 };
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
-use crate::camera::Projection;
 use crate::cli::Options;
 use crate::context;
 use crate::exercise::Exercise;
-use crate::renderer::{CameraView, Renderer};
+use crate::input::{AppCommand, InputEvent, Script};
+use crate::renderer::Renderer;
 use crate::scene::{Scene, ViewOptions};
+use crate::session::Session;
+use crate::window_keys;
 
 const TITLE_INTERVAL: Duration = Duration::from_millis(500);
+const CAPPED_FRAME: Duration = Duration::from_nanos(1_000_000_000 / 60);
 
-pub fn run(exercise: &mut dyn Exercise, options: &Options) -> anyhow::Result<()> {
+pub fn run(exercise: &mut dyn Exercise, options: &Options, script: Script) -> anyhow::Result<()> {
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
@@ -40,16 +44,17 @@ pub fn run(exercise: &mut dyn Exercise, options: &Options) -> anyhow::Result<()>
     let event_loop =
         EventLoop::new().with_context(|| format!("cannot open the display; {headless_hint}"))?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let scene = exercise.scene(options.seed)?;
+    let name = exercise.name();
+    let session = Session::new(exercise, options.seed, options.at, script)?;
     let mut app = App {
-        exercise,
+        name,
+        session,
         options,
-        scene,
-        view: ViewOptions::default(),
         state: None,
         error: None,
         log: None,
         started: Instant::now(),
+        last_frame: None,
         frames_drawn: 0,
         title: TitleStats::default(),
     };
@@ -65,14 +70,14 @@ pub fn run(exercise: &mut dyn Exercise, options: &Options) -> anyhow::Result<()>
 }
 
 struct App<'a> {
-    exercise: &'a mut dyn Exercise,
+    name: &'static str,
+    session: Session<'a>,
     options: &'a Options,
-    scene: Scene,
-    view: ViewOptions,
     state: Option<WindowState>,
     error: Option<anyhow::Error>,
     log: Option<Arc<ValidationLog>>,
     started: Instant,
+    last_frame: Option<Instant>,
     frames_drawn: u32,
     title: TitleStats,
 }
@@ -83,20 +88,66 @@ impl App<'_> {
         event_loop.exit();
     }
 
+    fn command(&mut self, event_loop: &ActiveEventLoop, command: AppCommand) {
+        match command {
+            AppCommand::Quit => event_loop.exit(),
+            AppCommand::Screenshot => {
+                if let Some(state) = self.state.as_mut() {
+                    state.screenshot_requested = true;
+                }
+            }
+            AppCommand::FpsCap(capped) => {
+                if let Some(state) = self.state.as_mut() {
+                    state.present = if capped {
+                        PresentPreference::Fifo
+                    } else {
+                        PresentPreference::Unlimited
+                    };
+                    state.needs_recreate = true;
+                }
+            }
+        }
+    }
+
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
-        let time = self.options.at + self.started.elapsed().as_secs_f64();
-        self.exercise.update(&mut self.scene, time);
+        if self.session.controls.fps_cap
+            && let Some(last) = self.last_frame
+        {
+            let next = last + CAPPED_FRAME;
+            let now = Instant::now();
+            if next > now {
+                std::thread::sleep(next - now);
+            }
+        }
+        let frame_started = Instant::now();
+        let frame_time = self.last_frame.map(|l| frame_started - l);
+        self.last_frame = Some(frame_started);
+
+        for command in self
+            .session
+            .advance_to(self.started.elapsed().as_secs_f64())
+        {
+            self.command(event_loop, command);
+        }
         let Some(state) = self.state.as_mut() else {
             return Ok(());
         };
-        let frame_started = Instant::now();
-        if state.draw(&self.scene, &self.view)? {
+        let view = self.session.controls.view;
+        let drawn = state.draw(&self.session, &view)?;
+        if let Some(image) = drawn.screenshot {
+            let dir = self.options.screenshot_dir();
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            let path = crate::app::next_screenshot_path(Path::new(&dir), self.name);
+            crate::png::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
+            println!("screenshot: {}", path.display());
+        }
+        if drawn.presented {
             self.frames_drawn += 1;
-            if let Some(title) = self.title.frame(frame_started.elapsed()) {
-                state.window.set_title(&format!(
-                    "{} | spherical camera | {title}",
-                    self.exercise.name()
-                ));
+            if let Some(stats) = frame_time.and_then(|t| self.title.frame(t)) {
+                let camera = self.session.controls.rig.name();
+                state
+                    .window
+                    .set_title(&format!("{} | {camera} | {stats}", self.name));
             }
             if self.options.frames.is_some_and(|n| self.frames_drawn >= n) {
                 event_loop.exit();
@@ -112,12 +163,12 @@ impl ApplicationHandler for App<'_> {
             return;
         }
         let attributes = Window::default_attributes()
-            .with_title(self.exercise.name())
+            .with_title(self.name)
             .with_inner_size(PhysicalSize::new(self.options.width, self.options.height));
         let result = event_loop
             .create_window(attributes)
             .context("creating the window")
-            .and_then(|window| WindowState::new(Arc::new(window), &self.scene));
+            .and_then(|window| WindowState::new(Arc::new(window), &self.session.scene));
         match result {
             Ok(state) => {
                 self.log = Some(state.log.clone());
@@ -128,25 +179,53 @@ impl ApplicationHandler for App<'_> {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
+        let input = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                None
+            }
             WindowEvent::Resized(_) => {
                 if let Some(state) = self.state.as_mut() {
                     state.needs_recreate = true;
                 }
+                None
             }
-            WindowEvent::KeyboardInput { event, .. }
-                if event.state == ElementState::Pressed
-                    && event.logical_key == Key::Named(NamedKey::Escape) =>
-            {
-                event_loop.exit();
+            WindowEvent::Focused(false) => {
+                self.session.controls.release_all();
+                None
             }
+            WindowEvent::KeyboardInput { event, .. } => {
+                window_keys::key(event.physical_key).map(|key| {
+                    if event.state == ElementState::Pressed {
+                        InputEvent::KeyDown(key)
+                    } else {
+                        InputEvent::KeyUp(key)
+                    }
+                })
+            }
+            WindowEvent::CursorMoved { position, .. } => Some(InputEvent::MouseMove {
+                x: position.x as f32,
+                y: position.y as f32,
+            }),
+            WindowEvent::MouseInput { state, button, .. } => {
+                window_keys::button(button).map(|button| InputEvent::Button {
+                    button,
+                    pressed: state == ElementState::Pressed,
+                })
+            }
+            WindowEvent::MouseWheel { delta, .. } => Some(InputEvent::Wheel {
+                dy: window_keys::wheel(delta),
+            }),
             WindowEvent::RedrawRequested => {
                 if let Err(e) = self.redraw(event_loop) {
                     self.fail(event_loop, e);
                 }
+                None
             }
-            _ => {}
+            _ => None,
+        };
+        if let Some(command) = input.and_then(|e| self.session.handle(e)) {
+            self.command(event_loop, command);
         }
     }
 
@@ -162,23 +241,26 @@ impl ApplicationHandler for App<'_> {
 struct TitleStats {
     since: Option<Instant>,
     frames: u32,
-    busy: Duration,
+    total: Duration,
 }
 
 impl TitleStats {
     fn frame(&mut self, frame_time: Duration) -> Option<String> {
         let since = *self.since.get_or_insert_with(Instant::now);
         self.frames += 1;
-        self.busy += frame_time;
-        let elapsed = since.elapsed();
-        if elapsed < TITLE_INTERVAL {
+        self.total += frame_time;
+        if since.elapsed() < TITLE_INTERVAL {
             return None;
         }
-        let fps = f64::from(self.frames) / elapsed.as_secs_f64();
-        let ms = elapsed.as_secs_f64() * 1000.0 / f64::from(self.frames);
+        let mean = self.total.as_secs_f64() / f64::from(self.frames);
         *self = Self::default();
-        Some(format!("{fps:.1} FPS | {ms:.2} ms"))
+        Some(format!("{:.1} FPS | {:.2} ms", 1.0 / mean, mean * 1000.0))
     }
+}
+
+struct Drawn {
+    presented: bool,
+    screenshot: Option<image::RgbaImage>,
 }
 
 /// Everything tied to the window. Fields drop in order: the renderer and targets,
@@ -193,6 +275,7 @@ struct WindowState {
     log: Arc<ValidationLog>,
     window: Arc<Window>,
     needs_recreate: bool,
+    screenshot_requested: bool,
     present: PresentPreference,
     samples: vk::SampleCountFlags,
 }
@@ -228,6 +311,7 @@ impl WindowState {
             log,
             window,
             needs_recreate: false,
+            screenshot_requested: false,
             present,
             samples,
         })
@@ -255,9 +339,13 @@ impl WindowState {
         Ok(())
     }
 
-    /// Draws and presents one frame; `false` when nothing could be drawn (no area,
-    /// or the swapchain had to be recreated first).
-    fn draw(&mut self, scene: &Scene, view: &ViewOptions) -> anyhow::Result<bool> {
+    /// Draws and presents one frame (nothing while the window has no area, or when
+    /// the swapchain had to be recreated first), with a copy of it when F12 asked.
+    fn draw(&mut self, session: &Session<'_>, view: &ViewOptions) -> anyhow::Result<Drawn> {
+        let skipped = Drawn {
+            presented: false,
+            screenshot: None,
+        };
         if self.needs_recreate {
             self.needs_recreate = false;
             self.recreate()?;
@@ -265,40 +353,60 @@ impl WindowState {
         let (Some(swapchain), Some(targets)) = (&self.swapchain, &self.targets) else {
             // Minimised: wait for a resize rather than spinning.
             std::thread::sleep(Duration::from_millis(10));
-            return Ok(false);
+            return Ok(skipped);
         };
         self.frames.wait()?;
         let index = match swapchain.acquire(self.frames.acquire_semaphore())? {
             Acquired::Image(index) => index,
             Acquired::OutOfDate => {
                 self.needs_recreate = true;
-                return Ok(false);
+                return Ok(skipped);
             }
         };
         let extent = swapchain.extent();
-        let camera = CameraView {
-            view: scene.camera.view(),
-            projection: Projection::default().matrix(extent.width, extent.height),
-            eye: scene.camera.eye(),
+        let camera = session.camera_view(extent.width, extent.height);
+        let output = swapchain.image(index);
+        let readback = match std::mem::take(&mut self.screenshot_requested) {
+            true => Some(Readback::new(&self.device, extent)?),
+            false => None,
         };
         let slot = self.frames.index();
         let recorder = self.frames.record()?;
+        let next = if readback.is_some() {
+            ImageUse::CopySource
+        } else {
+            ImageUse::Present
+        };
         self.renderer.record_frame(
             &recorder,
             slot,
             targets,
-            swapchain.image(index),
-            ImageUse::Present,
-            scene,
+            output,
+            next,
+            &session.scene,
             &camera,
             view,
         )?;
+        if let Some(readback) = &readback {
+            readback.record_copy(&recorder, output);
+            recorder.transition(output, ImageUse::CopySource, ImageUse::Present);
+        }
         self.frames
             .submit(true, Some(swapchain.render_finished(index)))?;
         if swapchain.present(index)? {
             self.needs_recreate = true;
         }
-        Ok(true)
+        let screenshot = match readback {
+            Some(readback) => {
+                self.frames.wait_previous()?;
+                Some(to_rgba(readback.rgba8(), extent, swapchain.format())?)
+            }
+            None => None,
+        };
+        Ok(Drawn {
+            presented: true,
+            screenshot,
+        })
     }
 }
 
@@ -306,6 +414,24 @@ impl Drop for WindowState {
     fn drop(&mut self) {
         let _ = self.device.wait_idle();
     }
+}
+
+/// Swapchain pixels as RGBA (swapchains are often BGRA).
+fn to_rgba(
+    mut pixels: Vec<u8>,
+    extent: vk::Extent2D,
+    format: vk::Format,
+) -> anyhow::Result<image::RgbaImage> {
+    if matches!(
+        format,
+        vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM
+    ) {
+        for p in pixels.chunks_exact_mut(4) {
+            p.swap(0, 2);
+        }
+    }
+    image::RgbaImage::from_raw(extent.width, extent.height, pixels)
+        .context("screenshot size mismatch")
 }
 
 fn extent_of(window: &Window) -> vk::Extent2D {

@@ -52,6 +52,12 @@ impl Controls {
         }
     }
 
+    /// Forgets held keys and buttons (the window lost focus: their releases will not come).
+    pub fn release_all(&mut self) {
+        self.held.clear();
+        self.left_button = false;
+    }
+
     fn held(&self, key: Key) -> bool {
         self.held.contains(&key)
     }

@@ -64,11 +64,14 @@ impl GpuMesh {
     }
 }
 
-/// The solid pipelines, one per polygon mode, all built at start-up.
+/// The solid pipelines, one per polygon mode plus the outline edges, all built at
+/// start-up.
 struct LitPipelines {
     fill: GraphicsPipeline,
     line: GraphicsPipeline,
     point: GraphicsPipeline,
+    /// Line mode pulled towards the camera, so edges win over their own faces.
+    edges: GraphicsPipeline,
 }
 
 impl LitPipelines {
@@ -82,6 +85,7 @@ impl LitPipelines {
 }
 
 const MARKER_RADIUS: f32 = 0.12;
+const OUTLINE_EDGE: Vec3 = Vec3::new(0.85, 0.85, 0.80);
 const AXES_LENGTH: f32 = 3.0;
 /// The x and z axes lie in the ground plane; lifting them a hair keeps them from
 /// z-fighting with it.
@@ -198,6 +202,7 @@ impl Renderer {
                 &layout,
                 &wire.polygon_mode(vk::PolygonMode::POINT),
             )?,
+            edges: GraphicsPipeline::new(device, &layout, &wire.depth_bias(true))?,
         };
         // Line vertices share the lit layout: position at 0, colour at 12.
         let lines_desc = GraphicsPipelineDesc::new(
@@ -226,6 +231,21 @@ impl Renderer {
             _pool: pool,
             _set_layout: set_layout,
         })
+    }
+
+    fn draw_objects(
+        &self,
+        recorder: &Recorder<'_>,
+        scene: &Scene,
+        material: impl Fn(&Material) -> Material,
+    ) {
+        for object in &scene.objects {
+            recorder.push_constants(
+                &self.layout,
+                &DrawPush::new(object.transform, &material(&object.material)),
+            );
+            self.meshes[object.mesh.0].draw(recorder);
+        }
     }
 
     pub fn device(&self) -> &Arc<Device> {
@@ -261,13 +281,17 @@ impl Renderer {
         recorder.begin_render(targets, output, scene.clear_color.extend(1.0).to_array());
         recorder.bind_graphics_set(&self.layout, 0, self.sets[slot]);
 
-        recorder.bind_graphics_pipeline(self.lit.get(view.polygon_mode));
-        for object in &scene.objects {
-            recorder.push_constants(
-                &self.layout,
-                &DrawPush::new(object.transform, &object.material),
-            );
-            self.meshes[object.mesh.0].draw(recorder);
+        if view.outline {
+            // A flat fill in each object's own colour, its edges drawn over it.
+            recorder.bind_graphics_pipeline(&self.lit.fill);
+            self.draw_objects(recorder, scene, |m| {
+                Material::emissive(m.diffuse * 1.5 + m.emission)
+            });
+            recorder.bind_graphics_pipeline(&self.lit.edges);
+            self.draw_objects(recorder, scene, |_| Material::emissive(OUTLINE_EDGE));
+        } else {
+            recorder.bind_graphics_pipeline(self.lit.get(view.polygon_mode));
+            self.draw_objects(recorder, scene, |m| *m);
         }
         if view.light_markers {
             recorder.bind_graphics_pipeline(&self.lit.fill);

@@ -40,13 +40,28 @@ pub fn vulkan_available() -> bool {
 /// Renders frames of `exercise` headless with validation required, asserting the
 /// layer reported nothing (leaks at device destruction included).
 pub fn render(exercise: &mut dyn Exercise, options: &Options) -> Vec<image::RgbaImage> {
+    render_script(exercise, options, "")
+}
+
+/// As `render`, feeding the controls `script` (input::script syntax).
+pub fn render_script(
+    exercise: &mut dyn Exercise,
+    options: &Options,
+    script: &str,
+) -> Vec<image::RgbaImage> {
+    let script = frankenlab::input::Script::parse(script, "test script").expect("test script");
     let mut images = Vec::new();
-    let log =
-        frankenlab::app::render_headless(exercise, options, Validation::Required, |_, image| {
-            images.push(image.clone());
+    let log = frankenlab::app::render_headless(
+        exercise,
+        options,
+        script,
+        Validation::Required,
+        |frame| {
+            images.push(frame.image.clone());
             Ok(())
-        })
-        .expect("headless render");
+        },
+    )
+    .expect("headless render");
     assert_eq!(log.count(), 0, "validation messages: {:#?}", log.messages());
     images
 }
