@@ -133,3 +133,97 @@ fn no_vulkan_driver_is_a_clear_error() {
     );
     assert!(!err.contains("panicked"), "{err}");
 }
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("frankenlab-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn pngs(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_bad_script_line_is_named_and_nothing_is_rendered() {
+    let dir = temp_dir("bad-script");
+    let script = dir.join("bad.txt");
+    std::fs::write(&script, "# fine\n0.5 key F2\n1.0 key Q\n").unwrap();
+    let out = ex1(&[
+        "--headless",
+        "--out",
+        dir.to_str().unwrap(),
+        "--script",
+        script.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("line 3") && err.contains("unknown key"),
+        "{err}"
+    );
+    assert!(pngs(&dir).is_empty(), "nothing rendered: {:?}", pngs(&dir));
+    let missing = ex1(&["--headless", "--script", "/nonexistent/script.txt"]);
+    assert_eq!(missing.status.code(), Some(2), "{}", stderr(&missing));
+    assert!(stderr(&missing).contains("/nonexistent/script.txt"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_scripted_headless_run_takes_screenshots_and_stops_on_escape() {
+    let dir = temp_dir("script-run");
+    let script = dir.join("s.txt");
+    std::fs::write(&script, "0.1 key F12\n0.25 key F12\n0.5 key Escape\n").unwrap();
+    let out = ex1(&[
+        "--headless",
+        "--size",
+        "64x48",
+        "--frames",
+        "30",
+        "--fps",
+        "10",
+        "--out",
+        dir.to_str().unwrap(),
+        "--script",
+        script.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    if out.status.code() == Some(1) && err.contains("Vulkan") && std::env::var("CI").is_err() {
+        return eprintln!("skipping: {err}");
+    }
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "Escape ends the run with success: {err}"
+    );
+    let names = pngs(&dir);
+    let frames: Vec<_> = names.iter().filter(|n| n.starts_with("ex1-")).collect();
+    assert_eq!(
+        frames.len(),
+        5,
+        "frames at 0.0 to 0.4 s, then Escape at 0.5: {names:?}"
+    );
+    assert!(
+        names.contains(&"screenshot-ex1-1.png".to_string())
+            && names.contains(&"screenshot-ex1-2.png".to_string()),
+        "{names:?}"
+    );
+    let shot = image::open(dir.join("screenshot-ex1-1.png"))
+        .unwrap()
+        .to_rgba8();
+    let frame = image::open(dir.join("ex1-0001.png")).unwrap().to_rgba8();
+    assert!(
+        shot == frame,
+        "the F12 at 0.1 s captures the frame at 0.1 s"
+    );
+    let printed = String::from_utf8_lossy(&out.stdout);
+    assert!(printed.contains("screenshot: "), "{printed}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,22 +1,32 @@
-//! ex1 in a real window under Xvfb, driven by xdotool: it renders, survives resizes
-//! (down to 1x1) and a minimise, and exits 0 on Escape with validation silent.
+//! ex1 in a real window under Xvfb, driven by xdotool (focus first, then keys: winit
+//! ignores synthetic events sent to a window): keys, a drag and the wheel change what
+//! F12 captures; the window survives resizes down to 1x1, a minimise and a resize
+//! storm; Escape exits 0 with the validation layer silent.
 
 mod support;
 
-use std::process::{Command, Stdio};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
+use image::RgbaImage;
 use support::xvfb::{Xvfb, wait_for};
 
-#[test]
-fn ex1_window_survives_resizes_and_minimise_and_quits_on_escape() {
-    if !support::vulkan_available() {
-        return;
-    }
-    let Some(x) = Xvfb::start() else { return };
-    let log = support::output_dir().join("windowed-ex1.stderr");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ex1"))
-        .args(["--size", "640x360"])
+struct Running {
+    child: Child,
+    window: String,
+    out: PathBuf,
+    log: PathBuf,
+    shots: u32,
+}
+
+fn start(x: &Xvfb, name: &str) -> Running {
+    let out = support::output_dir().join(name);
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    let log = out.join("stderr.txt");
+    let child = Command::new(env!("CARGO_BIN_EXE_ex1"))
+        .args(["--size", "640x360", "--out", out.to_str().unwrap()])
         .env("DISPLAY", &x.display)
         .env_remove("WAYLAND_DISPLAY")
         .env("FRANKENLAB_VALIDATION", "1")
@@ -24,40 +34,193 @@ fn ex1_window_survives_resizes_and_minimise_and_quits_on_escape() {
         .stderr(std::fs::File::create(&log).unwrap())
         .spawn()
         .expect("starting ex1");
-
     let window = x.wait_for_window("^ex1");
     // The title gains its FPS figure only once frames have been presented.
     wait_for("a rendered frame", Duration::from_secs(60), || {
         x.window_name(&window).contains("FPS").then_some(())
     });
+    x.xdotool(&["windowfocus", "--sync", &window]).unwrap();
+    Running {
+        child,
+        window,
+        out,
+        log,
+        shots: 0,
+    }
+}
 
-    for (w, h) in [(800, 600), (1, 1), (1280, 720), (333, 201), (640, 360)] {
-        x.xdotool(&["windowsize", &window, &w.to_string(), &h.to_string()])
+impl Running {
+    /// Presses F12 and returns the screenshot it wrote.
+    fn screenshot(&mut self, x: &Xvfb) -> RgbaImage {
+        self.shots += 1;
+        let path = self.out.join(format!("screenshot-ex1-{}.png", self.shots));
+        x.xdotool(&["key", "F12"]).unwrap();
+        wait_for("the screenshot", Duration::from_secs(30), || {
+            path.exists().then_some(())
+        });
+        image::open(&path).unwrap().to_rgba8()
+    }
+
+    fn alive(&mut self) -> bool {
+        self.child.try_wait().unwrap().is_none()
+    }
+
+    fn quit(mut self, x: &Xvfb) {
+        x.xdotool(&["windowfocus", "--sync", &self.window]).unwrap();
+        x.xdotool(&["key", "Escape"]).unwrap();
+        let status = wait_for("ex1 to exit on Escape", Duration::from_secs(30), || {
+            self.child.try_wait().unwrap()
+        });
+        let stderr = std::fs::read_to_string(&self.log).unwrap();
+        assert_eq!(status.code(), Some(0), "{stderr}");
+        assert!(!stderr.contains("validation"), "{stderr}");
+    }
+}
+
+fn green_share(image: &RgbaImage) -> f64 {
+    let green = image
+        .pixels()
+        .filter(|p| {
+            let [r, g, b] = [p[0], p[1], p[2]].map(i32::from);
+            g > r + 25 && g > b + 25
+        })
+        .count();
+    green as f64 / f64::from(image.width() * image.height())
+}
+
+fn mean_difference(a: &RgbaImage, b: &RgbaImage) -> f64 {
+    support::compare::difference(a, b, 40).mean
+}
+
+fn resident_kib(pid: u32) -> u64 {
+    let status =
+        std::fs::read_to_string(Path::new("/proc").join(pid.to_string()).join("status")).unwrap();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .unwrap()
+}
+
+#[test]
+fn keys_drag_wheel_resizes_minimise_and_screenshots_in_a_real_window() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let Some(x) = Xvfb::start() else { return };
+    let mut app = start(&x, "windowed-interface");
+    let w = app.window.clone();
+
+    let first = app.screenshot(&x);
+    assert_eq!(
+        first.dimensions(),
+        (640, 360),
+        "F12 captures exactly the window"
+    );
+    assert!(green_share(&first) > 0.3, "the screenshot shows the scene");
+
+    x.xdotool(&["key", "F2"]).unwrap();
+    let lines = app.screenshot(&x);
+    assert!(
+        green_share(&lines) < 0.5 * green_share(&first),
+        "F2 leaves most of the plane unfilled"
+    );
+    x.xdotool(&["key", "F1"]).unwrap();
+    let filled = app.screenshot(&x);
+    assert!(mean_difference(&filled, &first) < 1.0, "F1 fills again");
+
+    x.xdotool(&["mousemove", "--window", &w, "200", "150"])
+        .unwrap();
+    x.xdotool(&["mousedown", "1"]).unwrap();
+    for step in 1..=5 {
+        x.xdotool(&[
+            "mousemove",
+            "--window",
+            &w,
+            &(200 + 20 * step).to_string(),
+            "150",
+        ])
+        .unwrap();
+    }
+    x.xdotool(&["mouseup", "1"]).unwrap();
+    let dragged = app.screenshot(&x);
+    assert!(
+        mean_difference(&dragged, &filled) > 3.0,
+        "the drag turned the view"
+    );
+
+    for _ in 0..3 {
+        x.xdotool(&["click", "4"]).unwrap();
+    }
+    let wheeled = app.screenshot(&x);
+    assert!(
+        mean_difference(&wheeled, &dragged) > 3.0,
+        "the wheel moved the camera"
+    );
+
+    x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
+    x.xdotool(&["keydown", "Left"]).unwrap();
+    std::thread::sleep(Duration::from_millis(400));
+    x.xdotool(&["keyup", "Left"]).unwrap();
+    let turned = app.screenshot(&x);
+    assert!(
+        mean_difference(&turned, &wheeled) > 3.0,
+        "a held arrow key turned the camera"
+    );
+
+    for (width, height) in [(800, 600), (1, 1), (1280, 720), (333, 201), (640, 360)] {
+        x.xdotool(&["windowsize", &w, &width.to_string(), &height.to_string()])
             .unwrap();
         std::thread::sleep(Duration::from_millis(300));
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "ex1 died after a resize to {w}x{h}"
-        );
+        assert!(app.alive(), "ex1 died after a resize to {width}x{height}");
     }
     // Without a window manager iconifying is a request nobody answers, so unmapping
     // stands in for it (the window is not visible, then comes back).
-    let _ = x.xdotool(&["windowminimize", &window]);
-    x.xdotool(&["windowunmap", "--sync", &window]).unwrap();
+    let _ = x.xdotool(&["windowminimize", &w]);
+    x.xdotool(&["windowunmap", "--sync", &w]).unwrap();
     std::thread::sleep(Duration::from_millis(500));
-    x.xdotool(&["windowmap", "--sync", &window]).unwrap();
+    x.xdotool(&["windowmap", "--sync", &w]).unwrap();
     std::thread::sleep(Duration::from_millis(500));
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "ex1 died after minimise and restore"
-    );
+    assert!(app.alive(), "ex1 died after minimise and restore");
+    x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
+    let restored = app.screenshot(&x);
+    assert_eq!(restored.dimensions(), (640, 360));
+    assert!(green_share(&restored) > 0.2);
+    app.quit(&x);
+}
 
-    x.xdotool(&["windowfocus", "--sync", &window]).unwrap();
-    x.xdotool(&["key", "Escape"]).unwrap();
-    let status = wait_for("ex1 to exit on Escape", Duration::from_secs(30), || {
-        child.try_wait().unwrap()
-    });
-    let stderr = std::fs::read_to_string(&log).unwrap();
-    assert_eq!(status.code(), Some(0), "{stderr}");
-    assert!(!stderr.contains("validation"), "{stderr}");
+#[test]
+fn a_resize_storm_leaves_a_working_window_and_no_growth() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let Some(x) = Xvfb::start() else { return };
+    let mut app = start(&x, "windowed-storm");
+    let w = app.window.clone();
+    app.screenshot(&x);
+    let before = resident_kib(app.child.id());
+    let mut last = (0, 0);
+    for i in 0..200u32 {
+        last = (200 + (i * 37) % 900, 150 + (i * 53) % 600);
+        x.xdotool(&["windowsize", &w, &last.0.to_string(), &last.1.to_string()])
+            .unwrap();
+    }
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(app.alive(), "ex1 died in the resize storm");
+    x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
+    let shot = app.screenshot(&x);
+    assert_eq!(shot.dimensions(), last, "the screenshot has the last size");
+    assert!(green_share(&shot) > 0.2, "and shows the scene, not garbage");
+    let after = resident_kib(app.child.id());
+    let growth_mib = after.saturating_sub(before) as f64 / 1024.0;
+    assert!(
+        growth_mib < 64.0,
+        "resident memory grew by {growth_mib:.1} MiB over 200 resizes"
+    );
+    eprintln!(
+        "resident memory before the storm {} MiB, after {} MiB",
+        before / 1024,
+        after / 1024
+    );
+    app.quit(&x);
 }

@@ -1,6 +1,6 @@
 //! A private Xvfb server and xdotool, for tests of real windows.
 
-use std::path::Path;
+use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -13,17 +13,22 @@ impl Xvfb {
     /// Starts Xvfb on a free display. Outside CI, `None` (with a note) when Xvfb is
     /// not installed; in CI that is a failure.
     pub fn start() -> Option<Self> {
-        let number = (90..400).find(|n| {
-            !Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-                && !Path::new(&format!("/tmp/.X{n}-lock")).exists()
-        })?;
-        let display = format!(":{number}");
+        // -displayfd makes Xvfb pick a free display itself and print its number, so
+        // tests running side by side never race for one.
         let child = Command::new("Xvfb")
-            .args([&display, "-screen", "0", "1600x1000x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1600x1000x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn();
-        let child = match child {
+        let mut child = match child {
             Ok(c) => c,
             Err(e) if super::in_ci() => panic!("CI=true and Xvfb cannot start: {e}"),
             Err(e) => {
@@ -31,12 +36,19 @@ impl Xvfb {
                 return None;
             }
         };
-        let server = Self { child, display };
-        let socket = format!("/tmp/.X11-unix/X{number}");
-        wait_for("Xvfb to listen", Duration::from_secs(20), || {
-            Path::new(&socket).exists().then_some(())
-        });
-        Some(server)
+        let mut line = String::new();
+        let stdout = child.stdout.take().expect("piped stdout");
+        BufReader::new(stdout)
+            .read_line(&mut line)
+            .expect("reading Xvfb's display number");
+        let number: u32 = line
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("Xvfb printed {line:?}"));
+        Some(Self {
+            child,
+            display: format!(":{number}"),
+        })
     }
 
     /// Runs xdotool on this display and returns its stdout.
