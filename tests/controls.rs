@@ -204,21 +204,35 @@ fn o_draws_edges_over_a_flat_fill() {
     if !support::vulkan_available() {
         return;
     }
-    let edge = |p: &image::Rgba<u8>| {
-        (p[0] as i32 - 237).abs() < 12
-            && (p[1] as i32 - 237).abs() < 12
-            && (p[2] as i32 - 231).abs() < 12
+    let srgb = |c: f32| {
+        let c = c.clamp(0.0, 1.0);
+        let v = if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        };
+        (v * 255.0).round() as i32
     };
+    let near = |colour: Vec3| {
+        move |p: &image::Rgba<u8>| (0..3).all(|i| (i32::from(p[i]) - srgb(colour[i])).abs() <= 3)
+    };
+    let green = frankenlab::material::palette::DULL_GREEN;
+    let edge = near(frankenlab::renderer::outline_edge(&green));
+    let fill = near(frankenlab::renderer::outline_fill(&green));
     let (lit, outlined) = two_frames("0.05 key K\n0.5 key O");
-    assert!(share(&lit, edge) < 0.001);
     assert!(
-        share(&outlined, edge) > 0.02,
-        "O draws the edges: {}",
-        share(&outlined, edge)
+        share(&lit, &edge) < 0.001 && share(&lit, &fill) < 0.01,
+        "the lit plane has shading, not flat colours"
     );
     assert!(
-        share(&outlined, green) > 0.1,
-        "the fill stays under the edges"
+        share(&outlined, &edge) > 0.02,
+        "O draws the plane's edges: {}",
+        share(&outlined, &edge)
+    );
+    assert!(
+        share(&outlined, &fill) > 0.1,
+        "over its flat fill: {}",
+        share(&outlined, &fill)
     );
 }
 

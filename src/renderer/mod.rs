@@ -85,7 +85,6 @@ impl LitPipelines {
 }
 
 const MARKER_RADIUS: f32 = 0.12;
-const OUTLINE_EDGE: Vec3 = Vec3::new(0.85, 0.85, 0.80);
 const AXES_LENGTH: f32 = 3.0;
 /// The x and z axes lie in the ground plane; lifting them a hair keeps them from
 /// z-fighting with it.
@@ -284,11 +283,9 @@ impl Renderer {
         if view.outline {
             // A flat fill in each object's own colour, its edges drawn over it.
             recorder.bind_graphics_pipeline(&self.lit.fill);
-            self.draw_objects(recorder, scene, |m| {
-                Material::emissive(m.diffuse * 1.5 + m.emission)
-            });
+            self.draw_objects(recorder, scene, |m| Material::emissive(outline_fill(m)));
             recorder.bind_graphics_pipeline(&self.lit.edges);
-            self.draw_objects(recorder, scene, |_| Material::emissive(OUTLINE_EDGE));
+            self.draw_objects(recorder, scene, |m| Material::emissive(outline_edge(m)));
         } else {
             recorder.bind_graphics_pipeline(self.lit.get(view.polygon_mode));
             self.draw_objects(recorder, scene, |m| *m);
@@ -316,4 +313,14 @@ impl Renderer {
         recorder.end_render(output, next);
         Ok(())
     }
+}
+
+/// The flat colour of an object in outline mode: its diffuse colour, unlit.
+pub fn outline_fill(material: &Material) -> Vec3 {
+    material.diffuse * 0.8 + material.emission
+}
+
+/// The colour of an object's edges in outline mode: a lighter shade of its own.
+pub fn outline_edge(material: &Material) -> Vec3 {
+    (material.diffuse * 2.2 + Vec3::splat(0.12)).min(Vec3::ONE)
 }
