@@ -221,18 +221,18 @@ fn o_draws_edges_over_a_flat_fill() {
     let fill = near(frankenlab::renderer::outline_fill(&green));
     let (lit, outlined) = two_frames("0.05 key K\n0.5 key O");
     assert!(
-        share(&lit, &edge) < 0.001 && share(&lit, &fill) < 0.01,
+        share(&lit, edge) < 0.001 && share(&lit, fill) < 0.01,
         "the lit plane has shading, not flat colours"
     );
     assert!(
-        share(&outlined, &edge) > 0.02,
+        share(&outlined, edge) > 0.02,
         "O draws the plane's edges: {}",
-        share(&outlined, &edge)
+        share(&outlined, edge)
     );
     assert!(
-        share(&outlined, &fill) > 0.1,
+        share(&outlined, fill) > 0.1,
         "over its flat fill: {}",
-        share(&outlined, &fill)
+        share(&outlined, fill)
     );
 }
 
