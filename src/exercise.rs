@@ -7,7 +7,7 @@ pub trait Exercise {
     fn name(&self) -> &'static str;
 
     /// Builds the scene for `seed`.
-    fn scene(&self, seed: u64) -> anyhow::Result<Scene>;
+    fn scene(&mut self, seed: u64) -> anyhow::Result<Scene>;
 
     /// Moves the scene to simulated time `time` (seconds from the start). Everything
     /// animated is a function of time and seed, never of the frame count.

@@ -6,15 +6,18 @@
 //! in a window ([`windowed`]) or offscreen to PNG ([`headless`]); [`app::run`] picks.
 
 pub mod app;
+pub mod beam;
 pub mod camera;
 pub mod cli;
 pub mod context;
 pub mod exercise;
+pub mod glow;
 pub mod headless;
 pub mod input;
 pub mod light;
 pub mod material;
 pub mod png;
+pub mod random;
 pub mod renderer;
 pub mod scene;
 pub mod scenes;

@@ -146,7 +146,7 @@ impl frankenlab::exercise::Exercise for TurnedTowers {
         "ex1-turned"
     }
 
-    fn scene(&self, seed: u64) -> anyhow::Result<frankenlab::scene::Scene> {
+    fn scene(&mut self, seed: u64) -> anyhow::Result<frankenlab::scene::Scene> {
         let mut scene = Towers.scene(seed)?;
         scene.camera.theta += 0.15;
         Ok(scene)

@@ -1,3 +1,4 @@
 //! Scene descriptions of the exercises, as plain data.
 
+pub mod show;
 pub mod towers;

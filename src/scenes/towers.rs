@@ -67,7 +67,26 @@ pub fn default_camera() -> SphericalCamera {
     SphericalCamera::new(0.35, 0.42, 13.0)
 }
 
-/// The towers scene: plane, 4 x 7 tori and 4 spheres.
+/// Objects per tower: seven rings and the sphere.
+pub const OBJECTS_PER_TOWER: usize = RINGS + 1;
+
+/// The glow level of object `index` of `scene()`: objects are the plane, then for
+/// each tower its rings from the bottom (levels 0 to 6) and its sphere (level 7).
+pub fn level_of(index: usize) -> Option<u32> {
+    let tower_object = index.checked_sub(1)?;
+    (tower_object < TOWER_CENTRES.len() * OBJECTS_PER_TOWER)
+        .then_some((tower_object % OBJECTS_PER_TOWER) as u32)
+}
+
+/// The height of the middle of glow level `level` (a ring's centre, or the spheres').
+pub fn level_height(level: u32) -> f32 {
+    match rings().get(level as usize) {
+        Some(ring) => ring.height,
+        None => sphere_height(),
+    }
+}
+
+/// The towers scene: plane, 4 x 7 tori and 4 spheres, in the order `level_of` reads.
 pub fn scene() -> anyhow::Result<Scene> {
     let mut scene = Scene::new(default_camera());
     let plane = scene.add_mesh(mesh::plane(PLANE_SIZE, 28)?);
@@ -97,7 +116,7 @@ impl Exercise for Towers {
         "ex1"
     }
 
-    fn scene(&self, _seed: u64) -> anyhow::Result<Scene> {
+    fn scene(&mut self, _seed: u64) -> anyhow::Result<Scene> {
         scene()
     }
 }
@@ -122,5 +141,20 @@ mod tests {
         let s = scene().unwrap();
         assert_eq!(s.meshes.len(), 3);
         assert_eq!(s.objects.len(), 1 + 4 * (RINGS + 1));
+    }
+
+    #[test]
+    fn levels_match_the_objects() {
+        let s = scene().unwrap();
+        assert_eq!(level_of(0), None, "the plane never glows");
+        for (index, object) in s.objects.iter().enumerate().skip(1) {
+            let level = level_of(index).unwrap();
+            let height = object.transform.w_axis.y;
+            assert!(
+                (height - level_height(level)).abs() < 1e-5,
+                "object {index}"
+            );
+        }
+        assert_eq!(level_of(s.objects.len()), None);
     }
 }
