@@ -9,7 +9,7 @@ use glam::{Mat4, Quat, Vec3};
 pub fn beam_transform(a: Vec3, b: Vec3, radius: f32) -> Option<Mat4> {
     let along = b - a;
     let length = along.length();
-    if !(length > 1e-6) {
+    if length.is_nan() || length <= 1e-6 {
         return None;
     }
     let rotation = Quat::from_rotation_arc(Vec3::Y, along / length);
