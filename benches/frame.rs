@@ -1,18 +1,23 @@
-//! Headless frame cost of ex1 at 1280x720 beside a clear-only frame on the same
-//! target (the floor), without MSAA and with 4x MSAA, measured in one run with the
-//! frames interleaved in blocks so machine noise hits all alike.
+//! Headless frame cost at 1280x720 in one run: ex1 beside a clear-only frame on the
+//! same target (the floor), ex1 with 4x MSAA beside its clear, and ex4 (glow and two
+//! beams a frame, animated) beside ex1. Frames are interleaved in blocks so machine
+//! noise hits every configuration alike.
 //!
 //! `cargo bench --bench frame [-- --frames N --size WxH]`; prints medians as a
 //! Markdown table for docs/PERFORMANCE.md.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use std::time::Instant;
 
 use frankenlab::context::Validation;
+use frankenlab::exercise::Exercise;
 use frankenlab::headless::{FrameContent, Headless};
-use frankenlab::scene::ViewOptions;
+use frankenlab::scene::{Scene, ViewOptions};
+use frankenlab::scenes::show::TowerShow;
 
 const WARMUP: u32 = 30;
 const BLOCKS: u32 = 6;
+const STEP: f64 = 1.0 / 60.0;
 
 #[derive(Default)]
 struct Samples {
@@ -27,6 +32,25 @@ fn median(values: &mut [Duration]) -> Option<f64> {
     }
     values.sort();
     Some(values[values.len() / 2].as_secs_f64() * 1000.0)
+}
+
+struct Target {
+    headless: Headless,
+    scene: Scene,
+    show: Option<TowerShow>,
+    time: f64,
+}
+
+impl Target {
+    fn frame(&mut self, content: FrameContent<'_>) -> anyhow::Result<Option<Duration>> {
+        if let Some(show) = self.show.as_mut() {
+            self.time += STEP;
+            show.update(&mut self.scene, self.time);
+        }
+        let camera = self.headless.camera_view(&self.scene);
+        let (_, finished) = self.headless.submit(&self.scene, &camera, content, false)?;
+        Ok(finished.and_then(|f| f.gpu_time))
+    }
 }
 
 fn main() -> anyhow::Result<()> {
@@ -46,71 +70,76 @@ fn main() -> anyhow::Result<()> {
         }
     }
 
-    let scene = frankenlab::scenes::towers::scene()?;
-    let mut targets = [
-        Headless::with_samples(&scene, width, height, Validation::Off, Some(1))?,
-        Headless::with_samples(&scene, width, height, Validation::Off, Some(4))?,
-    ];
-    let camera = targets[0].camera_view(&scene);
+    let ex1 = frankenlab::scenes::towers::scene()?;
+    let mut show = TowerShow::ex4();
+    let ex4 = show.scene(0)?;
+    let target = |scene: &Scene, samples, show| -> anyhow::Result<Target> {
+        Ok(Target {
+            headless: Headless::with_samples(scene, width, height, Validation::Off, Some(samples))?,
+            scene: scene.clone(),
+            show,
+            time: 0.0,
+        })
+    };
+    let mut targets = [target(&ex1, 1, None)?, target(&ex1, 4, None)?, target(&ex4, 1, Some(show))?];
     let view = ViewOptions::default();
-    let contents = [
+    let configurations = [
         ("ex1", 0, FrameContent::Scene(&view)),
         ("clear only", 0, FrameContent::ClearOnly),
         ("ex1, 4x MSAA", 1, FrameContent::Scene(&view)),
         ("clear only, 4x MSAA", 1, FrameContent::ClearOnly),
+        ("ex4 (glow, 2 beams)", 2, FrameContent::Scene(&view)),
     ];
-    let mut samples: Vec<Samples> = contents.iter().map(|_| Samples::default()).collect();
+    let mut samples: Vec<Samples> = configurations.iter().map(|_| Samples::default()).collect();
 
     // Lavapipe compiles shaders on first use: keep those frames out of the figures.
-    for &(_, target, content) in &contents {
+    for &(_, t, content) in &configurations {
         for _ in 0..WARMUP {
-            targets[target].submit(&scene, &camera, content, false)?;
+            targets[t].frame(content)?;
         }
-        targets[target].finish()?;
+        targets[t].headless.finish()?;
     }
 
     let per_block = frames.div_ceil(BLOCKS);
     for _ in 0..BLOCKS {
-        for (index, &(_, target, content)) in contents.iter().enumerate() {
-            let headless = &mut targets[target];
+        for (index, &(_, t, content)) in configurations.iter().enumerate() {
+            let target = &mut targets[t];
             // The first frame of a block pays for the switch; time from the second on.
-            headless.submit(&scene, &camera, content, false)?;
+            target.frame(content)?;
             let mut last = Instant::now();
             for _ in 0..per_block {
-                let (_, finished) = headless.submit(&scene, &camera, content, false)?;
+                let gpu = target.frame(content)?;
                 let now = Instant::now();
                 let s = &mut samples[index];
                 s.wall.push(now - last);
-                s.record.push(headless.last_record_time);
-                if let Some(gpu) = finished.and_then(|f| f.gpu_time) {
-                    s.gpu.push(gpu);
-                }
+                s.record.push(target.headless.last_record_time);
+                s.gpu.extend(gpu);
                 last = now;
             }
-            headless.finish()?;
+            target.headless.finish()?;
         }
     }
 
-    let device = targets[0].device().info().name.clone();
-    println!(
-        "device: {device}; {width}x{height}; {} frames each, medians\n",
-        per_block * BLOCKS
-    );
+    let device = targets[0].headless.device().info().name.clone();
+    println!("device: {device}; {width}x{height}; {} frames each, medians\n", per_block * BLOCKS);
     println!("| frame | wall ms/frame | GPU ms/frame (timestamps) | CPU recording ms/frame |");
     println!("|---|---|---|---|");
     let mut walls = Vec::new();
-    for ((name, _, _), s) in contents.iter().zip(samples.iter_mut()) {
+    let mut records = Vec::new();
+    for ((name, _, _), s) in configurations.iter().zip(samples.iter_mut()) {
         let wall = median(&mut s.wall).unwrap_or(f64::NAN);
         let gpu = median(&mut s.gpu).map_or("n/a".to_string(), |g| format!("{g:.2}"));
         let record = median(&mut s.record).unwrap_or(f64::NAN);
         println!("| {name} | {wall:.2} | {gpu} | {record:.3} |");
         walls.push(wall);
+        records.push(record);
     }
     println!(
-        "\nex1 / clear-only wall-time ratio: {:.2} (no MSAA), {:.2} (4x MSAA); 4x MSAA / no MSAA for ex1: {:.2}",
+        "\nratios: ex1 / clear {:.2}; ex1 4x MSAA / ex1 {:.2}; ex4 / ex1 {:.2} (wall), {:.2} (CPU recording)",
         walls[0] / walls[1],
-        walls[2] / walls[3],
-        walls[2] / walls[0]
+        walls[2] / walls[0],
+        walls[4] / walls[0],
+        records[4] / records[0]
     );
     Ok(())
 }
