@@ -81,7 +81,11 @@ fn main() -> anyhow::Result<()> {
             time: 0.0,
         })
     };
-    let mut targets = [target(&ex1, 1, None)?, target(&ex1, 4, None)?, target(&ex4, 1, Some(show))?];
+    let mut targets = [
+        target(&ex1, 1, None)?,
+        target(&ex1, 4, None)?,
+        target(&ex4, 1, Some(show))?,
+    ];
     let view = ViewOptions::default();
     let configurations = [
         ("ex1", 0, FrameContent::Scene(&view)),
@@ -121,7 +125,10 @@ fn main() -> anyhow::Result<()> {
     }
 
     let device = targets[0].headless.device().info().name.clone();
-    println!("device: {device}; {width}x{height}; {} frames each, medians\n", per_block * BLOCKS);
+    println!(
+        "device: {device}; {width}x{height}; {} frames each, medians\n",
+        per_block * BLOCKS
+    );
     println!("| frame | wall ms/frame | GPU ms/frame (timestamps) | CPU recording ms/frame |");
     println!("|---|---|---|---|");
     let mut walls = Vec::new();

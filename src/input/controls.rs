@@ -140,25 +140,12 @@ impl Controls {
         }
         let (ctrl, shift) = (self.ctrl(), self.shift());
         if self.alt() {
-            if ctrl {
-                light.radius -= up_down * RADIUS_RATE * dt;
-            } else {
-                light.theta += left_right * ANGLE_RATE * dt;
-                light.psi += up_down * ANGLE_RATE * dt;
-            }
-            light.clamp();
+            steer_spherical(light, left_right, up_down, ctrl, dt);
             return;
         }
         match self.rig.active {
             ActiveCamera::Spherical => {
-                let camera = &mut self.rig.spherical;
-                if ctrl {
-                    camera.radius -= up_down * RADIUS_RATE * dt;
-                } else {
-                    camera.theta += left_right * ANGLE_RATE * dt;
-                    camera.psi += up_down * ANGLE_RATE * dt;
-                }
-                camera.clamp();
+                steer_spherical(&mut self.rig.spherical, left_right, up_down, ctrl, dt)
             }
             ActiveCamera::YawPitchRoll => {
                 let camera = &mut self.rig.ypr;
@@ -227,6 +214,24 @@ impl Controls {
             }
         }
     }
+}
+
+/// Held arrows on a spherical camera (the view's or the light's): theta and psi, or
+/// with Ctrl the radius.
+fn steer_spherical(
+    camera: &mut SphericalCamera,
+    left_right: f32,
+    up_down: f32,
+    ctrl: bool,
+    dt: f32,
+) {
+    if ctrl {
+        camera.radius -= up_down * RADIUS_RATE * dt;
+    } else {
+        camera.theta += left_right * ANGLE_RATE * dt;
+        camera.psi += up_down * ANGLE_RATE * dt;
+    }
+    camera.clamp();
 }
 
 #[cfg(test)]
