@@ -1,0 +1,58 @@
+//! A bolt for a seed is fixed: these figures were recorded on x86_64 Linux. If they
+//! change, every user's bolt for that seed changed (a new generator, a new order of
+//! random draws); that is a breaking change to document, not a test to bless quietly.
+
+use lightning::{
+    Bolt, BranchingParams, PaperParams, SparkParams, SplineParams, branching, paper, spark, spline,
+};
+
+fn checksum(bolt: &Bolt) -> u64 {
+    bolt.segments
+        .iter()
+        .flat_map(|s| {
+            [
+                s.start.to_array(),
+                s.end.to_array(),
+                [s.radius, s.depth as f32, 0.0],
+            ]
+        })
+        .flatten()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, x| {
+            (h ^ u64::from(x.to_bits())).wrapping_mul(0x100_0000_01b3)
+        })
+}
+
+#[test]
+fn known_bolts() {
+    let figures = [
+        (
+            "spark",
+            spark(
+                &SparkParams {
+                    mean_length: 0.1,
+                    ..SparkParams::default()
+                },
+                42,
+            )
+            .unwrap(),
+        ),
+        (
+            "branching",
+            branching(&BranchingParams::default(), 42).unwrap(),
+        ),
+        ("paper", paper(&PaperParams::default(), 42).unwrap()),
+        ("spline", spline(&SplineParams::default(), 42).unwrap()),
+    ]
+    .map(|(name, bolt)| (name, bolt.segments.len(), checksum(&bolt)));
+    for f in &figures {
+        println!("{f:?}");
+    }
+    assert_eq!(figures, KNOWN);
+}
+
+const KNOWN: [(&str, usize, u64); 4] = [
+    ("spark", 9, 10248758084885674642),
+    ("branching", 21, 5969012441283329891),
+    ("paper", 506, 5724628946977918676),
+    ("spline", 120, 6114184701855443330),
+];
