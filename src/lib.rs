@@ -7,6 +7,7 @@
 
 pub mod app;
 pub mod beam;
+pub mod bolt_cli;
 pub mod camera;
 pub mod cli;
 pub mod context;

@@ -1,0 +1,192 @@
+//! The `bolt` program: JSON and OBJ for every model; bad input is an error on
+//! stderr, a non-zero exit and nothing on stdout.
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn bolt(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bolt"))
+        .args(args)
+        .output()
+        .expect("running bolt")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = bolt(args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn point(v: &Value) -> [f64; 3] {
+    let a = v.as_array().unwrap();
+    [
+        a[0].as_f64().unwrap(),
+        a[1].as_f64().unwrap(),
+        a[2].as_f64().unwrap(),
+    ]
+}
+
+#[test]
+fn every_model_prints_json_with_the_main_channel_first() {
+    for model in ["spark", "branching", "paper", "spline"] {
+        let doc = json(&["--model", model, "--seed", "5"]);
+        assert_eq!(doc["model"], model);
+        assert_eq!(doc["seed"], 5);
+        assert!(doc["params"].is_object());
+        let segments = doc["segments"].as_array().unwrap();
+        assert!(!segments.is_empty(), "{model}");
+        let main: Vec<&Value> = segments.iter().take_while(|s| s["depth"] == 0).collect();
+        assert!(
+            segments[main.len()..]
+                .iter()
+                .all(|s| s["depth"].as_u64().unwrap() > 0),
+            "{model}: depth 0 first"
+        );
+        for pair in main.windows(2) {
+            assert_eq!(
+                point(&pair[0]["end"]),
+                point(&pair[1]["start"]),
+                "{model}: in order"
+            );
+        }
+        for s in segments {
+            assert!(s["radius"].as_f64().unwrap() > 0.0);
+        }
+    }
+}
+
+#[test]
+fn spark_joins_the_given_ends_and_defaults_follow_the_spec() {
+    let doc = json(&[
+        "--start",
+        "0,1,0",
+        "--end",
+        "1,1,0.5",
+        "--mean-length",
+        "0.05",
+    ]);
+    let segments = doc["segments"].as_array().unwrap();
+    assert_eq!(point(&segments[0]["start"]), [0.0, 1.0, 0.0]);
+    assert_eq!(point(&segments.last().unwrap()["end"]), [1.0, 1.0, 0.5]);
+    let defaults = json(&["--model", "branching"]);
+    let p = &defaults["params"];
+    assert_eq!(
+        (p["max_angle"].as_f64(), p["mean_length"].as_f64()),
+        (Some(60.0), Some(0.1))
+    );
+    assert_eq!(
+        (
+            p["branch_prob"].as_f64(),
+            p["max_branch_angle"].as_f64(),
+            p["mean_branch_length"].as_f64()
+        ),
+        (Some(0.1), Some(20.0), Some(0.5))
+    );
+}
+
+#[test]
+fn the_same_seed_prints_the_same_bolt() {
+    let a = bolt(&["--model", "branching", "--seed", "9"]).stdout;
+    assert_eq!(a, bolt(&["--model", "branching", "--seed", "9"]).stdout);
+    assert_ne!(a, bolt(&["--model", "branching", "--seed", "10"]).stdout);
+}
+
+#[test]
+fn obj_has_two_vertices_and_a_line_per_segment() {
+    let out = bolt(&[
+        "--model",
+        "paper",
+        "--sphere",
+        "0,-3,0,0.5",
+        "--format",
+        "obj",
+        "--seed",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v = text.lines().filter(|l| l.starts_with("v ")).count();
+    let l = text.lines().filter(|l| l.starts_with("l ")).count();
+    assert!(l > 0 && v == 2 * l, "{v} vertices, {l} lines");
+}
+
+#[test]
+fn a_spline_through_given_control_points() {
+    let doc = json(&[
+        "--model",
+        "spline",
+        "--control",
+        "0,3,0:1,2,0.5:0,1,-0.5:0.5,0,0",
+        "--order",
+        "4",
+    ]);
+    let first = &doc["segments"][0];
+    assert_eq!(point(&first["start"]), [0.0, 3.0, 0.0]);
+}
+
+#[test]
+fn bad_input_is_an_error_with_nothing_on_stdout() {
+    for (args, expected) in [
+        (&["--model", "zap"][..], "--model"),
+        (&["--start", "1,2"], "X,Y,Z"),
+        (&["--start", "nan,0,0"], "finite"),
+        (&["--mean-length", "-1"], "greater than 0"),
+        (&["--mean-length", "0"], "greater than 0"),
+        (&["--end", "0,0,0"], "same point"),
+        (
+            &["--model", "branching", "--branch-prob", "1.5"],
+            "probability",
+        ),
+        (
+            &["--model", "branching", "--branch-prob", "-0.1"],
+            "probability",
+        ),
+        (&["--max-angle", "200"], "180"),
+        (
+            &["--model", "branching", "--max-branch-angle", "181"],
+            "180",
+        ),
+        (
+            &[
+                "--model",
+                "spline",
+                "--control",
+                "0,0,0:1,1,1",
+                "--order",
+                "3",
+            ],
+            "control points",
+        ),
+        (&["--mean-length", "0.00001", "--budget", "1000"], "budget"),
+        (
+            &[
+                "--model",
+                "branching",
+                "--branch-prob",
+                "0",
+                "--branch-range",
+                "3,5",
+            ],
+            "branches",
+        ),
+        (&["--format", "png"], "--format"),
+        (&["--frobnicate"], "--frobnicate"),
+        (&["--seed"], "needs a value"),
+    ] {
+        let out = bolt(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+        assert!(
+            err.contains(expected),
+            "{args:?}: expected {expected:?} in {err}"
+        );
+        assert!(!err.contains("panicked"));
+    }
+}
