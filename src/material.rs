@@ -61,4 +61,18 @@ pub mod palette {
         Vec3::new(0.250, 0.250, 0.250),
         32.0,
     );
+
+    /// Pewter, lighter than the towers' spheres.
+    pub const PEWTER: Material = Material::new(
+        Vec3::new(0.040, 0.040, 0.045),
+        Vec3::new(0.300, 0.320, 0.360),
+        Vec3::new(0.330, 0.330, 0.520),
+        10.0,
+    );
+    pub const BLUE_PLASTIC: Material = Material::new(
+        Vec3::new(0.005, 0.005, 0.030),
+        Vec3::new(0.020, 0.040, 0.300),
+        Vec3::new(0.500, 0.500, 0.500),
+        32.0,
+    );
 }

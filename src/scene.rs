@@ -25,6 +25,9 @@ pub struct Scene {
     pub lights: Lights,
     pub camera: SphericalCamera,
     pub clear_color: Vec3,
+    /// Line-list vertices drawn this frame (sparks): rewritten every frame into a
+    /// per-frame-in-flight vertex buffer, never a new mesh.
+    pub lines: Vec<mesh::LineVertex>,
 }
 
 impl Scene {
@@ -35,6 +38,7 @@ impl Scene {
             lights: Lights::default(),
             camera,
             clear_color: Vec3::new(0.02, 0.02, 0.03),
+            lines: Vec::new(),
         }
     }
 

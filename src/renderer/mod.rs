@@ -1,6 +1,7 @@
 //! The renderer: GPU copies of a scene's meshes, the pipelines, and the recording of
 //! one frame. Safe Rust over `gpu`; built once per program, never per frame.
 
+mod dynamic_lines;
 mod uniforms;
 
 use std::sync::Arc;
@@ -16,6 +17,7 @@ use mesh::{LineVertex, Vertex};
 use crate::material::Material;
 use crate::scene::{PolygonMode, Scene, ViewOptions};
 use crate::shaders;
+use dynamic_lines::DynamicLines;
 pub use uniforms::{DrawPush, FrameUniforms};
 
 /// Where the camera is and how it projects, for one frame.
@@ -100,6 +102,7 @@ pub struct Renderer {
     axes_vertex_count: u32,
     uniforms: Vec<Buffer>,
     sets: Vec<DescriptorSet>,
+    dynamic_lines: DynamicLines,
     lit: LitPipelines,
     lines: GraphicsPipeline,
     layout: PipelineLayout,
@@ -224,6 +227,7 @@ impl Renderer {
             axes_vertex_count: axes_lines.len() as u32,
             uniforms,
             sets,
+            dynamic_lines: DynamicLines::new(device),
             lit,
             lines,
             layout,
@@ -249,6 +253,11 @@ impl Renderer {
 
     pub fn device(&self) -> &Arc<Device> {
         &self.device
+    }
+
+    /// Bytes of line vertex buffer held per frame in flight (it grows, never shrinks).
+    pub fn line_capacity(&self) -> Vec<u64> {
+        self.dynamic_lines.capacities()
     }
 
     /// Meshes resident on the GPU (the scene's plus the light marker).
@@ -300,6 +309,16 @@ impl Renderer {
                 );
                 self.marker.draw(recorder);
             }
+        }
+        if !scene.lines.is_empty() {
+            let buffer = self.dynamic_lines.write(slot, &scene.lines)?;
+            recorder.bind_graphics_pipeline(&self.lines);
+            recorder.push_constants(
+                &self.layout,
+                &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
+            );
+            recorder.bind_vertex_buffer(buffer);
+            recorder.draw(scene.lines.len() as u32, 0);
         }
         if view.axes {
             recorder.bind_graphics_pipeline(&self.lines);

@@ -1,4 +1,5 @@
 //! Scene descriptions of the exercises, as plain data.
 
 pub mod show;
+pub mod sparks;
 pub mod towers;

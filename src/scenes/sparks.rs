@@ -1,0 +1,275 @@
+//! ex5a, ex5b and ex5c: two pewter spheres on blue-plastic cylinders that pulse to
+//! bright blue every 3 s, on the green plane, with a spark between the spheres drawn
+//! as lines. ex5a: a single-channel spark regenerated every 0.25 s; ex5b: a branching
+//! spark, every 0.25 s; ex5c: the branching spark on for a random time in
+//! [0.25, 0.5] s, then off for a random time in the same range, and so on,
+//! regenerated every 0.2 s while on. Every spark is a function of (seed, time).
+
+use std::f64::consts::TAU;
+
+use glam::{Mat4, Vec3};
+use lightning::{Bolt, BranchingParams, SparkParams};
+use mesh::LineVertex;
+
+use crate::camera::SphericalCamera;
+use crate::exercise::Exercise;
+use crate::material::palette;
+use crate::random::SplitMix64;
+use crate::scene::{Object, Scene};
+
+pub const SPHERE_RADIUS: f32 = 0.45;
+pub const POST_RADIUS: f32 = 0.28;
+pub const POST_HEIGHT: f32 = 1.6;
+pub const HALF_GAP: f32 = 1.3;
+pub const PULSE_SECONDS: f64 = 3.0;
+/// The spark's colour: a hot blue-white.
+pub const SPARK_COLOR: Vec3 = Vec3::new(0.85, 0.9, 1.0);
+pub const BRIGHT_BLUE: Vec3 = Vec3::new(0.1, 0.3, 1.0);
+
+/// The spheres' centres.
+pub fn sphere_centres() -> [Vec3; 2] {
+    let y = POST_HEIGHT + SPHERE_RADIUS * 0.8;
+    [Vec3::new(-HALF_GAP, y, 0.0), Vec3::new(HALF_GAP, y, 0.0)]
+}
+
+/// The spark's ends: the points of the two spheres that face each other.
+pub fn spark_ends() -> (Vec3, Vec3) {
+    let [a, b] = sphere_centres();
+    let towards = (b - a).normalize();
+    (a + towards * SPHERE_RADIUS, b - towards * SPHERE_RADIUS)
+}
+
+/// The posts' glow, 0 to 1: fades in and out once every 3 s.
+pub fn pulse(t: f64) -> f32 {
+    (0.5 - 0.5 * (TAU * t / PULSE_SECONDS).cos()) as f32
+}
+
+/// ex5c's on/off schedule: alternating on and off spans, each uniform in [0.25, 0.5] s.
+#[derive(Clone, Debug)]
+pub struct OnOff {
+    seed: u64,
+}
+
+impl OnOff {
+    pub const MIN: f64 = 0.25;
+    pub const MAX: f64 = 0.5;
+
+    pub fn new(seed: u64) -> Self {
+        Self { seed }
+    }
+
+    /// `Some(start of the current on span)` when the spark is on at `t`.
+    pub fn on_since(&self, t: f64) -> Option<f64> {
+        let mut rng = SplitMix64::new(self.seed ^ 0x5EED_0FF5);
+        let (mut start, mut on) = (0.0, true);
+        loop {
+            let span = Self::MIN
+                + (Self::MAX - Self::MIN) * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            if t < start + span {
+                return on.then_some(start);
+            }
+            start += span;
+            on = !on;
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SparkKind {
+    /// ex5a.
+    Single,
+    /// ex5b.
+    Branching,
+    /// ex5c.
+    Blinking,
+}
+
+pub struct SparkShow {
+    kind: SparkKind,
+    pub spark: SparkParams,
+    pub branching: BranchingParams,
+    seed: u64,
+    base: Vec<Object>,
+    posts: Vec<usize>,
+    /// The spark shown and which regeneration it belongs to.
+    current: Option<(u64, Bolt)>,
+}
+
+impl SparkShow {
+    pub fn new(kind: SparkKind) -> Self {
+        let (start, end) = spark_ends();
+        let spark = SparkParams {
+            start,
+            end,
+            max_angle_deg: 60.0,
+            mean_length: 0.01,
+            ..SparkParams::default()
+        };
+        let branching = BranchingParams {
+            spark: SparkParams {
+                mean_length: 0.1,
+                ..spark
+            },
+            ..BranchingParams::default()
+        };
+        Self {
+            kind,
+            spark,
+            branching,
+            seed: 0,
+            base: Vec::new(),
+            posts: Vec::new(),
+            current: None,
+        }
+    }
+
+    /// Which spark is showing at `t`: a number that changes at each regeneration, or
+    /// `None` while ex5c's spark is off.
+    pub fn spark_number(&self, t: f64) -> Option<u64> {
+        match self.kind {
+            SparkKind::Single | SparkKind::Branching => Some((t / 0.25).floor() as u64),
+            SparkKind::Blinking => {
+                let since = OnOff::new(self.seed).on_since(t)?;
+                // Distinct for each on span and each 0.2 s within it.
+                Some(((since * 1000.0).round() as u64) << 16 | ((t - since) / 0.2).floor() as u64)
+            }
+        }
+    }
+
+    /// The bolt showing at `t`, if any.
+    pub fn bolt_at(&self, t: f64) -> anyhow::Result<Option<Bolt>> {
+        let Some(number) = self.spark_number(t) else {
+            return Ok(None);
+        };
+        let seed =
+            SplitMix64::new(self.seed ^ number.wrapping_mul(0x9E37_79B9_7F4A_7C15)).next_u64();
+        Ok(Some(match self.kind {
+            SparkKind::Single => lightning::spark(&self.spark, seed)?,
+            SparkKind::Branching | SparkKind::Blinking => {
+                lightning::branching(&self.branching, seed)?
+            }
+        }))
+    }
+}
+
+impl Exercise for SparkShow {
+    fn name(&self) -> &'static str {
+        match self.kind {
+            SparkKind::Single => "ex5a",
+            SparkKind::Branching => "ex5b",
+            SparkKind::Blinking => "ex5c",
+        }
+    }
+
+    fn scene(&mut self, seed: u64) -> anyhow::Result<Scene> {
+        self.seed = seed;
+        self.spark.validate()?;
+        self.branching.validate()?;
+        let mut scene = Scene::new(SphericalCamera::new(0.0, 0.22, 8.0));
+        scene.lights.movable = SphericalCamera::new(0.6, 0.7, 5.0);
+        let plane = scene.add_mesh(mesh::plane(12.0, 24)?);
+        let post = scene.add_mesh(
+            mesh::PartialCylinder::full(POST_RADIUS, POST_HEIGHT, 32, 4, mesh::Axis::Y).build()?,
+        );
+        let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
+        scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
+        for centre in sphere_centres() {
+            self.posts.push(scene.objects.len());
+            scene.add(
+                post,
+                Mat4::from_translation(Vec3::new(centre.x, 0.0, centre.z)),
+                palette::BLUE_PLASTIC,
+            );
+            scene.add(sphere, Mat4::from_translation(centre), palette::PEWTER);
+        }
+        self.base = scene.objects.clone();
+        Ok(scene)
+    }
+
+    fn update(&mut self, scene: &mut Scene, time: f64) {
+        scene.objects.clone_from(&self.base);
+        let glow = pulse(time);
+        for &post in &self.posts {
+            scene.objects[post].material.emission = BRIGHT_BLUE * glow;
+        }
+        let number = self.spark_number(time);
+        if number != self.current.as_ref().map(|(n, _)| *n) {
+            // Parameters were validated in scene(); a budget error shows no spark.
+            self.current = match (number, self.bolt_at(time)) {
+                (Some(n), Ok(Some(bolt))) => Some((n, bolt)),
+                _ => None,
+            };
+        }
+        scene.lines.clear();
+        if let Some((_, bolt)) = &self.current {
+            for s in &bolt.segments {
+                let color = SPARK_COLOR.to_array();
+                scene.lines.push(LineVertex {
+                    position: s.start.to_array(),
+                    color,
+                });
+                scene.lines.push(LineVertex {
+                    position: s.end.to_array(),
+                    color,
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pulse_peaks_every_three_seconds() {
+        assert!(pulse(0.0) < 1e-6 && pulse(3.0) < 1e-6 && pulse(6.0) < 1e-6);
+        assert!((pulse(1.5) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn on_and_off_spans_alternate_within_bounds() {
+        let schedule = OnOff::new(4);
+        let mut t = 0.0;
+        let mut state = schedule.on_since(0.0).is_some();
+        assert!(state, "starts on");
+        let mut since = 0.0;
+        let mut spans = Vec::new();
+        while t < 30.0 {
+            t += 0.001;
+            let now = schedule.on_since(t).is_some();
+            if now != state {
+                spans.push(t - since);
+                since = t;
+                state = now;
+            }
+        }
+        assert!(spans.len() > 50);
+        for span in spans {
+            assert!((0.249..=0.502).contains(&span), "span {span}");
+        }
+    }
+
+    #[test]
+    fn sparks_regenerate_on_schedule() {
+        let mut a = SparkShow::new(SparkKind::Single);
+        a.scene(1).unwrap();
+        assert_eq!(a.spark_number(0.1), a.spark_number(0.24));
+        assert_ne!(a.spark_number(0.24), a.spark_number(0.26));
+        let mut c = SparkShow::new(SparkKind::Blinking);
+        c.scene(1).unwrap();
+        let since = OnOff::new(1).on_since(0.0).unwrap();
+        assert_eq!(c.spark_number(since + 0.05), c.spark_number(since + 0.15));
+        assert_ne!(c.spark_number(since + 0.15), c.spark_number(since + 0.21));
+    }
+
+    #[test]
+    fn the_spark_joins_the_spheres() {
+        let mut show = SparkShow::new(SparkKind::Single);
+        show.scene(2).unwrap();
+        let bolt = show.bolt_at(0.3).unwrap().unwrap();
+        let (a, b) = spark_ends();
+        assert_eq!(bolt.segments[0].start, a);
+        assert_eq!(bolt.segments.last().unwrap().end, b);
+    }
+}

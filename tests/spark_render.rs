@@ -1,0 +1,161 @@
+//! ex5a to ex5c rendered: a bright spark joins the spheres, seeds pick different
+//! sparks, and ex5c's spark is gone while it is off.
+
+mod support;
+
+use frankenlab::camera::Projection;
+use frankenlab::context::Validation;
+use frankenlab::exercise::Exercise;
+use frankenlab::headless::{FrameContent, Headless};
+use frankenlab::scenes::sparks::{self, OnOff, SparkKind, SparkShow};
+use glam::{Vec3, Vec4Swizzles};
+use image::RgbaImage;
+
+const W: u32 = 640;
+const H: u32 = 360;
+
+fn frame(kind: SparkKind, seed: u64, t: f64) -> RgbaImage {
+    let mut options = support::headless(W, H);
+    options.at = t;
+    options.seed = seed;
+    support::render(&mut SparkShow::new(kind), &options).remove(0)
+}
+
+fn project(point: Vec3) -> (f32, f32) {
+    let mut show = SparkShow::new(SparkKind::Single);
+    let camera = show.scene(0).unwrap().camera;
+    let clip = Projection::default().matrix(W, H) * camera.view() * point.extend(1.0);
+    let ndc = clip.xyz() / clip.w;
+    (
+        (ndc.x + 1.0) * 0.5 * W as f32,
+        (ndc.y + 1.0) * 0.5 * H as f32,
+    )
+}
+
+fn spark_pixel(p: &image::Rgba<u8>) -> bool {
+    p[0] > 215 && p[1] > 220 && p[2] > 235
+}
+
+/// Spark-coloured pixels in the gap between the spheres (the spheres excluded).
+fn in_gap(image: &RgbaImage) -> Vec<(u32, u32)> {
+    let (a, b) = sparks::spark_ends();
+    let ((ax, ay), (bx, _)) = (project(a), project(b));
+    image
+        .enumerate_pixels()
+        .filter(|(x, y, p)| {
+            (*x as f32) > ax + 3.0
+                && (*x as f32) < bx - 3.0
+                && (*y as f32 - ay).abs() < 90.0
+                && spark_pixel(p)
+        })
+        .map(|(x, y, _)| (x, y))
+        .collect()
+}
+
+fn near(image: &RgbaImage, point: Vec3, radius: i32) -> bool {
+    let (px, py) = project(point);
+    (-radius..=radius).any(|dx| {
+        (-radius..=radius).any(|dy| {
+            let (x, y) = (px as i32 + dx, py as i32 + dy);
+            x >= 0
+                && y >= 0
+                && (x as u32) < W
+                && (y as u32) < H
+                && spark_pixel(image.get_pixel(x as u32, y as u32))
+        })
+    })
+}
+
+#[test]
+fn a_bright_spark_joins_the_spheres_and_seeds_differ() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let (a, b) = sparks::spark_ends();
+    for kind in [SparkKind::Single, SparkKind::Branching] {
+        let one = frame(kind, 1, 0.3);
+        let two = frame(kind, 2, 0.3);
+        let gap = in_gap(&one);
+        assert!(
+            gap.len() > 40,
+            "{kind:?}: a spark crosses the gap ({} pixels)",
+            gap.len()
+        );
+        assert!(
+            near(&one, a, 6) && near(&one, b, 6),
+            "{kind:?}: the spark touches both spheres"
+        );
+        let other = in_gap(&two);
+        let only_one = gap.iter().filter(|p| !other.contains(p)).count();
+        assert!(
+            only_one > gap.len() / 4,
+            "{kind:?}: another seed draws another spark"
+        );
+        one.save(support::output_dir().join(format!("spark-{kind:?}.png")))
+            .unwrap();
+    }
+}
+
+#[test]
+fn ex5c_shows_nothing_while_off_and_a_spark_while_on() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let schedule = OnOff::new(0);
+    let on = (0..400)
+        .map(|i| f64::from(i) * 0.01)
+        .find(|&t| schedule.on_since(t).is_some() && t > 1.0)
+        .unwrap();
+    let off = (0..400)
+        .map(|i| f64::from(i) * 0.01)
+        .find(|&t| schedule.on_since(t).is_none() && t > 1.0)
+        .unwrap();
+    assert!(
+        in_gap(&frame(SparkKind::Blinking, 0, on)).len() > 40,
+        "on at {on} s"
+    );
+    assert!(
+        in_gap(&frame(SparkKind::Blinking, 0, off)).is_empty(),
+        "off at {off} s"
+    );
+}
+
+#[test]
+fn sparks_reuse_their_line_buffers() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let mut show = SparkShow::new(SparkKind::Branching);
+    let mut scene = show.scene(0).unwrap();
+    let mut headless = Headless::new(&scene, 64, 64, Validation::Required).unwrap();
+    let meshes = headless.renderer().mesh_count();
+    let mut capacities = Vec::new();
+    for i in 0..40 {
+        show.update(&mut scene, f64::from(i) * 0.1);
+        let camera = headless.camera_view(&scene);
+        headless
+            .submit(
+                &scene,
+                &camera,
+                FrameContent::Scene(&Default::default()),
+                false,
+            )
+            .unwrap();
+        capacities.push(headless.renderer().line_capacity());
+    }
+    headless.finish().unwrap();
+    assert_eq!(
+        headless.renderer().mesh_count(),
+        meshes,
+        "no mesh per spark"
+    );
+    let last = capacities.last().unwrap();
+    assert!(
+        last.iter().all(|&c| c > 0),
+        "each frame in flight has its buffer"
+    );
+    assert_eq!(
+        &capacities[20], last,
+        "buffers are reused once large enough"
+    );
+}
