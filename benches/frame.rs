@@ -1,6 +1,7 @@
 //! Headless frame cost at 1280x720 in one run: ex1 beside a clear-only frame on the
 //! same target (the floor), ex1 with 4x MSAA beside its clear, and ex4 (glow and two
-//! beams a frame, animated) beside ex1. Frames are interleaved in blocks so machine
+//! beams a frame, animated) beside ex1, and ex5b with a 100,000-segment spark beside
+//! ex5b with its own. Frames are interleaved in blocks so machine
 //! noise hits every configuration alike.
 //!
 //! `cargo bench --bench frame [-- --frames N --size WxH]`; prints medians as a
@@ -14,6 +15,8 @@ use frankenlab::exercise::Exercise;
 use frankenlab::headless::{FrameContent, Headless};
 use frankenlab::scene::{Scene, ViewOptions};
 use frankenlab::scenes::show::TowerShow;
+use frankenlab::scenes::sparks::{self, SparkKind, SparkShow};
+use mesh::LineVertex;
 
 const WARMUP: u32 = 30;
 const BLOCKS: u32 = 6;
@@ -81,10 +84,40 @@ fn main() -> anyhow::Result<()> {
             time: 0.0,
         })
     };
+    // ex5b with its usual spark, and with one of 100,000 segments written into the
+    // frame's line buffer every frame (the upload) and drawn.
+    let mut spark_show = SparkShow::new(SparkKind::Branching);
+    let mut ex5b = spark_show.scene(0)?;
+    spark_show.update(&mut ex5b, 0.3);
+    let mut huge = ex5b.clone();
+    let (a, b) = sparks::spark_ends();
+    let params = lightning::SparkParams {
+        start: a,
+        end: b,
+        mean_length: 0.000_01,
+        budget: 400_000,
+        ..Default::default()
+    };
+    let bolt = lightning::spark(&params, 0)?;
+    anyhow::ensure!(
+        bolt.segments.len() >= 100_000,
+        "the spark has only {} segments",
+        bolt.segments.len()
+    );
+    huge.lines = bolt.segments[..100_000]
+        .iter()
+        .flat_map(|s| [s.start, s.end])
+        .map(|p| LineVertex {
+            position: p.to_array(),
+            color: sparks::SPARK_COLOR.to_array(),
+        })
+        .collect();
     let mut targets = [
         target(&ex1, 1, None)?,
         target(&ex1, 4, None)?,
         target(&ex4, 1, Some(show))?,
+        target(&ex5b, 1, None)?,
+        target(&huge, 1, None)?,
     ];
     let view = ViewOptions::default();
     let configurations = [
@@ -93,6 +126,8 @@ fn main() -> anyhow::Result<()> {
         ("ex1, 4x MSAA", 1, FrameContent::Scene(&view)),
         ("clear only, 4x MSAA", 1, FrameContent::ClearOnly),
         ("ex4 (glow, 2 beams)", 2, FrameContent::Scene(&view)),
+        ("ex5b, its spark", 3, FrameContent::Scene(&view)),
+        ("ex5b, 100,000-segment spark", 4, FrameContent::Scene(&view)),
     ];
     let mut samples: Vec<Samples> = configurations.iter().map(|_| Samples::default()).collect();
 
@@ -142,11 +177,13 @@ fn main() -> anyhow::Result<()> {
         records.push(record);
     }
     println!(
-        "\nratios: ex1 / clear {:.2}; ex1 4x MSAA / ex1 {:.2}; ex4 / ex1 {:.2} (wall), {:.2} (CPU recording)",
+        "\nratios: ex1 / clear {:.2}; ex1 4x MSAA / ex1 {:.2}; ex4 / ex1 {:.2} (wall), {:.2} (CPU recording); 100,000-segment spark: +{:.2} ms wall, +{:.3} ms CPU recording (upload included) over ex5b's own",
         walls[0] / walls[1],
         walls[2] / walls[0],
         walls[4] / walls[0],
-        records[4] / records[0]
+        records[4] / records[0],
+        walls[6] - walls[5],
+        records[6] - records[5]
     );
     Ok(())
 }
