@@ -198,29 +198,43 @@ fn a_resize_storm_leaves_a_working_window_and_no_growth() {
     let mut app = start(&x, "windowed-storm");
     let w = app.window.clone();
     app.screenshot(&x);
-    let before = resident_kib(app.child.id());
-    let mut last = (0, 0);
-    for i in 0..200u32 {
-        last = (200 + (i * 37) % 900, 150 + (i * 53) % 600);
-        x.xdotool(&["windowsize", &w, &last.0.to_string(), &last.1.to_string()])
-            .unwrap();
-    }
-    std::thread::sleep(Duration::from_millis(1500));
+    let mut storm = |offset: u32| {
+        let mut last = (0, 0);
+        for i in 0..100u32 {
+            let k = i + offset;
+            last = (200 + (k * 37) % 900, 150 + (k * 53) % 600);
+            x.xdotool(&["windowsize", &w, &last.0.to_string(), &last.1.to_string()])
+                .unwrap();
+        }
+        std::thread::sleep(Duration::from_millis(1500));
+        last
+    };
+    // Two storms of 100. A leaked swapchain or set of attachments would cost at least
+    // 0.3 MiB a resize (30 MiB a storm); what is measured is the heap settling: about
+    // 16 MiB a storm with the validation layer tracking objects, about 2 MiB without
+    // it, levelling off over ten storms. Vulkan objects are checked by the layer at exit.
+    let start = resident_kib(app.child.id());
+    storm(0);
+    let middle = resident_kib(app.child.id());
+    let last = storm(100);
+    let end = resident_kib(app.child.id());
     assert!(app.alive(), "ex1 died in the resize storm");
     x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
     let shot = app.screenshot(&x);
     assert_eq!(shot.dimensions(), last, "the screenshot has the last size");
     assert!(green_share(&shot) > 0.2, "and shows the scene, not garbage");
-    let after = resident_kib(app.child.id());
-    let growth_mib = after.saturating_sub(before) as f64 / 1024.0;
-    assert!(
-        growth_mib < 64.0,
-        "resident memory grew by {growth_mib:.1} MiB over 200 resizes"
-    );
+    let mib = |kib: u64| kib as f64 / 1024.0;
     eprintln!(
-        "resident memory before the storm {} MiB, after {} MiB",
-        before / 1024,
-        after / 1024
+        "resident memory: {:.1} MiB before, {:.1} after 100 resizes, {:.1} after 200",
+        mib(start),
+        mib(middle),
+        mib(end)
     );
+    assert!(
+        mib(end.saturating_sub(middle)) < 28.0,
+        "the second 100 resizes grew memory by {:.1} MiB",
+        mib(end.saturating_sub(middle))
+    );
+    assert!(mib(end.saturating_sub(start)) < 64.0);
     app.quit(&x);
 }
