@@ -198,7 +198,7 @@ fn a_resize_storm_leaves_a_working_window_and_no_growth() {
     let mut app = start(&x, "windowed-storm");
     let w = app.window.clone();
     app.screenshot(&x);
-    let mut storm = |offset: u32| {
+    let storm = |offset: u32| {
         let mut last = (0, 0);
         for i in 0..100u32 {
             let k = i + offset;
