@@ -3,10 +3,10 @@
 //! Four models, each a function of its parameters and a seed; the same parameters
 //! and seed give the same bolt, bit for bit (libm trigonometry, a PCG generator):
 //!
-//! - [`spark`]: a targeted random walk between two points (frankenlab's ex5a);
-//! - [`branching`]: the spark with recursive branches (ex5b);
-//! - [`paper`]: Atkinson and Chamberlain's branch model with Table 1's values;
-//! - [`spline`]: a bolt that follows a 3-D B-spline (the "Modeling Project").
+//! - [`spark()`](spark()): a targeted random walk between two points (frankenlab's ex5a);
+//! - [`branching()`](branching()): the spark with recursive branches (ex5b);
+//! - [`paper()`](paper()): Atkinson and Chamberlain's branch model with Table 1's values;
+//! - [`spline()`](spline()): a bolt that follows a 3-D B-spline (the "Modeling Project").
 //!
 //! A [`Bolt`] is a list of [`Segment`]s (start, end, depth, radius): the main channel
 //! first, in order, then the branches. Parameters are checked into a
