@@ -79,3 +79,16 @@ pub(crate) fn point(name: &'static str, p: glam::Vec3) -> Result<glam::Vec3> {
     }
     Ok(p)
 }
+
+/// A segment budget must allow at least one segment.
+pub(crate) fn budget(budget: usize) -> Result<usize> {
+    if budget == 0 {
+        Err(LightningError::TooSmall {
+            name: "segment budget",
+            min: 1,
+            value: 0,
+        })
+    } else {
+        Ok(budget)
+    }
+}

@@ -21,7 +21,7 @@ use std::collections::VecDeque;
 use glam::Vec3;
 use rand::{RngExt, SeedableRng};
 
-use crate::error::{angle, finite, point, positive, probability};
+use crate::error::{angle, budget, finite, point, positive, probability};
 use crate::geometry::rotate;
 use crate::segment::Builder;
 use crate::{Bolt, DEFAULT_BUDGET, LightningError, Result, Rng, Segment};
@@ -186,13 +186,7 @@ impl PaperParams {
         if end == self.start {
             return Err(LightningError::SameEnds);
         }
-        if self.budget == 0 {
-            return Err(LightningError::TooSmall {
-                name: "segment budget",
-                min: 1,
-                value: 0,
-            });
-        }
+        budget(self.budget)?;
         Ok(())
     }
 }

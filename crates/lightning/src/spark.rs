@@ -8,7 +8,7 @@
 use glam::Vec3;
 use rand::{RngExt, SeedableRng};
 
-use crate::error::{angle, point, positive};
+use crate::error::{angle, budget, point, positive};
 use crate::geometry::{random_unit, rotate};
 use crate::segment::Builder;
 use crate::{Bolt, DEFAULT_BUDGET, LightningError, Result, Rng, Segment};
@@ -50,13 +50,7 @@ impl SparkParams {
         if self.start == self.end {
             return Err(LightningError::SameEnds);
         }
-        if self.budget == 0 {
-            return Err(LightningError::TooSmall {
-                name: "segment budget",
-                min: 1,
-                value: 0,
-            });
-        }
+        budget(self.budget)?;
         Ok(())
     }
 }

@@ -16,7 +16,7 @@ use glam::Vec3;
 use rand::{RngExt, SeedableRng};
 
 use crate::bspline::BSpline;
-use crate::error::{angle, positive, probability};
+use crate::error::{angle, budget, positive, probability};
 use crate::geometry::{perpendicular, rotate, standard_normal};
 use crate::segment::Builder;
 use crate::{Bolt, DEFAULT_BUDGET, LightningError, Result, Rng, Segment};
@@ -90,13 +90,7 @@ impl SplineParams {
         probability("branch probability", self.branch_probability)?;
         probability("low share", self.low_share)?;
         positive("mean branch length", self.mean_branch_length)?;
-        if self.budget == 0 {
-            return Err(LightningError::TooSmall {
-                name: "segment budget",
-                min: 1,
-                value: 0,
-            });
-        }
+        budget(self.budget)?;
         let path = spline.sample(self.resolution);
         if path.windows(2).all(|w| w[0] == w[1]) {
             return Err(LightningError::SameEnds);
@@ -146,6 +140,38 @@ fn frenet_normal(path: &[Vec3], i: usize, aim: Vec3) -> Vec3 {
     }
 }
 
+/// How far along the sampled spline the bolt has come: the piece it is on and the
+/// distance covered of that piece, by projecting each segment on the piece.
+#[derive(Default)]
+struct Progress {
+    piece: usize,
+    along: f32,
+}
+
+impl Progress {
+    /// The piece being followed, `None` once the whole spline is covered.
+    fn piece(&self, path: &[Vec3]) -> Option<usize> {
+        (self.piece + 1 < path.len()).then_some(self.piece)
+    }
+
+    /// The direction from `at` to the end of the current piece.
+    fn aim(&self, path: &[Vec3], at: Vec3) -> Vec3 {
+        let (a, b) = (path[self.piece], path[self.piece + 1]);
+        (b - at).normalize_or(b - a).normalize()
+    }
+
+    fn advance(&mut self, path: &[Vec3], from: Vec3, to: Vec3) {
+        let piece = path[self.piece + 1] - path[self.piece];
+        self.along += (to - from).dot(piece.normalize());
+        while self.piece + 1 < path.len()
+            && self.along >= (path[self.piece + 1] - path[self.piece]).length()
+        {
+            self.along -= (path[self.piece + 1] - path[self.piece]).length();
+            self.piece += 1;
+        }
+    }
+}
+
 fn generate(params: &SplineParams, path: &[Vec3], seed: u64) -> Result<Bolt> {
     let mut rng = Rng::seed_from_u64(seed);
     let mut builder = Builder::new(params.budget);
@@ -165,12 +191,9 @@ fn generate(params: &SplineParams, path: &[Vec3], seed: u64) -> Result<Bolt> {
 
     let mut branches: VecDeque<(Vec3, Vec3, f32, u32, usize)> = VecDeque::new();
     let mut at = path[0];
-    let mut piece = 0;
-    let mut along = 0.0f32;
-    while piece + 1 < path.len() {
-        let aim = (path[piece + 1] - at)
-            .normalize_or(path[piece + 1] - path[piece])
-            .normalize();
+    let mut progress = Progress::default();
+    while let Some(piece) = progress.piece(path) {
+        let aim = progress.aim(path, at);
         let (direction, _) = turn(&mut rng, aim, frenet_normal(path, piece, aim), params);
         let length: f32 = rng.random_range(0.0..=2.0 * params.mean_segment_length);
         let next = at + direction * length;
@@ -186,12 +209,7 @@ fn generate(params: &SplineParams, path: &[Vec3], seed: u64) -> Result<Bolt> {
             let (branch_direction, _) = turn(&mut rng, direction, perpendicular(direction), params);
             branches.push_back((next, branch_direction, distance, 1, index));
         }
-        let piece_direction = path[piece + 1] - path[piece];
-        along += (next - at).dot(piece_direction.normalize());
-        while piece + 1 < path.len() && along >= (path[piece + 1] - path[piece]).length() {
-            along -= (path[piece + 1] - path[piece]).length();
-            piece += 1;
-        }
+        progress.advance(path, at, next);
         at = next;
     }
 
@@ -233,26 +251,18 @@ pub fn main_channel_turns(params: &SplineParams, seed: u64) -> Result<Vec<f32>> 
     let mut path = spline.sample(params.resolution);
     path.dedup();
     let bolt = generate(params, &path, seed)?;
-    // Recompute each segment's aim from the path the same way the walk did.
+    // Replay the walk's progress to recover each segment's aim.
     let mut turns = Vec::new();
-    let mut piece = 0;
-    let mut along = 0.0f32;
+    let mut progress = Progress::default();
     for s in bolt.main_channel() {
-        if piece + 1 >= path.len() {
+        if progress.piece(&path).is_none() {
             break;
         }
-        let aim = (path[piece + 1] - s.start)
-            .normalize_or(path[piece + 1] - path[piece])
-            .normalize();
         if s.length() > 0.0 {
+            let aim = progress.aim(&path, s.start);
             turns.push(crate::geometry::angle_between(aim, s.end - s.start).to_degrees());
         }
-        let piece_direction = path[piece + 1] - path[piece];
-        along += (s.end - s.start).dot(piece_direction.normalize());
-        while piece + 1 < path.len() && along >= (path[piece + 1] - path[piece]).length() {
-            along -= (path[piece + 1] - path[piece]).length();
-            piece += 1;
-        }
+        progress.advance(&path, s.start, s.end);
     }
     Ok(turns)
 }
