@@ -6,7 +6,7 @@ mod support;
 use frankenlab::camera::Projection;
 use frankenlab::context::Validation;
 use frankenlab::exercise::Exercise;
-use frankenlab::headless::{FrameContent, Headless};
+use frankenlab::headless::Headless;
 use frankenlab::scenes::show::TowerShow;
 use frankenlab::scenes::towers;
 use glam::{Vec3, Vec4Swizzles};
@@ -181,19 +181,13 @@ fn one_cylinder_mesh_serves_every_beam() {
         expected,
         "plane, torus, sphere, cylinder and the light marker"
     );
-    for i in 0..20 {
-        show.update(&mut scene, f64::from(i) * 0.4);
-        let camera = headless.camera_view(&scene);
-        headless
-            .submit(
-                &scene,
-                &camera,
-                FrameContent::Scene(&Default::default()),
-                false,
-            )
-            .unwrap();
-    }
-    headless.finish().unwrap();
+    support::animate(
+        &mut headless,
+        &mut show,
+        &mut scene,
+        (0..20).map(|i| f64::from(i) * 0.4),
+        |_| {},
+    );
     assert_eq!(
         headless.renderer().mesh_count(),
         expected,

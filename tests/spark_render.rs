@@ -6,7 +6,7 @@ mod support;
 use frankenlab::camera::Projection;
 use frankenlab::context::Validation;
 use frankenlab::exercise::Exercise;
-use frankenlab::headless::{FrameContent, Headless};
+use frankenlab::headless::Headless;
 use frankenlab::scenes::sparks::{self, OnOff, SparkKind, SparkShow};
 use glam::{Vec3, Vec4Swizzles};
 use image::RgbaImage;
@@ -130,20 +130,13 @@ fn sparks_reuse_their_line_buffers() {
     let mut headless = Headless::new(&scene, 64, 64, Validation::Required).unwrap();
     let meshes = headless.renderer().mesh_count();
     let mut capacities = Vec::new();
-    for i in 0..40 {
-        show.update(&mut scene, f64::from(i) * 0.1);
-        let camera = headless.camera_view(&scene);
-        headless
-            .submit(
-                &scene,
-                &camera,
-                FrameContent::Scene(&Default::default()),
-                false,
-            )
-            .unwrap();
-        capacities.push(headless.renderer().line_capacity());
-    }
-    headless.finish().unwrap();
+    support::animate(
+        &mut headless,
+        &mut show,
+        &mut scene,
+        (0..40).map(|i| f64::from(i) * 0.1),
+        |renderer| capacities.push(renderer.line_capacity()),
+    );
     assert_eq!(
         headless.renderer().mesh_count(),
         meshes,

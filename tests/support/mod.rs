@@ -66,6 +66,32 @@ pub fn render_script(
     images
 }
 
+/// Moves `exercise` to each time in `times` and renders the frame without reading it
+/// back, calling `after` on the renderer after each submit (resource checks).
+pub fn animate(
+    headless: &mut frankenlab::headless::Headless,
+    exercise: &mut dyn Exercise,
+    scene: &mut frankenlab::scene::Scene,
+    times: impl IntoIterator<Item = f64>,
+    mut after: impl FnMut(&frankenlab::renderer::Renderer),
+) {
+    let view = frankenlab::scene::ViewOptions::default();
+    for t in times {
+        exercise.update(scene, t);
+        let camera = headless.camera_view(scene);
+        headless
+            .submit(
+                scene,
+                &camera,
+                frankenlab::headless::FrameContent::Scene(&view),
+                false,
+            )
+            .expect("frame");
+        after(headless.renderer());
+    }
+    headless.finish().expect("finishing the frames");
+}
+
 pub fn headless(width: u32, height: u32) -> Options {
     Options {
         headless: true,
