@@ -32,10 +32,6 @@ impl Material {
             emission: color,
         }
     }
-
-    pub fn with_emission(self, emission: Vec3) -> Self {
-        Self { emission, ..self }
-    }
 }
 
 /// The exercises' materials; none of these colours is predefined anywhere, so these are

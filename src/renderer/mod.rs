@@ -95,7 +95,6 @@ const AXES_LIFT: Mat4 = Mat4::from_cols_array(&[
 ]);
 
 pub struct Renderer {
-    device: Arc<Device>,
     meshes: Vec<GpuMesh>,
     marker: GpuMesh,
     axes: Buffer,
@@ -220,7 +219,6 @@ impl Renderer {
         let lines = GraphicsPipeline::new(device, &layout, &lines_desc)?;
 
         Ok(Self {
-            device: device.clone(),
             meshes,
             marker,
             axes,
@@ -249,10 +247,6 @@ impl Renderer {
             );
             self.meshes[object.mesh.0].draw(recorder);
         }
-    }
-
-    pub fn device(&self) -> &Arc<Device> {
-        &self.device
     }
 
     /// Bytes of line vertex buffer held per frame in flight (it grows, never shrinks).
