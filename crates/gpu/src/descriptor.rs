@@ -2,7 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::{Buffer, Device, ImageHandle, Result};
+use crate::{Buffer, Device, ImageHandle, ImageUse, Result, Sampler};
 
 /// A descriptor set layout from `(binding, type, stages)` triples.
 pub struct DescriptorSetLayout {
@@ -125,6 +125,33 @@ impl DescriptorPool {
             .dst_set(set.raw)
             .dst_binding(binding)
             .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+            .image_info(&info);
+        // SAFETY: as for write_buffer.
+        unsafe { self.device.raw.update_descriptor_sets(&[write], &[]) };
+    }
+}
+
+impl DescriptorPool {
+    /// Points `binding` of `set` at `image` seen through `sampler`, the image being in
+    /// `layout_use` (`ImageUse::ShaderRead`, or `DepthShaderRead` for depth) when the
+    /// shader reads it.
+    pub fn write_combined_image_sampler(
+        &self,
+        set: DescriptorSet,
+        binding: u32,
+        image: ImageHandle,
+        sampler: &Sampler,
+        layout_use: ImageUse,
+    ) {
+        let info = [vk::DescriptorImageInfo {
+            sampler: sampler.raw,
+            image_view: image.view,
+            image_layout: layout_use.layout(),
+        }];
+        let write = vk::WriteDescriptorSet::default()
+            .dst_set(set.raw)
+            .dst_binding(binding)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
             .image_info(&info);
         // SAFETY: as for write_buffer.
         unsafe { self.device.raw.update_descriptor_sets(&[write], &[]) };

@@ -21,6 +21,14 @@ pub struct DeviceInfo {
     /// Nanoseconds per timestamp tick; `None` where timestamps are not supported.
     pub timestamp_period_ns: Option<f32>,
     pub max_push_constants_size: u32,
+    /// Bytes of workgroup shared memory a compute shader may declare.
+    pub max_compute_shared_memory: u32,
+    /// The largest local size along x, y and z.
+    pub max_compute_workgroup_size: [u32; 3],
+    /// The most invocations in one workgroup (x * y * z).
+    pub max_compute_workgroup_invocations: u32,
+    /// The most workgroups one dispatch may have along x, y and z.
+    pub max_compute_workgroup_count: [u32; 3],
 }
 
 /// The logical device, its one graphics+compute queue and the memory allocator.
@@ -123,11 +131,13 @@ impl Device {
         // SAFETY: family and index 0 were requested above.
         let queue = unsafe { raw.get_device_queue(queue_family, 0) };
 
+        let mut debug_settings = gpu_allocator::AllocatorDebugSettings::default();
+        debug_settings.log_leaks_on_shutdown = instance.validation_enabled();
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.raw.clone(),
             device: raw.clone(),
             physical_device: chosen.physical,
-            debug_settings: Default::default(),
+            debug_settings,
             buffer_device_address: false,
             allocation_sizes: gpu_allocator::AllocationSizes::new(64 << 20, 16 << 20),
         });
@@ -230,8 +240,30 @@ impl Drop for Device {
                 .map(|p| *p)
                 .unwrap_or_else(|p| *p.into_inner());
             self.raw.destroy_command_pool(pool, None);
+            self.report_leaked_allocations();
             ManuallyDrop::drop(&mut self.allocator);
             self.raw.destroy_device(None);
+        }
+    }
+}
+
+impl Device {
+    /// Allocations still alive when the device goes are leaks: with validation on they
+    /// count as validation errors (so tests fail on them as on a leaked Vulkan object),
+    /// and gpu-allocator's own report goes to the `log` crate.
+    fn report_leaked_allocations(&self) {
+        if !self.instance.validation_enabled() {
+            return;
+        }
+        let report = self.allocator().generate_report();
+        for leak in &report.allocations {
+            self.instance.validation_log().record(
+                true,
+                format!(
+                    "gpu-allocator: allocation {:?} of {} bytes leaked at device destruction",
+                    leak.name, leak.size
+                ),
+            );
         }
     }
 }
@@ -371,6 +403,10 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         max_msaa_samples,
         timestamp_period_ns: timestamps.then_some(limits.timestamp_period),
         max_push_constants_size: limits.max_push_constants_size,
+        max_compute_shared_memory: limits.max_compute_shared_memory_size,
+        max_compute_workgroup_size: limits.max_compute_work_group_size,
+        max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
+        max_compute_workgroup_count: limits.max_compute_work_group_count,
     })
 }
 
@@ -385,7 +421,7 @@ mod tests {
     fn validation_reports_an_object_leaked_at_device_destruction() {
         let desc = InstanceDesc {
             validation: true,
-            extensions: Vec::new(),
+            ..InstanceDesc::default()
         };
         let instance = match Instance::new(&desc) {
             Ok(i) => i,
@@ -405,5 +441,42 @@ mod tests {
         .unwrap();
         drop(device);
         assert!(log.errors() > 0, "the leaked semaphore went unreported");
+    }
+
+    /// Memory leaked from gpu-allocator (not a Vulkan object) is reported too.
+    #[test]
+    fn validation_reports_an_allocation_leaked_at_device_destruction() {
+        let desc = InstanceDesc {
+            validation: true,
+            ..InstanceDesc::default()
+        };
+        let instance = match Instance::new(&desc) {
+            Ok(i) => i,
+            Err(e) if std::env::var("CI").is_ok_and(|v| v == "true") => {
+                panic!("CI=true and no Vulkan: {e}")
+            }
+            Err(e) => return eprintln!("skipping: {e}"),
+        };
+        let log = instance.validation_log().clone();
+        let device = Device::new(&instance, None).unwrap();
+        let allocation = device
+            .allocator()
+            .allocate(&gpu_allocator::vulkan::AllocationCreateDesc {
+                name: "deliberate leak",
+                requirements: vk::MemoryRequirements {
+                    size: 256,
+                    alignment: 16,
+                    memory_type_bits: u32::MAX,
+                },
+                location: gpu_allocator::MemoryLocation::CpuToGpu,
+                linear: true,
+                allocation_scheme: gpu_allocator::vulkan::AllocationScheme::GpuAllocatorManaged,
+            })
+            .unwrap();
+        std::mem::forget(allocation);
+        assert_eq!(log.count(), 0);
+        drop(device);
+        assert_eq!(log.errors(), 1, "{:?}", log.messages());
+        assert!(log.messages()[0].contains("deliberate leak"));
     }
 }

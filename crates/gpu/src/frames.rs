@@ -2,6 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::deletion::DeletionQueue;
 use crate::{Device, Fence, Recorder, Result, Semaphore};
 
 /// Frames in flight: the CPU records frame N+1 while the GPU runs frame N.
@@ -14,15 +15,21 @@ struct FrameSlot {
     fence: Fence,
     /// Signalled by the swapchain when this slot's acquired image is ready.
     acquired: Semaphore,
+    /// The serial of the slot's last submission, if any.
+    submitted: Option<u64>,
 }
 
 /// `FRAMES_IN_FLIGHT` slots, each with its own command pool and buffer, fence and
 /// acquire semaphore. Use per frame: `wait` (blocks until the slot is free), then
-/// `record`, then `submit`, which moves on to the next slot.
+/// `record`, then `submit`, which moves on to the next slot. Frames are numbered by
+/// a serial that counts submissions; frame `n` runs in slot `n % FRAMES_IN_FLIGHT`.
+/// Resources replaced while running go to `retire`, which drops them once no frame
+/// in flight can use them.
 pub struct Frames {
     device: Arc<Device>,
     slots: Vec<FrameSlot>,
-    current: usize,
+    serial: u64,
+    deletions: DeletionQueue,
 }
 
 impl Frames {
@@ -61,36 +68,66 @@ impl Frames {
                 cmd,
                 fence,
                 acquired,
+                submitted: None,
             });
         }
         Ok(Self {
             device: device.clone(),
             slots,
-            current: 0,
+            serial: 0,
+            deletions: DeletionQueue::default(),
         })
+    }
+
+    fn current(&self) -> usize {
+        (self.serial % FRAMES_IN_FLIGHT as u64) as usize
     }
 
     /// The index of the current slot, `0..FRAMES_IN_FLIGHT`: per-slot resources
     /// (uniform buffers, readbacks) are indexed by it.
     pub fn index(&self) -> usize {
-        self.current
+        self.current()
+    }
+
+    /// The serial of the frame to be recorded next.
+    pub fn serial(&self) -> u64 {
+        self.serial
     }
 
     /// Blocks until the GPU is done with the current slot's previous submission, so
-    /// its per-slot resources may be written.
-    pub fn wait(&self) -> Result<()> {
-        self.slots[self.current].fence.wait()
+    /// its per-slot resources may be written, and drops the retired resources that
+    /// no frame in flight can use any more. Returns that submission's serial.
+    pub fn wait(&mut self) -> Result<Option<u64>> {
+        let slot = &self.slots[self.current()];
+        slot.fence.wait()?;
+        let finished = slot.submitted;
+        if let Some(serial) = finished {
+            self.deletions.finished(serial);
+        }
+        Ok(finished)
+    }
+
+    /// Keeps `resource` alive until every frame recorded so far has finished on the
+    /// GPU (the frame being recorded included), then drops it: for buffers, images
+    /// and meshes replaced while running, with no device wait.
+    pub fn retire(&mut self, resource: impl std::any::Any + Send) {
+        self.deletions.retire(self.serial, Box::new(resource));
+    }
+
+    /// Resources retired and not yet dropped.
+    pub fn retired_count(&self) -> usize {
+        self.deletions.len()
     }
 
     /// The semaphore to hand to `Swapchain::acquire` for this slot.
     pub fn acquire_semaphore(&self) -> &Semaphore {
-        &self.slots[self.current].acquired
+        &self.slots[self.current()].acquired
     }
 
     /// Resets the current slot's command buffer and begins recording into it.
     /// Call after `wait`.
     pub fn record(&self) -> Result<Recorder<'_>> {
-        let slot = &self.slots[self.current];
+        let slot = &self.slots[self.current()];
         // SAFETY: the caller waited on the slot's fence, so the pool is idle.
         unsafe {
             self.device
@@ -107,7 +144,8 @@ impl Frames {
     /// when `presenting` and signalling `signal` (the swapchain image's
     /// render-finished semaphore) if given; then moves to the next slot.
     pub fn submit(&mut self, presenting: bool, signal: Option<&Semaphore>) -> Result<()> {
-        let slot = &self.slots[self.current];
+        let current = self.current();
+        let slot = &self.slots[current];
         // SAFETY: recording began in `record`.
         unsafe { self.device.raw.end_command_buffer(slot.cmd)? };
         let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(slot.cmd)];
@@ -138,25 +176,24 @@ impl Frames {
                     .queue_submit2(*queue, &[submit], slot.fence.raw)?
             };
         }
-        self.current = (self.current + 1) % self.slots.len();
+        self.slots[current].submitted = Some(self.serial);
+        self.serial += 1;
         Ok(())
     }
 
-    /// Waits for every slot (before reading results back or tearing down).
-    pub fn wait_all(&self) -> Result<()> {
-        self.slots.iter().try_for_each(|s| s.fence.wait())
-    }
-
-    /// Waits for the slot submitted last.
-    pub fn wait_previous(&self) -> Result<()> {
-        let previous = (self.current + self.slots.len() - 1) % self.slots.len();
-        self.slots[previous].fence.wait()
+    /// Waits for every slot (before reading results back, resizing or tearing down)
+    /// and drops every retired resource.
+    pub fn wait_all(&mut self) -> Result<()> {
+        self.slots.iter().try_for_each(|s| s.fence.wait())?;
+        self.deletions.clear();
+        Ok(())
     }
 }
 
 impl Drop for Frames {
     fn drop(&mut self) {
-        let _ = self.wait_all();
+        let _ = self.slots.iter().try_for_each(|s| s.fence.wait());
+        self.deletions.clear();
         for slot in &self.slots {
             // SAFETY: every slot's fence has been waited on.
             unsafe { self.device.raw.destroy_command_pool(slot.pool, None) };

@@ -4,7 +4,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 
-use crate::{Device, GpuError, Result};
+use crate::{Buffer, Device, GpuError, ImageUse, Result};
 
 /// 2-D targets and textures, or 3-D volumes (cloud density fields).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -61,6 +61,7 @@ pub struct ImageHandle {
     pub(crate) view: vk::ImageView,
     pub(crate) aspect: vk::ImageAspectFlags,
     pub(crate) extent: vk::Extent2D,
+    pub(crate) extent3d: vk::Extent3D,
 }
 
 impl ImageHandle {
@@ -156,8 +157,61 @@ impl Image {
                 width: self.desc.extent.width,
                 height: self.desc.extent.height,
             },
+            extent3d: self.desc.extent,
         }
     }
+
+    /// Fills the whole image with tightly packed `texels` (rows, then slices of a
+    /// 3-D image) through a staging buffer, leaving it in use `next`. Start-up and
+    /// edit-time uploads, not per frame: it waits for its own copy.
+    pub fn upload(&self, texels: &[u8], next: ImageUse) -> Result<()> {
+        let e = self.desc.extent;
+        let expected = u64::from(e.width)
+            * u64::from(e.height)
+            * u64::from(e.depth)
+            * texel_bytes(self.desc.format)?;
+        if texels.len() as u64 != expected {
+            return Err(GpuError::Invalid(format!(
+                "upload of {} bytes into an image of {expected}",
+                texels.len()
+            )));
+        }
+        let mut staging = Buffer::new(
+            &self.device,
+            "image staging",
+            expected,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
+        staging.write(0, texels)?;
+        let handle = self.handle();
+        self.device.immediate_submit(|r| {
+            r.transition(handle, ImageUse::Undefined, ImageUse::CopyDestination);
+            r.copy_buffer_to_image(&staging, handle);
+            r.transition(handle, ImageUse::CopyDestination, next);
+        })
+    }
+}
+
+/// Bytes per texel of the formats that `Image::upload` takes.
+fn texel_bytes(format: vk::Format) -> Result<u64> {
+    Ok(match format {
+        vk::Format::R8_UNORM | vk::Format::R8_UINT => 1,
+        vk::Format::R16_SFLOAT => 2,
+        vk::Format::R8G8B8A8_UNORM
+        | vk::Format::R8G8B8A8_SRGB
+        | vk::Format::B8G8R8A8_UNORM
+        | vk::Format::B8G8R8A8_SRGB
+        | vk::Format::R32_SFLOAT
+        | vk::Format::R32_UINT => 4,
+        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R32G32B32A32_SFLOAT => 16,
+        other => {
+            return Err(GpuError::Invalid(format!(
+                "uploads into {other:?} images are not supported"
+            )));
+        }
+    })
 }
 
 impl Drop for Image {

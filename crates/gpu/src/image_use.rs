@@ -11,10 +11,15 @@ pub enum ImageUse {
     Present,
     CopySource,
     CopyDestination,
-    /// Storage image in compute shaders.
+    /// Storage image read and written by compute shaders.
     General,
-    /// Sampled in fragment or compute shaders.
+    /// Storage image read and written by fragment shaders.
+    FragmentStorage,
+    /// Sampled (or read as a combined image-sampler) in fragment or compute shaders.
     ShaderRead,
+    /// A depth image sampled by fragment or compute shaders (a pass after the raster
+    /// pass that reads its depth).
+    DepthShaderRead,
 }
 
 impl ImageUse {
@@ -26,8 +31,9 @@ impl ImageUse {
             Self::Present => vk::ImageLayout::PRESENT_SRC_KHR,
             Self::CopySource => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             Self::CopyDestination => vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            Self::General => vk::ImageLayout::GENERAL,
+            Self::General | Self::FragmentStorage => vk::ImageLayout::GENERAL,
             Self::ShaderRead => vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            Self::DepthShaderRead => vk::ImageLayout::DEPTH_READ_ONLY_OPTIMAL,
         }
     }
 
@@ -57,7 +63,11 @@ impl ImageUse {
                 S::COMPUTE_SHADER,
                 A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
             ),
-            Self::ShaderRead => (
+            Self::FragmentStorage => (
+                S::FRAGMENT_SHADER,
+                A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
+            ),
+            Self::ShaderRead | Self::DepthShaderRead => (
                 S::FRAGMENT_SHADER | S::COMPUTE_SHADER,
                 A::SHADER_SAMPLED_READ,
             ),
@@ -70,7 +80,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_use_has_a_distinct_layout_except_none() {
+    fn every_use_differs_in_layout_or_scope() {
         let uses = [
             ImageUse::Undefined,
             ImageUse::ColorAttachment,
@@ -79,10 +89,21 @@ mod tests {
             ImageUse::CopySource,
             ImageUse::CopyDestination,
             ImageUse::General,
+            ImageUse::FragmentStorage,
             ImageUse::ShaderRead,
+            ImageUse::DepthShaderRead,
         ];
-        let layouts: std::collections::HashSet<_> = uses.iter().map(|u| u.layout()).collect();
-        assert_eq!(layouts.len(), uses.len());
+        let distinct: std::collections::HashSet<_> =
+            uses.iter().map(|u| (u.layout(), u.scope())).collect();
+        assert_eq!(distinct.len(), uses.len());
+    }
+
+    #[test]
+    fn fragment_storage_is_read_and_written_by_fragment_shaders() {
+        let (stage, access) = ImageUse::FragmentStorage.scope();
+        assert_eq!(stage, vk::PipelineStageFlags2::FRAGMENT_SHADER);
+        assert!(access.contains(vk::AccessFlags2::SHADER_STORAGE_WRITE));
+        assert_eq!(ImageUse::FragmentStorage.layout(), vk::ImageLayout::GENERAL);
     }
 
     #[test]

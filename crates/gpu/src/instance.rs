@@ -12,6 +12,9 @@ const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 pub struct InstanceDesc {
     /// Enable the Khronos validation layer and a debug messenger that counts what it says.
     pub validation: bool,
+    /// Also run the layer's synchronization validation (hazards between commands,
+    /// frames and queue operations); only with `validation`.
+    pub synchronization_validation: bool,
     /// Instance extensions a window surface needs (see `Surface::required_extensions`).
     pub extensions: Vec<&'static CStr>,
 }
@@ -44,6 +47,9 @@ impl Instance {
             }
             layers.push(VALIDATION_LAYER.as_ptr());
             extensions.push(debug_utils::NAME.as_ptr());
+            if desc.synchronization_validation {
+                extensions.push(ash::ext::validation_features::NAME.as_ptr());
+            }
         }
 
         let app_info = vk::ApplicationInfo::default()
@@ -55,9 +61,15 @@ impl Instance {
             .application_info(&app_info)
             .enabled_layer_names(&layers)
             .enabled_extension_names(&extensions);
+        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut features =
+            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         if desc.validation {
             // Also catches messages from vkCreateInstance and vkDestroyInstance.
             create_info = create_info.push_next(&mut messenger_info);
+            if desc.synchronization_validation {
+                create_info = create_info.push_next(&mut features);
+            }
         }
         // SAFETY: every pointer in create_info outlives the call.
         let raw = match unsafe { entry.create_instance(&create_info, None) } {

@@ -10,16 +10,22 @@
 //! - Resources ([`Buffer`], [`Image`], [`ShaderModule`], [`GraphicsPipeline`],
 //!   [`ComputePipeline`], descriptor sets, [`TimestampQueries`]) each hold an
 //!   `Arc<Device>`, so the device outlives them and the instance outlives the device.
-//! - [`Frames`] holds the frames in flight; [`Recorder`] is the safe face of a command
-//!   buffer; [`ImageUse`] turns "from this use to that one" into a barrier.
+//! - [`Frames`] holds the frames in flight and retires resources replaced while
+//!   running once no frame in flight can use them; [`FrameBuffer`] is per-frame data
+//!   that grows; [`PassTimer`] times named passes.
+//! - [`Recorder`] is the safe face of a command buffer; [`ImageUse`] and [`Access`]
+//!   turn "from this use to that one" into an image, buffer or memory barrier.
 //! - Output goes either to a [`Swapchain`] on a [`Surface`] or to an offscreen image
 //!   read back with a [`Readback`]; both render through the same [`RenderTargets`]
 //!   (MSAA colour and depth).
 
+mod access;
 mod buffer;
+mod deletion;
 mod descriptor;
 mod device;
 mod error;
+mod frame_buffer;
 mod frames;
 mod image;
 mod image_use;
@@ -28,6 +34,7 @@ mod pipeline;
 mod query;
 mod readback;
 mod recorder;
+mod sampler;
 mod shader;
 mod surface;
 mod swapchain;
@@ -35,11 +42,13 @@ mod sync;
 mod targets;
 mod validation;
 
+pub use access::Access;
 pub use ash::vk;
 pub use buffer::Buffer;
 pub use descriptor::{DescriptorPool, DescriptorSet, DescriptorSetLayout};
 pub use device::{DEVICE_ENV, Device, DeviceInfo};
 pub use error::{GpuError, Result};
+pub use frame_buffer::FrameBuffer;
 pub use frames::{FRAMES_IN_FLIGHT, Frames};
 pub use gpu_allocator::MemoryLocation;
 pub use image::{Image, ImageDesc, ImageDimension, ImageHandle};
@@ -48,9 +57,10 @@ pub use instance::{Instance, InstanceDesc};
 pub use pipeline::{
     Blend, ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout, VertexAttribute,
 };
-pub use query::TimestampQueries;
+pub use query::{PassTimer, TimestampQueries};
 pub use readback::{ROW_ALIGNMENT, Readback};
-pub use recorder::Recorder;
+pub use recorder::{LoadOp, Recorder};
+pub use sampler::{Sampler, SamplerDesc};
 pub use shader::ShaderModule;
 pub use surface::Surface;
 pub use swapchain::{Acquired, PresentPreference, Swapchain};

@@ -84,3 +84,80 @@ impl Drop for TimestampQueries {
         unsafe { self.device.raw.destroy_query_pool(self.raw, None) };
     }
 }
+
+/// GPU time of named passes, any number of them a frame (up to the capacity given),
+/// kept per frame slot: `begin_frame` after the slot's fence, `begin` and `end`
+/// around each pass while recording, `results` once the slot's fence has signalled
+/// again. Does nothing where the device has no timestamps.
+pub struct PassTimer {
+    queries: Option<TimestampQueries>,
+    max_passes: u32,
+    /// For each slot, the passes recorded into it, in order.
+    names: Vec<Vec<&'static str>>,
+}
+
+impl PassTimer {
+    pub fn new(device: &Arc<Device>, max_passes: u32) -> Result<Self> {
+        let slots = crate::FRAMES_IN_FLIGHT as u32;
+        Ok(Self {
+            queries: TimestampQueries::new(device, 2 * max_passes * slots)?,
+            max_passes,
+            names: vec![Vec::new(); slots as usize],
+        })
+    }
+
+    pub fn enabled(&self) -> bool {
+        self.queries.is_some()
+    }
+
+    fn first(&self, slot: usize) -> u32 {
+        2 * self.max_passes * slot as u32
+    }
+
+    /// Forgets slot `slot`'s last passes and resets their queries. Call after the
+    /// slot's fence, before recording into it.
+    pub fn begin_frame(&mut self, slot: usize) {
+        self.names[slot].clear();
+        if let Some(q) = &self.queries {
+            q.reset(self.first(slot), 2 * self.max_passes);
+        }
+    }
+
+    /// Starts timing pass `name` once every earlier command has finished. Passes past
+    /// the capacity are not timed.
+    pub fn begin(&mut self, recorder: &crate::Recorder<'_>, slot: usize, name: &'static str) {
+        let index = self.names[slot].len() as u32;
+        if index >= self.max_passes {
+            return;
+        }
+        self.names[slot].push(name);
+        if let Some(q) = &self.queries {
+            recorder.write_timestamp(q, self.first(slot) + 2 * index);
+        }
+    }
+
+    /// Ends the pass begun last.
+    pub fn end(&self, recorder: &crate::Recorder<'_>, slot: usize) {
+        let Some(index) = self.names[slot].len().checked_sub(1) else {
+            return;
+        };
+        if let Some(q) = &self.queries {
+            recorder.write_timestamp(q, self.first(slot) + 2 * index as u32 + 1);
+        }
+    }
+
+    /// Each pass of slot `slot`'s last frame with its GPU time in nanoseconds, in the
+    /// order they were recorded. Empty without timestamps.
+    pub fn results(&self, slot: usize) -> Result<Vec<(&'static str, f64)>> {
+        let Some(q) = &self.queries else {
+            return Ok(Vec::new());
+        };
+        let mut out = Vec::new();
+        for (index, name) in self.names[slot].iter().enumerate() {
+            if let Some(ns) = q.elapsed_ns(self.first(slot) + 2 * index as u32)? {
+                out.push((*name, ns));
+            }
+        }
+        Ok(out)
+    }
+}

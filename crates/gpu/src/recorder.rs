@@ -1,9 +1,19 @@
 use ash::vk;
 
 use crate::{
-    Buffer, ComputePipeline, DescriptorSet, Device, GraphicsPipeline, ImageHandle, ImageUse,
-    PipelineLayout, RenderTargets, TimestampQueries,
+    Access, Buffer, ComputePipeline, DescriptorSet, Device, GraphicsPipeline, ImageHandle,
+    ImageUse, PipelineLayout, RenderTargets, TimestampQueries,
 };
+
+/// What a render pass starts from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoadOp {
+    /// Colour cleared to this value, depth to 1; earlier contents are discarded.
+    Clear([f32; 4]),
+    /// Colour and depth as the previous pass left them (compositing over a raster
+    /// frame); the output was last in use `output_from`.
+    Load { output_from: ImageUse },
+}
 
 /// Records commands into a command buffer that is in the recording state. Handed out
 /// by `Frames::record` and `Device::immediate_submit`; every object it names is a
@@ -45,21 +55,74 @@ impl<'a> Recorder<'a> {
         unsafe { self.device.raw.cmd_pipeline_barrier2(self.cmd, &dependency) };
     }
 
+    /// Moves `buffer` from one use to the next (synchronization2 buffer barrier).
+    pub fn buffer_barrier(&self, buffer: &Buffer, from: Access, to: Access) {
+        let (src_stage, src_access) = from.scope();
+        let (dst_stage, dst_access) = to.scope();
+        let barrier = [vk::BufferMemoryBarrier2::default()
+            .src_stage_mask(src_stage)
+            .src_access_mask(src_access)
+            .dst_stage_mask(dst_stage)
+            .dst_access_mask(dst_access)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .buffer(buffer.raw)
+            .offset(0)
+            .size(vk::WHOLE_SIZE)];
+        let dependency = vk::DependencyInfo::default().buffer_memory_barriers(&barrier);
+        // SAFETY: recording state; the buffer is alive.
+        unsafe { self.device.raw.cmd_pipeline_barrier2(self.cmd, &dependency) };
+    }
+
+    /// Orders every access of use `from` before every access of use `to`, whatever
+    /// resource they touch (a global memory barrier).
+    pub fn memory_barrier(&self, from: Access, to: Access) {
+        let (src_stage, src_access) = from.scope();
+        let (dst_stage, dst_access) = to.scope();
+        let barrier = [vk::MemoryBarrier2::default()
+            .src_stage_mask(src_stage)
+            .src_access_mask(src_access)
+            .dst_stage_mask(dst_stage)
+            .dst_access_mask(dst_access)];
+        let dependency = vk::DependencyInfo::default().memory_barriers(&barrier);
+        // SAFETY: recording state.
+        unsafe { self.device.raw.cmd_pipeline_barrier2(self.cmd, &dependency) };
+    }
+
     /// Starts dynamic rendering into `output` (resolved from MSAA when `targets` has
     /// it), clearing colour to `clear` and depth to 1; sets viewport and scissor to
     /// the whole target. The previous contents of every attachment are discarded.
     pub fn begin_render(&self, targets: &RenderTargets, output: ImageHandle, clear: [f32; 4]) {
+        self.begin_rendering(targets, output, LoadOp::Clear(clear));
+    }
+
+    /// Starts dynamic rendering into `output` as `load` says, with viewport and
+    /// scissor over the whole target. Colour and depth are stored, so a later pass can
+    /// load them (`LoadOp::Load`) or sample the depth.
+    pub fn begin_rendering(&self, targets: &RenderTargets, output: ImageHandle, load: LoadOp) {
         let depth = targets.depth.handle();
+        let (output_from, depth_from, msaa_from, load_op, clear) = match load {
+            LoadOp::Clear(clear) => (
+                ImageUse::Undefined,
+                ImageUse::Undefined,
+                ImageUse::Undefined,
+                vk::AttachmentLoadOp::CLEAR,
+                clear,
+            ),
+            LoadOp::Load { output_from } => (
+                output_from,
+                ImageUse::DepthAttachment,
+                ImageUse::ColorAttachment,
+                vk::AttachmentLoadOp::LOAD,
+                [0.0; 4],
+            ),
+        };
         let mut transitions = vec![
-            (output, ImageUse::Undefined, ImageUse::ColorAttachment),
-            (depth, ImageUse::Undefined, ImageUse::DepthAttachment),
+            (output, output_from, ImageUse::ColorAttachment),
+            (depth, depth_from, ImageUse::DepthAttachment),
         ];
         if let Some(msaa) = &targets.msaa_color {
-            transitions.push((
-                msaa.handle(),
-                ImageUse::Undefined,
-                ImageUse::ColorAttachment,
-            ));
+            transitions.push((msaa.handle(), msaa_from, ImageUse::ColorAttachment));
         }
         self.barriers(&transitions);
 
@@ -73,21 +136,21 @@ impl<'a> Recorder<'a> {
                 .resolve_mode(vk::ResolveModeFlags::AVERAGE)
                 .resolve_image_view(output.view)
                 .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .load_op(load_op)
+                .store_op(vk::AttachmentStoreOp::STORE)
                 .clear_value(clear_color),
             None => vk::RenderingAttachmentInfo::default()
                 .image_view(output.view)
                 .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .load_op(load_op)
                 .store_op(vk::AttachmentStoreOp::STORE)
                 .clear_value(clear_color),
         };
         let depth_attachment = vk::RenderingAttachmentInfo::default()
             .image_view(depth.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .load_op(load_op)
+            .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue {
                 depth_stencil: vk::ClearDepthStencilValue {
                     depth: 1.0,
@@ -123,9 +186,14 @@ impl<'a> Recorder<'a> {
 
     /// Ends dynamic rendering and moves `output` on to its next use.
     pub fn end_render(&self, output: ImageHandle, next: ImageUse) {
-        // SAFETY: matches begin_render.
-        unsafe { self.device.raw.cmd_end_rendering(self.cmd) };
+        self.end_rendering();
         self.transition(output, ImageUse::ColorAttachment, next);
+    }
+
+    /// Ends dynamic rendering, leaving the output in `ColorAttachment` use.
+    pub fn end_rendering(&self) {
+        // SAFETY: matches begin_rendering.
+        unsafe { self.device.raw.cmd_end_rendering(self.cmd) };
     }
 
     pub fn bind_graphics_pipeline(&self, pipeline: &GraphicsPipeline) {
@@ -274,6 +342,34 @@ impl<'a> Recorder<'a> {
                 image.raw,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 buffer.raw,
+                &region,
+            )
+        };
+    }
+
+    /// Copies tightly packed texels from `buffer` into the whole of `image` (2-D or
+    /// 3-D, colour) in `CopyDestination` use: uploads of textures and volumes.
+    pub fn copy_buffer_to_image(&self, buffer: &Buffer, image: ImageHandle) {
+        let region = [vk::BufferImageCopy {
+            buffer_offset: 0,
+            buffer_row_length: 0,
+            buffer_image_height: 0,
+            image_subresource: vk::ImageSubresourceLayers {
+                aspect_mask: image.aspect,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            },
+            image_offset: vk::Offset3D::default(),
+            image_extent: image.extent3d,
+        }];
+        // SAFETY: recording state; `Image::upload` sizes the buffer for the image.
+        unsafe {
+            self.device.raw.cmd_copy_buffer_to_image(
+                self.cmd,
+                buffer.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                 &region,
             )
         };

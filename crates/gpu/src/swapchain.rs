@@ -26,8 +26,11 @@ pub struct Swapchain {
 }
 
 /// What acquiring gave.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Acquired {
-    Image(u32),
+    /// Draw into image `index`; `recreate` (suboptimal) asks for a new swapchain once
+    /// this frame is presented.
+    Image { index: u32, recreate: bool },
     /// The swapchain no longer matches the surface: recreate it and skip the frame.
     OutOfDate,
 }
@@ -109,6 +112,11 @@ impl Swapchain {
                 view,
                 aspect: vk::ImageAspectFlags::COLOR,
                 extent,
+                extent3d: vk::Extent3D {
+                    width: extent.width,
+                    height: extent.height,
+                    depth: 1,
+                },
             });
             swapchain.render_finished.push(Semaphore::new(device)?);
         }
@@ -141,11 +149,7 @@ impl Swapchain {
             self.loader
                 .acquire_next_image(self.raw, u64::MAX, signal.raw, vk::Fence::null())
         };
-        match result {
-            Ok((index, _suboptimal)) => Ok(Acquired::Image(index)),
-            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
-            Err(e) => Err(e.into()),
-        }
+        acquired(result)
     }
 
     /// Presents image `index` after its render-finished semaphore. Returns `true`
@@ -228,6 +232,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn suboptimal_asks_for_a_recreate() {
+        let image = |recreate| Acquired::Image { index: 2, recreate };
+        assert_eq!(acquired(Ok((2, false))).unwrap(), image(false));
+        assert_eq!(acquired(Ok((2, true))).unwrap(), image(true));
+        assert_eq!(
+            acquired(Err(vk::Result::ERROR_OUT_OF_DATE_KHR)).unwrap(),
+            Acquired::OutOfDate
+        );
+        assert!(acquired(Err(vk::Result::ERROR_DEVICE_LOST)).is_err());
+    }
+
+    #[test]
     fn unlimited_prefers_immediate_then_mailbox() {
         use vk::PresentModeKHR as M;
         let p = PresentPreference::Unlimited;
@@ -291,5 +307,20 @@ mod tests {
             },
         ];
         assert_eq!(choose_format(&formats).format, vk::Format::B8G8R8A8_SRGB);
+    }
+}
+
+/// An acquire result as the frame loop acts on it. A suboptimal image is still
+/// acquired (its semaphore will signal), so it is drawn and presented, and the
+/// swapchain is recreated before the next frame, as for out-of-date; lavapipe never
+/// reports either on resize, so the window's resize event also counts.
+fn acquired(result: std::result::Result<(u32, bool), vk::Result>) -> Result<Acquired> {
+    match result {
+        Ok((index, suboptimal)) => Ok(Acquired::Image {
+            index,
+            recreate: suboptimal,
+        }),
+        Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
+        Err(e) => Err(e.into()),
     }
 }

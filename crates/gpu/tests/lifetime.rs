@@ -8,7 +8,7 @@ use gpu::{Buffer, Device, Instance, InstanceDesc, MemoryLocation, ValidationLog,
 fn device() -> Option<(Arc<Device>, Arc<ValidationLog>)> {
     let instance = match Instance::new(&InstanceDesc {
         validation: true,
-        extensions: Vec::new(),
+        ..InstanceDesc::default()
     }) {
         Ok(i) => i,
         Err(e) if std::env::var("CI").is_ok_and(|v| v == "true") => {
