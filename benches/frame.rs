@@ -1,177 +1,180 @@
-//! Headless frame cost at 1280x720 in one run: ex1 beside a clear-only frame on the
-//! same target (the floor), ex1 with 4x MSAA beside its clear, and ex4 (glow and two
-//! beams a frame, animated) beside ex1, and ex5b with a 100,000-segment spark beside
-//! ex5b with its own. Frames are interleaved in blocks so machine
-//! noise hits every configuration alike.
+//! Headless frame cost in one run, through the same `Benchmark` as `--benchmark`:
+//! ex1 beside a clear-only frame on the same target (the floor), ex1 with 4x MSAA
+//! beside its clear, ex4 (glow and two beams a frame, animated) beside ex1, and ex5b
+//! with a 100,000-segment spark beside ex5b with its own. Frames run in interleaved
+//! blocks so machine noise hits every configuration alike; each configuration's
+//! warm-up frames are dropped.
 //!
 //! `cargo bench --bench frame [-- --frames N --size WxH]`; prints medians as a
 //! Markdown table for docs/PERFORMANCE.md.
 
-use std::time::Duration;
-use std::time::Instant;
-
-use frankenlab::context::Validation;
-use frankenlab::exercise::Exercise;
-use frankenlab::headless::{FrameContent, Headless};
-use frankenlab::scene::{Scene, ViewOptions};
-use frankenlab::scenes::show::TowerShow;
-use frankenlab::scenes::sparks::{self, SparkKind, SparkShow};
+use clap::Parser;
+use frankenlab::programs::sparks::{self, Ex5b};
+use frankenlab::programs::tower_show::Ex4;
+use frankenlab::programs::towers::Ex1;
+use frankenlab::render::{Frame, GpuSetup, RasterPass};
+use frankenlab::shell::benchmark::{Benchmark, Measured, median_p95};
+use frankenlab::shell::cli::{Common, Size};
+use frankenlab::shell::context::Validation;
+use frankenlab::shell::{NoFlags, Program, Stage};
+use gpu::LoadOp;
 use mesh::LineVertex;
 
 const WARMUP: u32 = 30;
 const BLOCKS: u32 = 6;
-const STEP: f64 = 1.0 / 60.0;
 
-#[derive(Default)]
-struct Samples {
-    wall: Vec<Duration>,
-    record: Vec<Duration>,
-    gpu: Vec<Duration>,
+#[derive(Parser)]
+struct Args {
+    /// Measured frames per configuration
+    #[arg(long, default_value_t = 300)]
+    frames: u32,
+    #[arg(long, default_value = "1280x720")]
+    size: Size,
+    /// Ignored: cargo bench passes it
+    #[arg(long)]
+    bench: bool,
 }
 
-fn median(values: &mut [Duration]) -> Option<f64> {
-    if values.is_empty() {
-        return None;
+/// ex1's target with nothing drawn but the clear: the floor of a frame.
+struct ClearOnly(Ex1);
+
+impl Program for ClearOnly {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "clear";
+    const ABOUT: &'static str = "a cleared frame";
+
+    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        Ok(Self(Ex1::new(flags, seed)?))
     }
-    values.sort();
-    Some(values[values.len() / 2].as_secs_f64() * 1000.0)
-}
 
-struct Target {
-    headless: Headless,
-    scene: Scene,
-    show: Option<TowerShow>,
-    time: f64,
-}
-
-impl Target {
-    fn frame(&mut self, content: FrameContent<'_>) -> anyhow::Result<Option<Duration>> {
-        if let Some(show) = self.show.as_mut() {
-            self.time += STEP;
-            show.update(&mut self.scene, self.time);
-        }
-        let camera = self.headless.camera_view(&self.scene);
-        let (_, finished) = self.headless.submit(&self.scene, &camera, content, false)?;
-        Ok(finished.and_then(|f| f.gpu_time))
+    fn stage(&self) -> Stage {
+        self.0.stage()
     }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.0.build(setup)
+    }
+
+    fn record(&mut self, _pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        frame.begin_pass("clear");
+        frame.recorder.begin_rendering(
+            frame.targets,
+            frame.output,
+            LoadOp::Clear([0.02, 0.02, 0.03, 1.0]),
+        );
+        frame.recorder.end_rendering();
+        frame.end_pass();
+        Ok(())
+    }
+}
+
+/// ex5b with its spark replaced by one of 100,000 segments, written into the frame's
+/// line buffer every frame (the upload) and drawn.
+struct HugeSpark(Ex5b);
+
+impl Program for HugeSpark {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "ex5b-huge";
+    const ABOUT: &'static str = "ex5b with a 100,000-segment spark";
+
+    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        let mut program = Ex5b::new(flags, seed)?;
+        let (a, b) = sparks::spark_ends();
+        let params = lightning::SparkParams {
+            start: a,
+            end: b,
+            mean_length: 0.000_01,
+            budget: 400_000,
+            ..Default::default()
+        };
+        let bolt = lightning::spark(&params, 0)?;
+        anyhow::ensure!(
+            bolt.segments.len() >= 100_000,
+            "the spark has only {} segments",
+            bolt.segments.len()
+        );
+        program.show.scene.lines = bolt.segments[..100_000]
+            .iter()
+            .flat_map(|s| [s.start, s.end])
+            .map(|p| LineVertex {
+                position: p.to_array(),
+                color: sparks::SPARK_COLOR.to_array(),
+            })
+            .collect();
+        Ok(Self(program))
+    }
+
+    fn stage(&self) -> Stage {
+        self.0.stage()
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.0.build(setup)
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.0.record(pass, frame)
+    }
+}
+
+fn bench<P: Program + 'static>(common: &Common, samples: u32) -> anyhow::Result<Box<dyn Measured>> {
+    let (_, flags) = frankenlab::shell::cli::parse::<P::Flags>(P::NAME, P::ABOUT, Vec::new())?;
+    Ok(Box::new(Benchmark::new(
+        P::new(flags, 0)?,
+        common,
+        Validation::Off,
+        Some(samples),
+        WARMUP,
+    )?))
 }
 
 fn main() -> anyhow::Result<()> {
-    let mut frames = 300u32;
-    let (mut width, mut height) = (1280u32, 720u32);
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--frames" => frames = args.next().and_then(|v| v.parse().ok()).unwrap_or(frames),
-            "--size" => {
-                if let Some((w, h)) = args.next().as_deref().and_then(|s| s.split_once('x')) {
-                    width = w.parse()?;
-                    height = h.parse()?;
-                }
-            }
-            _ => {}
-        }
-    }
-
-    let ex1 = frankenlab::scenes::towers::scene()?;
-    let mut show = TowerShow::ex4();
-    let ex4 = show.scene(0)?;
-    let target = |scene: &Scene, samples, show| -> anyhow::Result<Target> {
-        Ok(Target {
-            headless: Headless::with_samples(scene, width, height, Validation::Off, Some(samples))?,
-            scene: scene.clone(),
-            show,
-            time: 0.0,
-        })
+    let args = Args::parse();
+    let common = Common {
+        size: args.size,
+        ..Common::headless(args.size.width, args.size.height)
     };
-    // ex5b with its usual spark, and with one of 100,000 segments written into the
-    // frame's line buffer every frame (the upload) and drawn.
-    let mut spark_show = SparkShow::new(SparkKind::Branching);
-    let mut ex5b = spark_show.scene(0)?;
-    spark_show.update(&mut ex5b, 0.3);
-    let mut huge = ex5b.clone();
-    let (a, b) = sparks::spark_ends();
-    let params = lightning::SparkParams {
-        start: a,
-        end: b,
-        mean_length: 0.000_01,
-        budget: 400_000,
-        ..Default::default()
-    };
-    let bolt = lightning::spark(&params, 0)?;
-    anyhow::ensure!(
-        bolt.segments.len() >= 100_000,
-        "the spark has only {} segments",
-        bolt.segments.len()
-    );
-    huge.lines = bolt.segments[..100_000]
-        .iter()
-        .flat_map(|s| [s.start, s.end])
-        .map(|p| LineVertex {
-            position: p.to_array(),
-            color: sparks::SPARK_COLOR.to_array(),
-        })
-        .collect();
-    let mut targets = [
-        target(&ex1, 1, None)?,
-        target(&ex1, 4, None)?,
-        target(&ex4, 1, Some(show))?,
-        target(&ex5b, 1, None)?,
-        target(&huge, 1, None)?,
+    let mut configurations: Vec<(&str, Box<dyn Measured>)> = vec![
+        ("ex1", bench::<Ex1>(&common, 1)?),
+        ("clear only", bench::<ClearOnly>(&common, 1)?),
+        ("ex1, 4x MSAA", bench::<Ex1>(&common, 4)?),
+        ("clear only, 4x MSAA", bench::<ClearOnly>(&common, 4)?),
+        ("ex4 (glow, 2 beams)", bench::<Ex4>(&common, 1)?),
+        ("ex5b, its spark", bench::<Ex5b>(&common, 1)?),
+        (
+            "ex5b, 100,000-segment spark",
+            bench::<HugeSpark>(&common, 1)?,
+        ),
     ];
-    let view = ViewOptions::default();
-    let configurations = [
-        ("ex1", 0, FrameContent::Scene(&view)),
-        ("clear only", 0, FrameContent::ClearOnly),
-        ("ex1, 4x MSAA", 1, FrameContent::Scene(&view)),
-        ("clear only, 4x MSAA", 1, FrameContent::ClearOnly),
-        ("ex4 (glow, 2 beams)", 2, FrameContent::Scene(&view)),
-        ("ex5b, its spark", 3, FrameContent::Scene(&view)),
-        ("ex5b, 100,000-segment spark", 4, FrameContent::Scene(&view)),
-    ];
-    let mut samples: Vec<Samples> = configurations.iter().map(|_| Samples::default()).collect();
-
-    // Lavapipe compiles shaders on first use: keep those frames out of the figures.
-    for &(_, t, content) in &configurations {
-        for _ in 0..WARMUP {
-            targets[t].frame(content)?;
-        }
-        targets[t].headless.finish()?;
+    let per_block = args.frames.div_ceil(BLOCKS);
+    for (_, measured) in configurations.iter_mut() {
+        measured.run(WARMUP)?;
     }
-
-    let per_block = frames.div_ceil(BLOCKS);
     for _ in 0..BLOCKS {
-        for (index, &(_, t, content)) in configurations.iter().enumerate() {
-            let target = &mut targets[t];
-            // The first frame of a block pays for the switch; time from the second on.
-            target.frame(content)?;
-            let mut last = Instant::now();
-            for _ in 0..per_block {
-                let gpu = target.frame(content)?;
-                let now = Instant::now();
-                let s = &mut samples[index];
-                s.wall.push(now - last);
-                s.record.push(target.headless.last_record_time);
-                s.gpu.extend(gpu);
-                last = now;
-            }
-            target.headless.finish()?;
+        for (_, measured) in configurations.iter_mut() {
+            measured.run(per_block)?;
         }
     }
 
-    let device = targets[0].headless.device().info().name.clone();
+    let median = |v: &[std::time::Duration]| median_p95(v).map(|(m, _)| m);
     println!(
-        "device: {device}; {width}x{height}; {} frames each, medians\n",
+        "device: {}; {}x{}; {} frames each, medians\n",
+        configurations[0].1.device(),
+        args.size.width,
+        args.size.height,
         per_block * BLOCKS
     );
     println!("| frame | wall ms/frame | GPU ms/frame (timestamps) | CPU recording ms/frame |");
     println!("|---|---|---|---|");
     let mut walls = Vec::new();
     let mut records = Vec::new();
-    for ((name, _, _), s) in configurations.iter().zip(samples.iter_mut()) {
-        let wall = median(&mut s.wall).unwrap_or(f64::NAN);
-        let gpu = median(&mut s.gpu).map_or("n/a".to_string(), |g| format!("{g:.2}"));
-        let record = median(&mut s.record).unwrap_or(f64::NAN);
+    for (name, measured) in &configurations {
+        let s = measured.samples();
+        let wall = median(&s.wall).unwrap_or(f64::NAN);
+        let gpu = median(&s.gpu).map_or("n/a".to_string(), |g| format!("{g:.2}"));
+        let record = median(&s.cpu).unwrap_or(f64::NAN);
         println!("| {name} | {wall:.2} | {gpu} | {record:.3} |");
         walls.push(wall);
         records.push(record);

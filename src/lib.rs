@@ -1,28 +1,15 @@
 //! frankenlab: real-time lightning and lab effects on raw Vulkan.
 //!
-//! The renderer and app loop shared by the programs in `src/bin/`: scenes are plain
-//! data ([`scene`]), cameras and lights are plain maths ([`camera`], [`light`]), and
-//! [`renderer`] turns them into Vulkan commands through the `gpu` crate. Programs run
-//! in a window ([`windowed`]) or offscreen to PNG ([`headless`]); [`app::run`] picks.
+//! - [`logic`]: pure logic with no Vulkan (cameras, input, lights, materials, the
+//!   scene as data, the exercises' animation helpers), unit tested.
+//! - [`render`]: rendering passes over the `gpu` crate, such as the [`render::RasterPass`]
+//!   that draws a scene.
+//! - [`shell`]: the command line, the [`shell::Program`] interface, the one frame loop
+//!   and its outputs (offscreen PNGs, a window, a benchmark).
+//! - [`programs`]: one module per program; each binary in `src/bin/` hands one of them
+//!   to [`shell::run`].
 
-pub mod app;
-pub mod beam;
-pub mod bolt_cli;
-pub mod camera;
-pub mod cli;
-pub mod context;
-pub mod exercise;
-pub mod glow;
-pub mod headless;
-pub mod input;
-pub mod light;
-pub mod material;
-pub mod png;
-pub mod random;
-pub mod renderer;
-pub mod scene;
-pub mod scenes;
-pub mod session;
-pub mod shaders;
-pub mod window_keys;
-pub mod windowed;
+pub mod logic;
+pub mod programs;
+pub mod render;
+pub mod shell;

@@ -177,7 +177,7 @@ fn bad_input_is_an_error_with_nothing_on_stdout() {
         ),
         (&["--format", "png"], "--format"),
         (&["--frobnicate"], "--frobnicate"),
-        (&["--seed"], "needs a value"),
+        (&["--seed"], "a value is required"),
     ] {
         let out = bolt(args);
         let err = String::from_utf8_lossy(&out.stderr);

@@ -28,7 +28,7 @@ fn bad_arguments_exit_2_with_a_message() {
         (&["--at", "-2"], "--at"),
         (&["--seed", "x"], "--seed"),
         (&["--frobnicate"], "--frobnicate"),
-        (&["--out"], "--out needs a value"),
+        (&["--out"], "a value is required for '--out <DIR>'"),
     ] {
         let out = ex1(args);
         let err = stderr(&out);
@@ -38,8 +38,8 @@ fn bad_arguments_exit_2_with_a_message() {
             "{args:?}: message should mention {expected:?}: {err}"
         );
         assert!(
-            err.contains("usage:"),
-            "{args:?}: usage should follow: {err}"
+            err.contains("--help"),
+            "{args:?}: the message points to --help: {err}"
         );
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
         assert!(out.stdout.is_empty(), "{args:?}: nothing on stdout");

@@ -4,10 +4,10 @@
 
 mod support;
 
-use frankenlab::input::Script;
-use frankenlab::renderer::CameraView;
-use frankenlab::scenes::towers::{self, Towers};
-use frankenlab::session::Session;
+use frankenlab::logic::camera::CameraView;
+use frankenlab::logic::input::Script;
+use frankenlab::programs::towers::{self, Ex1};
+use frankenlab::shell::session::Session;
 use glam::{Vec3, Vec4Swizzles};
 use image::RgbaImage;
 
@@ -19,18 +19,17 @@ fn two_frames(script: &str) -> (RgbaImage, RgbaImage) {
     let mut options = support::headless(W, H);
     options.frames = Some(2);
     options.fps = 1.0;
-    let mut frames = support::render_script(&mut Towers, &options, script);
+    let mut frames = support::render_script(support::program::<Ex1>(0), &options, script);
     let second = frames.remove(1);
     (frames.remove(0), second)
 }
 
 /// The camera the controls reach at t=1 with `script`, computed without Vulkan.
 fn camera_after(script: &str) -> CameraView {
-    let mut exercise = Towers;
     let script = Script::parse(script, "test").unwrap();
-    let mut session = Session::new(&mut exercise, 0, 0.0, script).unwrap();
-    session.advance_to(0.0);
-    session.advance_to(1.0);
+    let mut session = Session::new(support::program::<Ex1>(0), 0.0, script);
+    session.advance_to(0.0, W, H);
+    session.advance_to(1.0, W, H);
     session.camera_view(W, H)
 }
 
@@ -216,9 +215,9 @@ fn o_draws_edges_over_a_flat_fill() {
     let near = |colour: Vec3| {
         move |p: &image::Rgba<u8>| (0..3).all(|i| (i32::from(p[i]) - srgb(colour[i])).abs() <= 3)
     };
-    let green = frankenlab::material::palette::DULL_GREEN;
-    let edge = near(frankenlab::renderer::outline_edge(&green));
-    let fill = near(frankenlab::renderer::outline_fill(&green));
+    let green = frankenlab::logic::material::palette::DULL_GREEN;
+    let edge = near(frankenlab::render::raster::outline_edge(&green));
+    let fill = near(frankenlab::render::raster::outline_fill(&green));
     let (lit, outlined) = two_frames("0.05 key K\n0.5 key O");
     assert!(
         share(&lit, edge) < 0.001 && share(&lit, fill) < 0.01,
@@ -263,17 +262,11 @@ fn moving_the_light_moves_the_brightest_part_of_the_plane() {
 }
 
 fn camera_light_after(script: &str) -> Vec3 {
-    let mut exercise = Towers;
-    let mut session = Session::new(
-        &mut exercise,
-        0,
-        0.0,
-        Script::parse(script, "test").unwrap(),
-    )
-    .unwrap();
-    session.advance_to(0.0);
-    session.advance_to(1.0);
-    session.scene.lights.movable.eye()
+    let script = Script::parse(script, "test").unwrap();
+    let mut session = Session::new(support::program::<Ex1>(0), 0.0, script);
+    session.advance_to(0.0, W, H);
+    session.advance_to(1.0, W, H);
+    session.light.eye()
 }
 
 #[test]
@@ -286,7 +279,7 @@ fn a_scripted_run_is_the_same_at_any_frame_rate() {
         let mut options = support::headless(160, 90);
         options.fps = fps;
         options.frames = Some(frames);
-        support::render_script(&mut Towers, &options, script)
+        support::render_script(support::program::<Ex1>(0), &options, script)
             .pop()
             .unwrap()
     };

@@ -2,8 +2,10 @@
 
 mod support;
 
-use frankenlab::camera::Projection;
-use frankenlab::scenes::towers::{self, Towers};
+use frankenlab::logic::camera::Projection;
+use frankenlab::programs::towers::{self, Ex1};
+use frankenlab::render::{Frame, GpuSetup, RasterPass};
+use frankenlab::shell::{NoFlags, Program, Stage};
 use glam::{Vec3, Vec4Swizzles};
 use image::RgbaImage;
 use support::compare::{Tolerance, assert_matches_reference};
@@ -76,7 +78,7 @@ fn ex1_matches_its_reference_and_shows_the_scene() {
     if !support::vulkan_available() {
         return;
     }
-    let image = support::render(&mut Towers, &support::headless(640, 360)).remove(0);
+    let image = support::render(support::program::<Ex1>(0), &support::headless(640, 360)).remove(0);
     assert_scene_colours(&image);
     assert!(luminance_spread(&image) > 20.0, "the image looks flat");
     assert_matches_reference("ex1", &image, Tolerance::default());
@@ -87,7 +89,7 @@ fn plane_is_lit_unevenly_by_point_lights() {
     if !support::vulkan_available() {
         return;
     }
-    let image = support::render(&mut Towers, &support::headless(640, 360)).remove(0);
+    let image = support::render(support::program::<Ex1>(0), &support::headless(640, 360)).remove(0);
     let greens: Vec<u8> = [
         (-5.0, 5.0),
         (5.0, 5.0),
@@ -111,7 +113,7 @@ fn odd_sizes_read_back_without_shearing() {
         return;
     }
     for (w, h) in [(333, 187), (97, 61)] {
-        let image = support::render(&mut Towers, &support::headless(w, h)).remove(0);
+        let image = support::render(support::program::<Ex1>(0), &support::headless(w, h)).remove(0);
         assert_eq!(image.dimensions(), (w, h));
         if w > 300 {
             assert_scene_colours(&image);
@@ -129,8 +131,8 @@ fn same_seed_same_image_and_several_frames() {
     }
     let mut options = support::headless(160, 90);
     options.frames = Some(3);
-    let first = support::render(&mut Towers, &options);
-    let second = support::render(&mut Towers, &options);
+    let first = support::render(support::program::<Ex1>(0), &options);
+    let second = support::render(support::program::<Ex1>(0), &options);
     assert_eq!(first.len(), 3);
     assert!(
         first == second,
@@ -139,17 +141,30 @@ fn same_seed_same_image_and_several_frames() {
 }
 
 /// ex1 seen from a slightly different angle: the reference comparison must notice.
-struct TurnedTowers;
+struct TurnedTowers(Ex1);
 
-impl frankenlab::exercise::Exercise for TurnedTowers {
-    fn name(&self) -> &'static str {
-        "ex1-turned"
+impl Program for TurnedTowers {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "ex1-turned";
+    const ABOUT: &'static str = "ex1, turned";
+
+    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        Ok(Self(Ex1::new(flags, seed)?))
     }
 
-    fn scene(&mut self, seed: u64) -> anyhow::Result<frankenlab::scene::Scene> {
-        let mut scene = Towers.scene(seed)?;
-        scene.camera.theta += 0.15;
-        Ok(scene)
+    fn stage(&self) -> Stage {
+        let mut stage = self.0.stage();
+        stage.camera.theta += 0.15;
+        stage
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.0.build(setup)
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.0.record(pass, frame)
     }
 }
 
@@ -158,7 +173,11 @@ fn the_reference_comparison_notices_a_changed_view() {
     if !support::vulkan_available() {
         return;
     }
-    let turned = support::render(&mut TurnedTowers, &support::headless(640, 360)).remove(0);
+    let turned = support::render(
+        support::program::<TurnedTowers>(0),
+        &support::headless(640, 360),
+    )
+    .remove(0);
     let reference = image::open(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/reference/ex1.png"

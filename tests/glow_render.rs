@@ -3,22 +3,21 @@
 
 mod support;
 
-use frankenlab::camera::Projection;
-use frankenlab::context::Validation;
-use frankenlab::exercise::Exercise;
-use frankenlab::headless::Headless;
-use frankenlab::scenes::show::TowerShow;
-use frankenlab::scenes::towers;
+use frankenlab::logic::camera::Projection;
+use frankenlab::logic::glow::GlowSchedule;
+use frankenlab::programs::tower_show::{Beams, Ex2, Ex3, Ex4, TowerShow};
+use frankenlab::programs::towers;
+use frankenlab::shell::Program;
 use glam::{Vec3, Vec4Swizzles};
 use image::RgbaImage;
 
 const W: u32 = 480;
 const H: u32 = 270;
 
-fn at(mut exercise: TowerShow, t: f64) -> RgbaImage {
+fn at<P: Program>(t: f64) -> RgbaImage {
     let mut options = support::headless(W, H);
     options.at = t;
-    support::render(&mut exercise, &options).remove(0)
+    support::render(support::program::<P>(0), &options).remove(0)
 }
 
 fn project(point: Vec3) -> (u32, u32) {
@@ -70,7 +69,7 @@ fn the_glow_climbs_level_by_level() {
     if !support::vulkan_available() {
         return;
     }
-    let bottom = at(TowerShow::ex2(), 0.5);
+    let bottom = at::<Ex2>(0.5);
     assert!(
         red(rgb(&bottom, ring_point(0))),
         "at 0.5 s the bottom ring is red: {:?}",
@@ -83,7 +82,7 @@ fn the_glow_climbs_level_by_level() {
         );
     }
     assert!(!red(rgb(&bottom, sphere_point())));
-    let top = at(TowerShow::ex2(), 7.5);
+    let top = at::<Ex2>(7.5);
     assert!(
         red(rgb(&top, sphere_point())),
         "at 7.5 s the spheres are red"
@@ -91,13 +90,13 @@ fn the_glow_climbs_level_by_level() {
     assert!(!red(rgb(&top, ring_point(0))));
     let heights: Vec<f64> = [0.5, 2.5, 4.5, 6.5]
         .iter()
-        .map(|&t| red_rows(&at(TowerShow::ex2(), t)))
+        .map(|&t| red_rows(&at::<Ex2>(t)))
         .collect();
     assert!(
         heights.windows(2).all(|w| w[1] < w[0]),
         "the red climbs the screen: rows {heights:?}"
     );
-    let boundary = at(TowerShow::ex2(), 3.0);
+    let boundary = at::<Ex2>(3.0);
     assert!(
         !red(rgb(&boundary, ring_point(2))) && !red(rgb(&boundary, ring_point(3))),
         "nothing glows at a level boundary"
@@ -113,7 +112,7 @@ fn the_frame_at_a_time_does_not_depend_on_the_frame_rate() {
         let mut options = support::headless(160, 90);
         options.fps = fps;
         options.frames = Some((2.5 * fps) as u32 + 1);
-        support::render(&mut TowerShow::ex4(), &options)
+        support::render(support::program::<Ex4>(0), &options)
             .pop()
             .unwrap()
     };
@@ -123,8 +122,8 @@ fn the_frame_at_a_time_does_not_depend_on_the_frame_rate() {
     );
 }
 
-fn beam_midpoints(mut show: TowerShow, t: f64) -> Vec<Vec3> {
-    show.scene(0).unwrap();
+fn beam_midpoints(beams: Beams, t: f64) -> Vec<Vec3> {
+    let show = TowerShow::new(beams, GlowSchedule::default(), 0).unwrap();
     show.beams_at(t)
         .into_iter()
         .map(|(a, b)| (a + b) * 0.5)
@@ -136,16 +135,16 @@ fn ex3_joins_two_spheres_only_while_they_glow() {
     if !support::vulkan_available() {
         return;
     }
-    let glowing = at(TowerShow::ex3(), 7.5);
-    let midpoints = beam_midpoints(TowerShow::ex3(), 7.5);
+    let glowing = at::<Ex3>(7.5);
+    let midpoints = beam_midpoints(Beams::Spheres, 7.5);
     assert_eq!(midpoints.len(), 1);
     assert!(
         red(rgb(&glowing, midpoints[0])),
         "a beam at 7.5 s: {:?}",
         rgb(&glowing, midpoints[0])
     );
-    let quiet = at(TowerShow::ex3(), 3.5);
-    assert!(beam_midpoints(TowerShow::ex3(), 3.5).is_empty());
+    let quiet = at::<Ex3>(3.5);
+    assert!(beam_midpoints(Beams::Spheres, 3.5).is_empty());
     assert!(!red(rgb(&quiet, midpoints[0])), "no beam at 3.5 s");
 }
 
@@ -155,8 +154,8 @@ fn ex4_beams_at_the_glowing_level() {
         return;
     }
     for t in [0.5, 2.5, 5.5] {
-        let image = at(TowerShow::ex4(), t);
-        let midpoints = beam_midpoints(TowerShow::ex4(), t);
+        let image = at::<Ex4>(t);
+        let midpoints = beam_midpoints(Beams::EveryLevel, t);
         assert_eq!(midpoints.len(), 2);
         let level = (t as u32) as f32;
         for m in &midpoints {
@@ -172,31 +171,21 @@ fn one_cylinder_mesh_serves_every_beam() {
     if !support::vulkan_available() {
         return;
     }
-    let mut show = TowerShow::ex4();
-    let mut scene = show.scene(0).unwrap();
-    let mut headless = Headless::new(&scene, 64, 64, Validation::Required).unwrap();
-    let expected = towers::scene().unwrap().meshes.len() + 1 + 1;
-    assert_eq!(
-        headless.renderer().mesh_count(),
-        expected,
-        "plane, torus, sphere, cylinder and the light marker"
-    );
-    support::animate(
-        &mut headless,
-        &mut show,
-        &mut scene,
-        (0..20).map(|i| f64::from(i) * 0.4),
-        |_| {},
-    );
-    assert_eq!(
-        headless.renderer().mesh_count(),
-        expected,
-        "no mesh added per frame"
-    );
-    let cylinders = scene
-        .meshes
-        .iter()
-        .filter(|m| m.vertices.len() == 16 * 2 + 2 * 17)
+    let program = support::program::<Ex4>(0);
+    let cylinders = program
+        .show
+        .scene
+        .meshes()
+        .filter(|(_, m)| m.mesh.vertices.len() == 16 * 2 + 2 * 17)
         .count();
     assert_eq!(cylinders, 1);
+    let expected = towers::towers().unwrap().scene.meshes().count() + 1 + 1;
+    let mut counts = Vec::new();
+    support::animate(program, 64, 64, 20, 2.5, |headless| {
+        counts.push(headless.frame_loop.gpu.mesh_count());
+    });
+    assert!(
+        counts.iter().all(|&c| c == expected),
+        "plane, torus, sphere, cylinder and the light marker, and no mesh added per frame: {counts:?}"
+    );
 }

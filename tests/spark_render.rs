@@ -3,11 +3,8 @@
 
 mod support;
 
-use frankenlab::camera::Projection;
-use frankenlab::context::Validation;
-use frankenlab::exercise::Exercise;
-use frankenlab::headless::Headless;
-use frankenlab::scenes::sparks::{self, OnOff, SparkKind, SparkShow};
+use frankenlab::logic::camera::Projection;
+use frankenlab::programs::sparks::{self, Ex5a, Ex5b, Ex5c, OnOff, SparkKind, SparkShow};
 use glam::{Vec3, Vec4Swizzles};
 use image::RgbaImage;
 
@@ -18,12 +15,16 @@ fn frame(kind: SparkKind, seed: u64, t: f64) -> RgbaImage {
     let mut options = support::headless(W, H);
     options.at = t;
     options.seed = seed;
-    support::render(&mut SparkShow::new(kind), &options).remove(0)
+    let images = match kind {
+        SparkKind::Single => support::render(support::program::<Ex5a>(seed), &options),
+        SparkKind::Branching => support::render(support::program::<Ex5b>(seed), &options),
+        SparkKind::Blinking => support::render(support::program::<Ex5c>(seed), &options),
+    };
+    images.into_iter().next().expect("one frame")
 }
 
 fn project(point: Vec3) -> (f32, f32) {
-    let mut show = SparkShow::new(SparkKind::Single);
-    let camera = show.scene(0).unwrap().camera;
+    let camera = SparkShow::new(SparkKind::Single, 0).unwrap().scene.camera;
     let clip = Projection::default().matrix(W, H) * camera.view() * point.extend(1.0);
     let ndc = clip.xyz() / clip.w;
     (
@@ -125,23 +126,14 @@ fn sparks_reuse_their_line_buffers() {
     if !support::vulkan_available() {
         return;
     }
-    let mut show = SparkShow::new(SparkKind::Branching);
-    let mut scene = show.scene(0).unwrap();
-    let mut headless = Headless::new(&scene, 64, 64, Validation::Required).unwrap();
-    let meshes = headless.renderer().mesh_count();
+    let program = support::program::<Ex5b>(0);
     let mut capacities = Vec::new();
-    support::animate(
-        &mut headless,
-        &mut show,
-        &mut scene,
-        (0..40).map(|i| f64::from(i) * 0.1),
-        |renderer| capacities.push(renderer.line_capacity()),
-    );
-    assert_eq!(
-        headless.renderer().mesh_count(),
-        meshes,
-        "no mesh per spark"
-    );
+    let mut meshes = Vec::new();
+    support::animate(program, 64, 64, 40, 10.0, |headless| {
+        capacities.push(headless.frame_loop.gpu.line_capacity());
+        meshes.push(headless.frame_loop.gpu.mesh_count());
+    });
+    assert!(meshes.iter().all(|&m| m == meshes[0]), "no mesh per spark");
     let last = capacities.last().unwrap();
     assert!(
         last.iter().all(|&c| c > 0),

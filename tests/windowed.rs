@@ -1,7 +1,8 @@
-//! ex1 in a real window under Xvfb, driven by xdotool (focus first, then keys: winit
-//! ignores synthetic events sent to a window): keys, a drag and the wheel change what
-//! F12 captures; the window survives resizes down to 1x1, a minimise and a resize
-//! storm; Escape exits 0 with the validation layer silent.
+//! The programs in a real window under Xvfb, driven by xdotool (focus first, then
+//! keys: winit ignores synthetic events sent to a window). ex1 in depth: keys, a drag
+//! and the wheel change what F12 captures; the window survives resizes down to 1x1, a
+//! minimise and a resize storm. Every program: keys, a resize, F12 and Escape, exit 0
+//! with the validation layer (synchronization validation included) silent.
 
 mod support;
 
@@ -13,6 +14,7 @@ use image::RgbaImage;
 use support::xvfb::{Xvfb, wait_for};
 
 struct Running {
+    name: &'static str,
     child: Child,
     window: String,
     out: PathBuf,
@@ -20,12 +22,32 @@ struct Running {
     shots: u32,
 }
 
-fn start(x: &Xvfb, name: &str) -> Running {
-    let out = support::output_dir().join(name);
+/// The binary of each program.
+const PROGRAMS: [(&str, &str); 7] = [
+    ("ex1", env!("CARGO_BIN_EXE_ex1")),
+    ("ex2", env!("CARGO_BIN_EXE_ex2")),
+    ("ex3", env!("CARGO_BIN_EXE_ex3")),
+    ("ex4", env!("CARGO_BIN_EXE_ex4")),
+    ("ex5a", env!("CARGO_BIN_EXE_ex5a")),
+    ("ex5b", env!("CARGO_BIN_EXE_ex5b")),
+    ("ex5c", env!("CARGO_BIN_EXE_ex5c")),
+];
+
+fn start(x: &Xvfb, test: &str) -> Running {
+    start_program(x, test, "ex1")
+}
+
+fn start_program(x: &Xvfb, test: &str, name: &'static str) -> Running {
+    let binary = PROGRAMS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, b)| *b)
+        .expect("a known program");
+    let out = support::output_dir().join(test);
     let _ = std::fs::remove_dir_all(&out);
     std::fs::create_dir_all(&out).unwrap();
     let log = out.join("stderr.txt");
-    let child = Command::new(env!("CARGO_BIN_EXE_ex1"))
+    let child = Command::new(binary)
         .args(["--size", "640x360", "--out", out.to_str().unwrap()])
         .env("DISPLAY", &x.display)
         .env_remove("WAYLAND_DISPLAY")
@@ -33,14 +55,15 @@ fn start(x: &Xvfb, name: &str) -> Running {
         .stdout(Stdio::null())
         .stderr(std::fs::File::create(&log).unwrap())
         .spawn()
-        .expect("starting ex1");
-    let window = x.wait_for_window("^ex1");
+        .unwrap_or_else(|e| panic!("starting {name}: {e}"));
+    let window = x.wait_for_window(&format!("^{name}"));
     // The title gains its FPS figure only once frames have been presented.
     wait_for("a rendered frame", Duration::from_secs(60), || {
         x.window_name(&window).contains("FPS").then_some(())
     });
     x.xdotool(&["windowfocus", "--sync", &window]).unwrap();
     Running {
+        name,
         child,
         window,
         out,
@@ -53,7 +76,9 @@ impl Running {
     /// Presses F12 and returns the screenshot it wrote.
     fn screenshot(&mut self, x: &Xvfb) -> RgbaImage {
         self.shots += 1;
-        let path = self.out.join(format!("screenshot-ex1-{}.png", self.shots));
+        let path = self
+            .out
+            .join(format!("screenshot-{}-{}.png", self.name, self.shots));
         x.xdotool(&["key", "F12"]).unwrap();
         wait_for("the screenshot", Duration::from_secs(30), || {
             path.exists().then_some(())
@@ -68,9 +93,11 @@ impl Running {
     fn quit(mut self, x: &Xvfb) {
         x.xdotool(&["windowfocus", "--sync", &self.window]).unwrap();
         x.xdotool(&["key", "Escape"]).unwrap();
-        let status = wait_for("ex1 to exit on Escape", Duration::from_secs(30), || {
-            self.child.try_wait().unwrap()
-        });
+        let status = wait_for(
+            "the program to exit on Escape",
+            Duration::from_secs(30),
+            || self.child.try_wait().unwrap(),
+        );
         let stderr = std::fs::read_to_string(&self.log).unwrap();
         assert_eq!(status.code(), Some(0), "{stderr}");
         assert!(!stderr.contains("validation"), "{stderr}");
@@ -237,4 +264,43 @@ fn a_resize_storm_leaves_a_working_window_and_no_growth() {
     );
     assert!(mib(end.saturating_sub(start)) < 64.0);
     app.quit(&x);
+}
+
+#[test]
+fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let Some(x) = Xvfb::start() else { return };
+    for (name, _) in PROGRAMS {
+        let mut app = start_program(&x, &format!("windowed-{name}"), name);
+        let w = app.window.clone();
+        let first = app.screenshot(&x);
+        assert_eq!(first.dimensions(), (640, 360), "{name}");
+        assert!(
+            green_share(&first) > 0.2,
+            "{name}: the screenshot shows the plane"
+        );
+        x.xdotool(&["key", "F2"]).unwrap();
+        let lines = app.screenshot(&x);
+        assert!(
+            green_share(&lines) < 0.5 * green_share(&first),
+            "{name}: F2 leaves most of the plane unfilled"
+        );
+        for key in ["F1", "o", "o", "l", "k", "c", "c"] {
+            x.xdotool(&["key", key]).unwrap();
+        }
+        x.xdotool(&["windowsize", &w, "500", "300"]).unwrap();
+        std::thread::sleep(Duration::from_millis(500));
+        assert!(app.alive(), "{name} died after a resize");
+        x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
+        let resized = app.screenshot(&x);
+        assert_eq!(
+            resized.dimensions(),
+            (500, 300),
+            "{name}: F12 after the resize"
+        );
+        assert!(green_share(&resized) > 0.2, "{name}: filled again");
+        app.quit(&x);
+    }
 }

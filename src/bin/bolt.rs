@@ -3,25 +3,24 @@
 use std::io::Write;
 use std::process::ExitCode;
 
-use frankenlab::bolt_cli::{Request, USAGE, run};
+use clap::Parser;
+use frankenlab::programs::bolt::BoltArgs;
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
-        Ok(Request::Help) => {
-            println!("{USAGE}");
-            ExitCode::SUCCESS
+    let args = BoltArgs::parse();
+    let text = match args.text() {
+        Ok(text) => text,
+        Err(e) => {
+            eprintln!("bolt: {e}");
+            return ExitCode::from(2);
         }
-        Ok(Request::Bolt { text }) => match std::io::stdout().lock().write_all(text.as_bytes()) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("bolt: writing the bolt: {e}");
-                ExitCode::from(1)
-            }
-        },
-        Err(message) => {
-            eprintln!("bolt: {message}\n\n{USAGE}");
-            ExitCode::from(2)
+    };
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("bolt: writing the bolt: {e}");
+            ExitCode::from(1)
         }
     }
 }

@@ -1,5 +1,5 @@
-//! ex2: the red glow that climbs the towers, level by level, one second each.
+//! ex2: the towers of ex1 with a red glow that climbs them, level by level.
 
 fn main() -> std::process::ExitCode {
-    frankenlab::app::run(frankenlab::scenes::show::TowerShow::ex2())
+    frankenlab::shell::run::<frankenlab::programs::tower_show::Ex2>()
 }

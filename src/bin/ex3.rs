@@ -1,5 +1,5 @@
-//! ex3: the glow, and a laser beam between two random spheres each frame while they glow.
+//! ex3: the climbing glow, and a laser beam between two spheres while they glow.
 
 fn main() -> std::process::ExitCode {
-    frankenlab::app::run(frankenlab::scenes::show::TowerShow::ex3())
+    frankenlab::shell::run::<frankenlab::programs::tower_show::Ex3>()
 }

@@ -1,5 +1,5 @@
-//! ex4: the glow, and laser beams between random towers at every level while it glows.
+//! ex4: the climbing glow, and two laser beams at every level while it glows.
 
 fn main() -> std::process::ExitCode {
-    frankenlab::app::run(frankenlab::scenes::show::TowerShow::ex4())
+    frankenlab::shell::run::<frankenlab::programs::tower_show::Ex4>()
 }

@@ -1,7 +1,5 @@
-//! ex5a: a spark between two pewter spheres on pulsing blue posts, regenerated every 0.25 s.
-
-use frankenlab::scenes::sparks::{SparkKind, SparkShow};
+//! ex5a: a spark between two spheres on pulsing posts, regenerated every 0.25 s.
 
 fn main() -> std::process::ExitCode {
-    frankenlab::app::run(SparkShow::new(SparkKind::Single))
+    frankenlab::shell::run::<frankenlab::programs::sparks::Ex5a>()
 }

@@ -1,7 +1,5 @@
-//! ex5b: the branching spark, regenerated every 0.25 s.
-
-use frankenlab::scenes::sparks::{SparkKind, SparkShow};
+//! ex5b: a branching spark between the spheres, regenerated every 0.25 s.
 
 fn main() -> std::process::ExitCode {
-    frankenlab::app::run(SparkShow::new(SparkKind::Branching))
+    frankenlab::shell::run::<frankenlab::programs::sparks::Ex5b>()
 }

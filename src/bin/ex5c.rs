@@ -1,7 +1,5 @@
-//! ex5c: the branching spark on and off for random times in [0.25, 0.5] s, regenerated every 0.2 s while on.
-
-use frankenlab::scenes::sparks::{SparkKind, SparkShow};
+//! ex5c: the branching spark switching on and off at random.
 
 fn main() -> std::process::ExitCode {
-    frankenlab::app::run(SparkShow::new(SparkKind::Blinking))
+    frankenlab::shell::run::<frankenlab::programs::sparks::Ex5c>()
 }

@@ -7,9 +7,11 @@ pub mod xvfb;
 
 use std::path::PathBuf;
 
-use frankenlab::cli::Options;
-use frankenlab::context::Validation;
-use frankenlab::exercise::Exercise;
+use frankenlab::logic::input::Script;
+use frankenlab::shell::Program;
+use frankenlab::shell::cli::Common;
+use frankenlab::shell::context::Validation;
+use frankenlab::shell::headless::Headless;
 
 /// Where tests write their images.
 pub fn output_dir() -> PathBuf {
@@ -37,23 +39,24 @@ pub fn vulkan_available() -> bool {
     }
 }
 
-/// Renders frames of `exercise` headless with validation required, asserting the
-/// layer reported nothing (leaks at device destruction included).
-pub fn render(exercise: &mut dyn Exercise, options: &Options) -> Vec<image::RgbaImage> {
-    render_script(exercise, options, "")
+/// Renders frames of `program` headless with validation (and synchronization
+/// validation) required, asserting the layer reported nothing (leaks at device
+/// destruction included).
+pub fn render<P: Program>(program: P, common: &Common) -> Vec<image::RgbaImage> {
+    render_script(program, common, "")
 }
 
 /// As `render`, feeding the controls `script` (input::script syntax).
-pub fn render_script(
-    exercise: &mut dyn Exercise,
-    options: &Options,
+pub fn render_script<P: Program>(
+    program: P,
+    common: &Common,
     script: &str,
 ) -> Vec<image::RgbaImage> {
-    let script = frankenlab::input::Script::parse(script, "test script").expect("test script");
+    let script = Script::parse(script, "test script").expect("test script");
     let mut images = Vec::new();
-    let log = frankenlab::app::render_headless(
-        exercise,
-        options,
+    let log = frankenlab::shell::headless::render(
+        program,
+        common,
         script,
         Validation::Required,
         |frame| {
@@ -66,38 +69,47 @@ pub fn render_script(
     images
 }
 
-/// Moves `exercise` to each time in `times` and renders the frame without reading it
-/// back, calling `after` on the renderer after each submit (resource checks).
-pub fn animate(
-    headless: &mut frankenlab::headless::Headless,
-    exercise: &mut dyn Exercise,
-    scene: &mut frankenlab::scene::Scene,
-    times: impl IntoIterator<Item = f64>,
-    mut after: impl FnMut(&frankenlab::renderer::Renderer),
+/// Renders `frames` frames of `program` at `fps` without reading them back (as the
+/// benchmark does), calling `after` after each, then requires zero validation
+/// messages once everything is destroyed.
+pub fn animate<P: Program>(
+    program: P,
+    width: u32,
+    height: u32,
+    frames: u32,
+    fps: f64,
+    mut after: impl FnMut(&Headless<P>),
 ) {
-    let view = frankenlab::scene::ViewOptions::default();
-    for t in times {
-        exercise.update(scene, t);
-        let camera = headless.camera_view(scene);
-        headless
-            .submit(
-                scene,
-                &camera,
-                frankenlab::headless::FrameContent::Scene(&view),
-                false,
-            )
-            .expect("frame");
-        after(headless.renderer());
+    let common = Common {
+        fps,
+        ..Common::headless(width, height)
+    };
+    let mut headless = Headless::new(
+        program,
+        &common,
+        Script::default(),
+        Validation::Required,
+        None,
+    )
+    .expect("headless");
+    let log = headless.validation_log();
+    for _ in 0..frames {
+        headless.step(false).expect("frame");
+        after(&headless);
     }
     headless.finish().expect("finishing the frames");
+    after(&headless);
+    drop(headless);
+    assert_eq!(log.count(), 0, "validation messages: {:#?}", log.messages());
 }
 
-pub fn headless(width: u32, height: u32) -> Options {
-    Options {
-        headless: true,
-        width,
-        height,
-        frames: Some(1),
-        ..Options::default()
-    }
+pub fn headless(width: u32, height: u32) -> Common {
+    Common::headless(width, height)
+}
+
+/// `P` built from its default flags and `seed`.
+pub fn program<P: Program>(seed: u64) -> P {
+    let (_, flags) = frankenlab::shell::cli::parse::<P::Flags>(P::NAME, P::ABOUT, Vec::new())
+        .expect("default flags");
+    P::new(flags, seed).expect("program")
 }

@@ -1,4 +1,4 @@
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
 
@@ -29,7 +29,7 @@ pub struct Frames {
     device: Arc<Device>,
     slots: Vec<FrameSlot>,
     serial: u64,
-    deletions: DeletionQueue,
+    deletions: Mutex<DeletionQueue>,
 }
 
 impl Frames {
@@ -75,8 +75,12 @@ impl Frames {
             device: device.clone(),
             slots,
             serial: 0,
-            deletions: DeletionQueue::default(),
+            deletions: Mutex::default(),
         })
+    }
+
+    fn deletions(&self) -> MutexGuard<'_, DeletionQueue> {
+        self.deletions.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     fn current(&self) -> usize {
@@ -102,7 +106,7 @@ impl Frames {
         slot.fence.wait()?;
         let finished = slot.submitted;
         if let Some(serial) = finished {
-            self.deletions.finished(serial);
+            self.deletions().finished(serial);
         }
         Ok(finished)
     }
@@ -110,13 +114,13 @@ impl Frames {
     /// Keeps `resource` alive until every frame recorded so far has finished on the
     /// GPU (the frame being recorded included), then drops it: for buffers, images
     /// and meshes replaced while running, with no device wait.
-    pub fn retire(&mut self, resource: impl std::any::Any + Send) {
-        self.deletions.retire(self.serial, Box::new(resource));
+    pub fn retire(&self, resource: impl std::any::Any + Send) {
+        self.deletions().retire(self.serial, Box::new(resource));
     }
 
     /// Resources retired and not yet dropped.
     pub fn retired_count(&self) -> usize {
-        self.deletions.len()
+        self.deletions().len()
     }
 
     /// The semaphore to hand to `Swapchain::acquire` for this slot.
@@ -185,7 +189,7 @@ impl Frames {
     /// and drops every retired resource.
     pub fn wait_all(&mut self) -> Result<()> {
         self.slots.iter().try_for_each(|s| s.fence.wait())?;
-        self.deletions.clear();
+        self.deletions().clear();
         Ok(())
     }
 }
@@ -193,7 +197,7 @@ impl Frames {
 impl Drop for Frames {
     fn drop(&mut self) {
         let _ = self.slots.iter().try_for_each(|s| s.fence.wait());
-        self.deletions.clear();
+        self.deletions().clear();
         for slot in &self.slots {
             // SAFETY: every slot's fence has been waited on.
             unsafe { self.device.raw.destroy_command_pool(slot.pool, None) };

@@ -227,6 +227,21 @@ fn choose_present_mode(
     }
 }
 
+/// An acquire result as the frame loop acts on it. A suboptimal image is still
+/// acquired (its semaphore will signal), so it is drawn and presented, and the
+/// swapchain is recreated before the next frame, as for out-of-date; lavapipe never
+/// reports either on resize, so the window's resize event also counts.
+fn acquired(result: std::result::Result<(u32, bool), vk::Result>) -> Result<Acquired> {
+    match result {
+        Ok((index, suboptimal)) => Ok(Acquired::Image {
+            index,
+            recreate: suboptimal,
+        }),
+        Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
+        Err(e) => Err(e.into()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -307,20 +322,5 @@ mod tests {
             },
         ];
         assert_eq!(choose_format(&formats).format, vk::Format::B8G8R8A8_SRGB);
-    }
-}
-
-/// An acquire result as the frame loop acts on it. A suboptimal image is still
-/// acquired (its semaphore will signal), so it is drawn and presented, and the
-/// swapchain is recreated before the next frame, as for out-of-date; lavapipe never
-/// reports either on resize, so the window's resize event also counts.
-fn acquired(result: std::result::Result<(u32, bool), vk::Result>) -> Result<Acquired> {
-    match result {
-        Ok((index, suboptimal)) => Ok(Acquired::Image {
-            index,
-            recreate: suboptimal,
-        }),
-        Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
-        Err(e) => Err(e.into()),
     }
 }

@@ -20,9 +20,13 @@ use crate::{Bolt, LightningError, Result, Rng};
 pub const RANGE_ATTEMPTS: usize = 1000;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BranchingParams {
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub spark: SparkParams,
+    #[cfg_attr(feature = "serde", serde(rename = "branch_prob"))]
     pub branch_probability: f32,
+    #[cfg_attr(feature = "serde", serde(rename = "max_branch_angle"))]
     pub max_branch_angle_deg: f32,
     pub mean_branch_length: f32,
     pub max_depth: u32,

@@ -28,6 +28,7 @@ use crate::{Bolt, DEFAULT_BUDGET, LightningError, Result, Rng, Segment};
 
 /// A sphere a bolt may strike.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sphere {
     pub centre: Vec3,
     pub radius: f32,
@@ -35,6 +36,8 @@ pub struct Sphere {
 
 /// Where the downward leader goes.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Target {
     Point(Vec3),
     /// The closest point on the nearest of these spheres.
@@ -66,12 +69,16 @@ impl Target {
 
 /// The properties of one branch (Table 1's first column for the leader).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BranchProperties {
     pub radius: f32,
+    #[cfg_attr(feature = "serde", serde(rename = "branch_prob"))]
     pub branch_probability: f32,
     pub mean_branch_length: f32,
+    #[cfg_attr(feature = "serde", serde(rename = "max_segment_angle"))]
     pub max_segment_angle_deg: f32,
     pub mean_segment_length: f32,
+    #[cfg_attr(feature = "serde", serde(rename = "max_branch_angle"))]
     pub max_branch_angle_deg: f32,
 }
 
@@ -120,6 +127,7 @@ impl BranchProperties {
 }
 
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PaperParams {
     pub start: Vec3,
     pub target: Target,
@@ -128,6 +136,7 @@ pub struct PaperParams {
     /// The leader's max segment angle is its property times this (section 3.4).
     pub leader_angle_factor: f32,
     /// Branching stops once a branch's probability falls to this (section 3.3).
+    #[cfg_attr(feature = "serde", serde(rename = "min_branch_prob"))]
     pub min_branch_probability: f32,
     /// Along a branch the radius shrinks linearly to this share of its start.
     pub end_radius_share: f32,

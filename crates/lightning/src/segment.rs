@@ -2,6 +2,7 @@ use glam::Vec3;
 
 /// One straight piece of a bolt.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Segment {
     pub start: Vec3,
     pub end: Vec3,
@@ -23,6 +24,7 @@ impl Segment {
 /// A bolt: its main channel first, in order from its start, then its branches, each
 /// branch's segments in order and contiguous.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bolt {
     pub segments: Vec<Segment>,
 }

@@ -14,10 +14,12 @@ use crate::segment::Builder;
 use crate::{Bolt, DEFAULT_BUDGET, LightningError, Result, Rng, Segment};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SparkParams {
     pub start: Vec3,
     pub end: Vec3,
     /// Largest turn of a segment away from the aim, degrees in [0, 180].
+    #[cfg_attr(feature = "serde", serde(rename = "max_angle"))]
     pub max_angle_deg: f32,
     /// Mean segment length (lengths are uniform in [0, 2 x mean]).
     pub mean_length: f32,

@@ -22,17 +22,21 @@ use crate::segment::Builder;
 use crate::{Bolt, DEFAULT_BUDGET, LightningError, Result, Rng, Segment};
 
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SplineParams {
     pub control: Vec<Vec3>,
     pub order: usize,
     /// Spline samples (the path the bolt aims along).
     pub resolution: usize,
+    #[cfg_attr(feature = "serde", serde(rename = "mean_angle"))]
     pub mean_angle_deg: f32,
     /// Standard deviation of the turn (the report's "variance of 0.1 degrees" read as a
     /// variance in degrees squared: about 0.32 degrees).
+    #[cfg_attr(feature = "serde", serde(rename = "angle_sd"))]
     pub angle_sd_deg: f32,
     pub mean_segment_length: f32,
     pub radius: f32,
+    #[cfg_attr(feature = "serde", serde(rename = "branch_prob"))]
     pub branch_probability: f32,
     /// Share of the branch probability left at the spline's lowest point.
     pub low_share: f32,

@@ -64,8 +64,11 @@ pub fn create_instance(
 ) -> Result<Arc<Instance>, GpuError> {
     let required = validation == Validation::Required;
     let wanted = validation != Validation::Off;
+    // Tests and FRANKENLAB_VALIDATION=1 also get synchronization validation, so
+    // hazards between passes and frames fail them as other messages do.
     let desc = InstanceDesc {
         validation: wanted,
+        synchronization_validation: required,
         extensions,
     };
     match Instance::new(&desc) {
@@ -75,6 +78,7 @@ pub fn create_instance(
             );
             Instance::new(&InstanceDesc {
                 validation: false,
+                synchronization_validation: false,
                 ..desc
             })
         }

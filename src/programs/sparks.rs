@@ -6,16 +6,18 @@
 //! regenerated every 0.2 s while on. Every spark is a function of (seed, time).
 
 use std::f64::consts::TAU;
+use std::marker::PhantomData;
 
 use glam::{Mat4, Vec3};
 use lightning::{Bolt, BranchingParams, SparkParams};
 use mesh::LineVertex;
 
-use crate::camera::SphericalCamera;
-use crate::exercise::Exercise;
-use crate::material::palette;
-use crate::random::SplitMix64;
-use crate::scene::{Object, Scene};
+use crate::logic::camera::SphericalCamera;
+use crate::logic::material::palette;
+use crate::logic::random::SplitMix64;
+use crate::logic::scene::{ObjectId, Scene};
+use crate::render::{Frame, GpuSetup, RasterPass};
+use crate::shell::{NoFlags, Program, Stage};
 
 pub const SPHERE_RADIUS: f32 = 0.45;
 pub const POST_RADIUS: f32 = 0.28;
@@ -89,14 +91,14 @@ pub struct SparkShow {
     pub spark: SparkParams,
     pub branching: BranchingParams,
     seed: u64,
-    base: Vec<Object>,
-    posts: Vec<usize>,
+    pub scene: Scene,
+    posts: Vec<ObjectId>,
     /// The spark shown and which regeneration it belongs to.
     current: Option<(u64, Bolt)>,
 }
 
 impl SparkShow {
-    pub fn new(kind: SparkKind) -> Self {
+    pub fn new(kind: SparkKind, seed: u64) -> anyhow::Result<Self> {
         let (start, end) = spark_ends();
         let spark = SparkParams {
             start,
@@ -112,15 +114,34 @@ impl SparkShow {
             },
             ..BranchingParams::default()
         };
-        Self {
+        spark.validate()?;
+        branching.validate()?;
+        let mut scene = Scene::new(SphericalCamera::new(0.0, 0.22, 8.0));
+        scene.lights.movable = SphericalCamera::new(0.6, 0.7, 5.0);
+        let plane = scene.add_mesh(mesh::plane(12.0, 24)?);
+        let post = scene.add_mesh(
+            mesh::PartialCylinder::full(POST_RADIUS, POST_HEIGHT, 32, 4, mesh::Axis::Y).build()?,
+        );
+        let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
+        scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
+        let mut posts = Vec::new();
+        for centre in sphere_centres() {
+            posts.push(scene.add(
+                post,
+                Mat4::from_translation(Vec3::new(centre.x, 0.0, centre.z)),
+                palette::BLUE_PLASTIC,
+            ));
+            scene.add(sphere, Mat4::from_translation(centre), palette::PEWTER);
+        }
+        Ok(Self {
             kind,
             spark,
             branching,
-            seed: 0,
-            base: Vec::new(),
-            posts: Vec::new(),
+            seed,
+            scene,
+            posts,
             current: None,
-        }
+        })
     }
 
     /// Which spark is showing at `t`: a number that changes at each regeneration, or
@@ -152,63 +173,32 @@ impl SparkShow {
     }
 }
 
-impl Exercise for SparkShow {
-    fn name(&self) -> &'static str {
-        match self.kind {
-            SparkKind::Single => "ex5a",
-            SparkKind::Branching => "ex5b",
-            SparkKind::Blinking => "ex5c",
-        }
-    }
-
-    fn scene(&mut self, seed: u64) -> anyhow::Result<Scene> {
-        self.seed = seed;
-        self.spark.validate()?;
-        self.branching.validate()?;
-        let mut scene = Scene::new(SphericalCamera::new(0.0, 0.22, 8.0));
-        scene.lights.movable = SphericalCamera::new(0.6, 0.7, 5.0);
-        let plane = scene.add_mesh(mesh::plane(12.0, 24)?);
-        let post = scene.add_mesh(
-            mesh::PartialCylinder::full(POST_RADIUS, POST_HEIGHT, 32, 4, mesh::Axis::Y).build()?,
-        );
-        let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
-        scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
-        for centre in sphere_centres() {
-            self.posts.push(scene.objects.len());
-            scene.add(
-                post,
-                Mat4::from_translation(Vec3::new(centre.x, 0.0, centre.z)),
-                palette::BLUE_PLASTIC,
-            );
-            scene.add(sphere, Mat4::from_translation(centre), palette::PEWTER);
-        }
-        self.base = scene.objects.clone();
-        Ok(scene)
-    }
-
-    fn update(&mut self, scene: &mut Scene, time: f64) {
-        scene.objects.clone_from(&self.base);
+impl SparkShow {
+    /// Moves the posts' pulse and the spark to time `time`.
+    pub fn show(&mut self, time: f64) {
         let glow = pulse(time);
         for &post in &self.posts {
-            scene.objects[post].material.emission = BRIGHT_BLUE * glow;
+            if let Some(object) = self.scene.object_mut(post) {
+                object.material.emission = BRIGHT_BLUE * glow;
+            }
         }
         let number = self.spark_number(time);
         if number != self.current.as_ref().map(|(n, _)| *n) {
-            // Parameters were validated in scene(); a budget error shows no spark.
+            // Parameters were validated in new(); a budget error shows no spark.
             self.current = match (number, self.bolt_at(time)) {
                 (Some(n), Ok(Some(bolt))) => Some((n, bolt)),
                 _ => None,
             };
         }
-        scene.lines.clear();
+        self.scene.lines.clear();
         if let Some((_, bolt)) = &self.current {
+            let color = SPARK_COLOR.to_array();
             for s in &bolt.segments {
-                let color = SPARK_COLOR.to_array();
-                scene.lines.push(LineVertex {
+                self.scene.lines.push(LineVertex {
                     position: s.start.to_array(),
                     color,
                 });
-                scene.lines.push(LineVertex {
+                self.scene.lines.push(LineVertex {
                     position: s.end.to_array(),
                     color,
                 });
@@ -216,6 +206,77 @@ impl Exercise for SparkShow {
         }
     }
 }
+
+/// What sets ex5a, ex5b and ex5c apart: name, summary and spark.
+pub trait SparkVariant {
+    const NAME: &'static str;
+    const ABOUT: &'static str;
+    const KIND: SparkKind;
+}
+
+/// A spark show as a program; `Ex5a`, `Ex5b` and `Ex5c` name its three variants.
+pub struct SparkProgram<V> {
+    pub show: SparkShow,
+    variant: PhantomData<V>,
+}
+
+impl<V: SparkVariant> Program for SparkProgram<V> {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = V::NAME;
+    const ABOUT: &'static str = V::ABOUT;
+
+    fn new(_flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        Ok(Self {
+            show: SparkShow::new(V::KIND, seed)?,
+            variant: PhantomData,
+        })
+    }
+
+    fn stage(&self) -> Stage {
+        Stage::of(&self.show.scene)
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        Ok(RasterPass::new(setup, &self.show.scene)?)
+    }
+
+    fn update(&mut self, time: f64) {
+        self.show.show(time);
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        Ok(pass.record(frame, &self.show.scene)?)
+    }
+}
+
+pub struct Single;
+pub struct Branching;
+pub struct Blinking;
+
+impl SparkVariant for Single {
+    const NAME: &'static str = "ex5a";
+    const ABOUT: &'static str =
+        "A spark between two spheres on pulsing posts, regenerated every 0.25 s";
+    const KIND: SparkKind = SparkKind::Single;
+}
+
+impl SparkVariant for Branching {
+    const NAME: &'static str = "ex5b";
+    const ABOUT: &'static str = "A branching spark between two spheres, regenerated every 0.25 s";
+    const KIND: SparkKind = SparkKind::Branching;
+}
+
+impl SparkVariant for Blinking {
+    const NAME: &'static str = "ex5c";
+    const ABOUT: &'static str =
+        "The branching spark switching on and off at random, regenerated every 0.2 s while on";
+    const KIND: SparkKind = SparkKind::Blinking;
+}
+
+pub type Ex5a = SparkProgram<Single>;
+pub type Ex5b = SparkProgram<Branching>;
+pub type Ex5c = SparkProgram<Blinking>;
 
 #[cfg(test)]
 mod tests {
@@ -252,12 +313,10 @@ mod tests {
 
     #[test]
     fn sparks_regenerate_on_schedule() {
-        let mut a = SparkShow::new(SparkKind::Single);
-        a.scene(1).unwrap();
+        let a = SparkShow::new(SparkKind::Single, 1).unwrap();
         assert_eq!(a.spark_number(0.1), a.spark_number(0.24));
         assert_ne!(a.spark_number(0.24), a.spark_number(0.26));
-        let mut c = SparkShow::new(SparkKind::Blinking);
-        c.scene(1).unwrap();
+        let c = SparkShow::new(SparkKind::Blinking, 1).unwrap();
         let since = OnOff::new(1).on_since(0.0).unwrap();
         assert_eq!(c.spark_number(since + 0.05), c.spark_number(since + 0.15));
         assert_ne!(c.spark_number(since + 0.15), c.spark_number(since + 0.21));
@@ -265,8 +324,7 @@ mod tests {
 
     #[test]
     fn the_spark_joins_the_spheres() {
-        let mut show = SparkShow::new(SparkKind::Single);
-        show.scene(2).unwrap();
+        let show = SparkShow::new(SparkKind::Single, 2).unwrap();
         let bolt = show.bolt_at(0.3).unwrap().unwrap();
         let (a, b) = spark_ends();
         assert_eq!(bolt.segments[0].start, a);

@@ -3,8 +3,8 @@ use std::collections::BTreeSet;
 use glam::Vec2;
 
 use super::{InputEvent, Key, MouseButton};
-use crate::camera::{ActiveCamera, CameraRig, SphericalCamera};
-use crate::scene::{PolygonMode, ViewOptions};
+use crate::logic::camera::{ActiveCamera, CameraRig, SphericalCamera};
+use crate::logic::scene::{PolygonMode, ViewOptions};
 
 /// Rates of the held keys, per second of simulated time.
 pub const ANGLE_RATE: f32 = 1.2;

@@ -3,9 +3,11 @@
 mod projection;
 mod rig;
 mod spherical;
+mod view;
 mod ypr;
 
 pub use projection::Projection;
 pub use rig::{ActiveCamera, CameraRig};
 pub use spherical::SphericalCamera;
+pub use view::CameraView;
 pub use ypr::YawPitchRollCamera;

@@ -3,8 +3,8 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::light::PointLight;
-use crate::material::Material;
+use crate::logic::light::PointLight;
+use crate::logic::material::Material;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]

@@ -1,7 +1,7 @@
 //! Every row of SPEC section 2, as a table.
 
 use super::*;
-use crate::camera::YawPitchRollCamera;
+use crate::logic::camera::YawPitchRollCamera;
 
 fn controls(active: ActiveCamera) -> (Controls, SphericalCamera) {
     let mut c = Controls::new(CameraRig::new(SphericalCamera::new(0.3, 0.4, 10.0)));

@@ -3,7 +3,7 @@
 use winit::event::{MouseButton as WinitButton, MouseScrollDelta};
 use winit::keyboard::{KeyCode, PhysicalKey};
 
-use crate::input::{Key, MouseButton};
+use crate::logic::input::{Key, MouseButton};
 
 /// Pixels of a touchpad scroll that count as one wheel notch.
 const PIXELS_PER_NOTCH: f64 = 40.0;

@@ -1,6 +1,6 @@
 use glam::Vec3;
 
-use crate::camera::SphericalCamera;
+use crate::logic::camera::SphericalCamera;
 
 /// A point light: position and colour (linear intensity).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,12 +1,14 @@
 //! ex1: a dull green plane on xz with four towers of seven shrinking dull blue tori,
-//! each crowned by a dull dark grey sphere.
+//! each crowned by a dull dark grey sphere, lit by three point lights (Blinn-Phong).
+//! The towers scene is shared with ex2 to ex4 (`tower_show`).
 
 use glam::{Mat4, Vec3};
 
-use crate::camera::SphericalCamera;
-use crate::exercise::Exercise;
-use crate::material::palette;
-use crate::scene::Scene;
+use crate::logic::camera::SphericalCamera;
+use crate::logic::material::palette;
+use crate::logic::scene::{ObjectId, Scene};
+use crate::render::{Frame, GpuSetup, RasterPass};
+use crate::shell::{NoFlags, Program, Stage};
 
 pub const TOWER_CENTRES: [Vec3; 4] = [
     Vec3::new(-2.5, 0.0, -2.5),
@@ -67,17 +69,6 @@ pub fn default_camera() -> SphericalCamera {
     SphericalCamera::new(0.35, 0.42, 13.0)
 }
 
-/// Objects per tower: seven rings and the sphere.
-pub const OBJECTS_PER_TOWER: usize = RINGS + 1;
-
-/// The glow level of object `index` of `scene()`: objects are the plane, then for
-/// each tower its rings from the bottom (levels 0 to 6) and its sphere (level 7).
-pub fn level_of(index: usize) -> Option<u32> {
-    let tower_object = index.checked_sub(1)?;
-    (tower_object < TOWER_CENTRES.len() * OBJECTS_PER_TOWER)
-        .then_some((tower_object % OBJECTS_PER_TOWER) as u32)
-}
-
 /// The height of the middle of glow level `level` (a ring's centre, or the spheres').
 pub fn level_height(level: u32) -> f32 {
     match rings().get(level as usize) {
@@ -86,38 +77,67 @@ pub fn level_height(level: u32) -> f32 {
     }
 }
 
-/// The towers scene: plane, 4 x 7 tori and 4 spheres, in the order `level_of` reads.
-pub fn scene() -> anyhow::Result<Scene> {
+/// The towers scene and the glow level of each tower object: level 0 is the bottom
+/// ring of every tower, ..., level 6 the top ring, level 7 the spheres.
+pub struct Towers {
+    pub scene: Scene,
+    pub levels: Vec<(ObjectId, u32)>,
+}
+
+/// The plane, 4 x 7 tori and 4 spheres.
+pub fn towers() -> anyhow::Result<Towers> {
     let mut scene = Scene::new(default_camera());
     let plane = scene.add_mesh(mesh::plane(PLANE_SIZE, 28)?);
     let torus = scene.add_mesh(mesh::torus(MAJOR, MINOR, 48, 20)?);
     let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
     scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
+    let mut levels = Vec::new();
     for centre in TOWER_CENTRES {
-        for ring in rings() {
+        for (level, ring) in rings().into_iter().enumerate() {
             let transform = Mat4::from_translation(centre + Vec3::Y * ring.height)
                 * Mat4::from_scale(Vec3::splat(ring.scale));
-            scene.add(torus, transform, palette::DULL_BLUE);
+            levels.push((
+                scene.add(torus, transform, palette::DULL_BLUE),
+                level as u32,
+            ));
         }
-        scene.add(
-            sphere,
-            Mat4::from_translation(centre + Vec3::Y * sphere_height()),
-            palette::DULL_DARK_GREY,
-        );
+        let top = Mat4::from_translation(centre + Vec3::Y * sphere_height());
+        levels.push((
+            scene.add(sphere, top, palette::DULL_DARK_GREY),
+            RINGS as u32,
+        ));
     }
-    Ok(scene)
+    Ok(Towers { scene, levels })
 }
 
-/// ex1 as a program.
-pub struct Towers;
+/// ex1 as a program: the towers, drawn by the raster pass.
+pub struct Ex1 {
+    scene: Scene,
+}
 
-impl Exercise for Towers {
-    fn name(&self) -> &'static str {
-        "ex1"
+impl Program for Ex1 {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "ex1";
+    const ABOUT: &'static str =
+        "Four towers of stacked tori on a green plane, lit by three point lights";
+
+    fn new(_flags: NoFlags, _seed: u64) -> anyhow::Result<Self> {
+        Ok(Self {
+            scene: towers()?.scene,
+        })
     }
 
-    fn scene(&mut self, _seed: u64) -> anyhow::Result<Scene> {
-        scene()
+    fn stage(&self) -> Stage {
+        Stage::of(&self.scene)
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        Ok(RasterPass::new(setup, &self.scene)?)
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        Ok(pass.record(frame, &self.scene)?)
     }
 }
 
@@ -138,23 +158,25 @@ mod tests {
 
     #[test]
     fn scene_has_every_object() {
-        let s = scene().unwrap();
-        assert_eq!(s.meshes.len(), 3);
-        assert_eq!(s.objects.len(), 1 + 4 * (RINGS + 1));
+        let t = towers().unwrap();
+        assert_eq!(t.scene.meshes().count(), 3);
+        assert_eq!(t.scene.objects().count(), 1 + 4 * (RINGS + 1));
     }
 
     #[test]
     fn levels_match_the_objects() {
-        let s = scene().unwrap();
-        assert_eq!(level_of(0), None, "the plane never glows");
-        for (index, object) in s.objects.iter().enumerate().skip(1) {
-            let level = level_of(index).unwrap();
-            let height = object.transform.w_axis.y;
+        let t = towers().unwrap();
+        assert_eq!(t.levels.len(), 4 * (RINGS + 1), "the plane never glows");
+        for (id, level) in &t.levels {
+            let height = t.scene.object(*id).unwrap().transform.w_axis.y;
             assert!(
-                (height - level_height(level)).abs() < 1e-5,
-                "object {index}"
+                (height - level_height(*level)).abs() < 1e-5,
+                "level {level}"
             );
         }
-        assert_eq!(level_of(s.objects.len()), None);
+        for level in 0..=RINGS as u32 {
+            let count = t.levels.iter().filter(|(_, l)| *l == level).count();
+            assert_eq!(count, TOWER_CENTRES.len(), "level {level}: one per tower");
+        }
     }
 }

@@ -1,0 +1,325 @@
+//! The `bolt` program: any lightning model's bolt as JSON or OBJ lines on stdout.
+//! Its options are a clap struct; the document is serde's rendering of
+//! [`BoltDocument`], whose `params` are the model's own parameter struct.
+
+use clap::{Parser, ValueEnum};
+use glam::Vec3;
+use lightning::{
+    Bolt, BranchingParams, PaperParams, Segment, SparkParams, Sphere, SplineParams, Target,
+};
+use serde::{Deserialize, Serialize};
+
+const AFTER_HELP: &str = "\
+Defaults: model spark from 0,0,0 to 1,0,0 with max angle 60 and mean length 0.01;
+branching adds mean length 0.1, branch probability 0.1, max branch angle 20 and mean
+branch length 0.5; paper uses Table 1 from 0,2,0 to 0,-2,0 (or the nearest --sphere);
+spline follows --control (order 3, resolution 64).
+
+JSON: {\"model\", \"seed\", \"params\", \"segments\": [{\"start\", \"end\", \"depth\",
+\"radius\", \"parent\"}]} with the main channel first and in order; \"params\" holds the
+model's parameters. --budget (default 1000000) caps the segments: a bolt that needs
+more is an error.
+
+Exit codes: 0 success, 1 the bolt could not be written, 2 bad input.";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Model {
+    Spark,
+    Branching,
+    Paper,
+    Spline,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Json,
+    Obj,
+}
+
+/// Control points `X,Y,Z:X,Y,Z:...`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Points(pub Vec<Vec3>);
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "bolt",
+    about = "Prints one lightning bolt of any model on stdout, as JSON or OBJ lines",
+    after_help = AFTER_HELP
+)]
+pub struct BoltArgs {
+    #[arg(long, value_enum, default_value_t = Model::Spark)]
+    pub model: Model,
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = vector)]
+    pub start: Option<Vec3>,
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = vector)]
+    pub end: Option<Vec3>,
+    /// Largest turn of a segment, degrees
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub max_angle: Option<f32>,
+    #[arg(long, value_name = "L", allow_hyphen_values = true)]
+    pub mean_length: Option<f32>,
+    #[arg(long, value_name = "P", allow_hyphen_values = true)]
+    pub branch_prob: Option<f32>,
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub max_branch_angle: Option<f32>,
+    #[arg(long, value_name = "L", allow_hyphen_values = true)]
+    pub mean_branch_length: Option<f32>,
+    /// The spline's control points
+    #[arg(long, value_name = "X,Y,Z:X,Y,Z:...", allow_hyphen_values = true, value_parser = points)]
+    pub control: Option<Points>,
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub order: Option<usize>,
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub resolution: Option<usize>,
+    /// A sphere the paper model may strike (the nearest is struck); repeatable
+    #[arg(long = "sphere", value_name = "X,Y,Z,R", allow_hyphen_values = true, value_parser = sphere)]
+    pub spheres: Vec<Sphere>,
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    pub radius: Option<f32>,
+    /// Regenerate until the branch count is in MIN..=MAX
+    #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true, value_parser = range)]
+    pub branch_range: Option<(usize, usize)>,
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub budget: Option<usize>,
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 0,
+        allow_negative_numbers = true
+    )]
+    pub seed: u64,
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
+}
+
+/// A bolt as the JSON document `bolt` prints and `raytrace` reads:
+/// `{"model", "params", "seed", "segments"}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoltDocument {
+    #[serde(flatten)]
+    pub model: ModelParams,
+    pub seed: u64,
+    pub segments: Vec<Segment>,
+}
+
+/// The model and its parameters, as `"model": NAME, "params": {...}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", content = "params", rename_all = "lowercase")]
+pub enum ModelParams {
+    Spark(SparkParams),
+    Branching(BranchingParams),
+    Paper(PaperParams),
+    Spline(SplineParams),
+}
+
+fn number<T: std::str::FromStr>(text: &str) -> Result<T, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("expected a number, got {text:?}"))
+}
+
+fn vector(text: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!("expected X,Y,Z, got {text:?}"));
+    }
+    let v = parts
+        .iter()
+        .map(|p| number(p))
+        .collect::<Result<Vec<f32>, _>>()?;
+    Ok(Vec3::new(v[0], v[1], v[2]))
+}
+
+fn points(text: &str) -> Result<Points, String> {
+    text.split(':')
+        .map(vector)
+        .collect::<Result<_, _>>()
+        .map(Points)
+}
+
+fn sphere(text: &str) -> Result<Sphere, String> {
+    let v = text
+        .split(',')
+        .map(number)
+        .collect::<Result<Vec<f32>, _>>()?;
+    match v.as_slice() {
+        [x, y, z, r] => Ok(Sphere {
+            centre: Vec3::new(*x, *y, *z),
+            radius: *r,
+        }),
+        _ => Err(format!("expected X,Y,Z,R, got {text:?}")),
+    }
+}
+
+fn range(text: &str) -> Result<(usize, usize), String> {
+    let (a, b) = text
+        .split_once(',')
+        .ok_or_else(|| format!("expected MIN,MAX, got {text:?}"))?;
+    Ok((number(a)?, number(b)?))
+}
+
+impl BoltArgs {
+    fn spark(&self, mean_default: f32) -> SparkParams {
+        let d = SparkParams::default();
+        SparkParams {
+            start: self.start.unwrap_or(d.start),
+            end: self.end.unwrap_or(d.end),
+            max_angle_deg: self.max_angle.unwrap_or(d.max_angle_deg),
+            mean_length: self.mean_length.unwrap_or(mean_default),
+            radius: self.radius.unwrap_or(d.radius),
+            budget: self.budget.unwrap_or(d.budget),
+        }
+    }
+
+    /// The bolt and its parameters for these arguments.
+    pub fn generate(&self) -> Result<BoltDocument, lightning::LightningError> {
+        let (bolt, model) = match self.model {
+            Model::Spark => {
+                let p = self.spark(SparkParams::default().mean_length);
+                (lightning::spark(&p, self.seed)?, ModelParams::Spark(p))
+            }
+            Model::Branching => {
+                let d = BranchingParams::default();
+                let p = BranchingParams {
+                    spark: self.spark(d.spark.mean_length),
+                    branch_probability: self.branch_prob.unwrap_or(d.branch_probability),
+                    max_branch_angle_deg: self.max_branch_angle.unwrap_or(d.max_branch_angle_deg),
+                    mean_branch_length: self.mean_branch_length.unwrap_or(d.mean_branch_length),
+                    branch_range: self.branch_range,
+                    ..d
+                };
+                (
+                    lightning::branching(&p, self.seed)?,
+                    ModelParams::Branching(p),
+                )
+            }
+            Model::Paper => {
+                let p = self.paper();
+                (lightning::paper(&p, self.seed)?, ModelParams::Paper(p))
+            }
+            Model::Spline => {
+                let d = SplineParams::default();
+                let p = SplineParams {
+                    control: self.control.clone().map_or(d.control.clone(), |c| c.0),
+                    order: self.order.unwrap_or(d.order),
+                    resolution: self.resolution.unwrap_or(d.resolution),
+                    mean_segment_length: self.mean_length.unwrap_or(d.mean_segment_length),
+                    branch_probability: self.branch_prob.unwrap_or(d.branch_probability),
+                    mean_branch_length: self.mean_branch_length.unwrap_or(d.mean_branch_length),
+                    radius: self.radius.unwrap_or(d.radius),
+                    branch_range: self.branch_range,
+                    budget: self.budget.unwrap_or(d.budget),
+                    ..d
+                };
+                (lightning::spline(&p, self.seed)?, ModelParams::Spline(p))
+            }
+        };
+        Ok(BoltDocument {
+            model,
+            seed: self.seed,
+            segments: bolt.segments,
+        })
+    }
+
+    fn paper(&self) -> PaperParams {
+        let d = PaperParams::default();
+        let mut leader = d.leader;
+        if let Some(a) = self.max_angle {
+            leader.max_segment_angle_deg = a;
+        }
+        if let Some(l) = self.mean_length {
+            leader.mean_segment_length = l;
+        }
+        if let Some(p) = self.branch_prob {
+            leader.branch_probability = p;
+        }
+        if let Some(a) = self.max_branch_angle {
+            leader.max_branch_angle_deg = a;
+        }
+        if let Some(l) = self.mean_branch_length {
+            leader.mean_branch_length = l;
+        }
+        if let Some(r) = self.radius {
+            leader.radius = r;
+        }
+        let target = match (&self.spheres[..], self.end) {
+            ([], end) => Target::Point(end.unwrap_or(Vec3::new(0.0, -2.0, 0.0))),
+            (spheres, _) => Target::NearestSphere(spheres.to_vec()),
+        };
+        PaperParams {
+            start: self.start.unwrap_or(d.start),
+            target,
+            leader,
+            branch_range: self.branch_range,
+            budget: self.budget.unwrap_or(d.budget),
+            ..d
+        }
+    }
+
+    /// The text to print: the JSON document or OBJ lines, ending in a newline.
+    pub fn text(&self) -> Result<String, lightning::LightningError> {
+        let document = self.generate()?;
+        Ok(match self.format {
+            Format::Obj => Bolt {
+                segments: document.segments,
+            }
+            .to_obj(),
+            Format::Json => {
+                let mut text =
+                    serde_json::to_string(&document).expect("a bolt document always serialises");
+                text.push('\n');
+                text
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(list: &[&str]) -> BoltArgs {
+        BoltArgs::try_parse_from(std::iter::once("bolt").chain(list.iter().copied())).unwrap()
+    }
+
+    #[test]
+    fn the_document_reads_back_as_it_was_written() {
+        for model in ["spark", "branching", "paper", "spline"] {
+            let a = args(&["--model", model, "--seed", "3"]);
+            let text = a.text().unwrap();
+            let back: BoltDocument = serde_json::from_str(&text).unwrap();
+            assert_eq!(back, a.generate().unwrap(), "{model}");
+        }
+    }
+
+    #[test]
+    fn params_keep_their_documented_names() {
+        let json = |list: &[&str]| -> serde_json::Value {
+            serde_json::from_str(&args(list).text().unwrap()).unwrap()
+        };
+        let doc = json(&["--model", "branching"]);
+        for key in [
+            "max_angle",
+            "mean_length",
+            "branch_prob",
+            "max_branch_angle",
+        ] {
+            assert!(
+                doc["params"].get(key).is_some(),
+                "{key} in {}",
+                doc["params"]
+            );
+        }
+        assert_eq!(doc["params"]["mean_length"].to_string(), "0.1");
+        let paper = json(&["--model", "paper", "--sphere", "0,-3,0,0.5"]);
+        assert!(paper["params"]["target"]["nearest_sphere"].is_array());
+    }
+
+    #[test]
+    fn shapes_of_values_are_checked() {
+        assert!(vector("1,2").is_err());
+        assert!(sphere("1,2,3").is_err());
+        assert!(range("3").is_err());
+        assert_eq!(points("0,0,0:1,1,1").unwrap().0.len(), 2);
+    }
+}

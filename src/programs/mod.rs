@@ -1,0 +1,12 @@
+//! The programs, one module each (a family of exercises shares one): the binaries
+//! in `src/bin/` hand them to `shell::run`.
+//!
+//! - ex1 is [`towers`];
+//! - ex2, ex3 and ex4 (the climbing glow and the beams) are [`tower_show`];
+//! - ex5a, ex5b and ex5c are [`sparks`];
+//! - the `bolt` command-line program (no rendering) is [`bolt`].
+
+pub mod bolt;
+pub mod sparks;
+pub mod tower_show;
+pub mod towers;

@@ -1,0 +1,351 @@
+//! The raster pass: draws a `Scene` (its visible objects lit by the three lights,
+//! the frame's line vertices, and the axes and light markers as the view asks) into
+//! the frame's output. Pipelines are built once; the scene's meshes are mirrored on
+//! the GPU and re-uploaded when added or replaced, the old buffers retired to the
+//! frame slots' deletion queue.
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+use gpu::{
+    Blend, Buffer, DescriptorPool, DescriptorSet, DescriptorSetLayout, Device, FRAMES_IN_FLIGHT,
+    FrameBuffer, GraphicsPipeline, GraphicsPipelineDesc, LoadOp, MemoryLocation, PipelineLayout,
+    Recorder, ShaderModule, VertexAttribute, vk,
+};
+use mesh::{LineVertex, Vertex};
+use slotmap::SecondaryMap;
+
+use super::frame::{Frame, GpuSetup};
+use super::gpu_mesh::GpuMesh;
+use super::shaders;
+use super::uniforms::{DrawPush, FrameUniforms};
+use crate::logic::material::Material;
+use crate::logic::scene::{MeshId, PolygonMode, Scene};
+
+/// The solid pipelines, one per polygon mode plus the outline edges, all built at
+/// start-up.
+struct LitPipelines {
+    fill: GraphicsPipeline,
+    line: GraphicsPipeline,
+    point: GraphicsPipeline,
+    /// Line mode pulled towards the camera, so edges win over their own faces.
+    edges: GraphicsPipeline,
+}
+
+impl LitPipelines {
+    fn get(&self, mode: PolygonMode) -> &GraphicsPipeline {
+        match mode {
+            PolygonMode::Fill => &self.fill,
+            PolygonMode::Line => &self.line,
+            PolygonMode::Point => &self.point,
+        }
+    }
+}
+
+const MARKER_RADIUS: f32 = 0.12;
+const AXES_LENGTH: f32 = 3.0;
+/// The x and z axes lie in the ground plane; lifting them a hair keeps them from
+/// z-fighting with it.
+const AXES_LIFT: Mat4 = Mat4::from_cols_array(&[
+    1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.005, 0.0, 1.0,
+]);
+
+pub struct RasterPass {
+    device: Arc<Device>,
+    /// The scene's meshes on the GPU, with the version each was uploaded at.
+    meshes: SecondaryMap<MeshId, (u64, GpuMesh)>,
+    marker: GpuMesh,
+    axes: Buffer,
+    axes_vertex_count: u32,
+    uniforms: Vec<Buffer>,
+    sets: Vec<DescriptorSet>,
+    lines: FrameBuffer<LineVertex>,
+    lit: LitPipelines,
+    line_pipeline: GraphicsPipeline,
+    layout: PipelineLayout,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+}
+
+impl RasterPass {
+    /// Uploads `scene`'s meshes and builds the pipelines for `setup`'s targets.
+    pub fn new(setup: &GpuSetup<'_>, scene: &Scene) -> gpu::Result<Self> {
+        let device = setup.device;
+        let mut meshes = SecondaryMap::new();
+        for (id, entry) in scene.meshes() {
+            meshes.insert(id, (entry.version, GpuMesh::upload(device, &entry.mesh)?));
+        }
+        let marker_mesh = mesh::uv_sphere(MARKER_RADIUS, 16, 8)
+            .map_err(|e| gpu::GpuError::Invalid(e.to_string()))?;
+        let marker = GpuMesh::upload(device, &marker_mesh)?;
+        let axes_lines = mesh::axes(AXES_LENGTH);
+        let axes = Buffer::with_data(
+            device,
+            "axes",
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            &axes_lines,
+        )?;
+
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            &[(
+                0,
+                vk::DescriptorType::UNIFORM_BUFFER,
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            )],
+        )?;
+        let pool = DescriptorPool::new(
+            device,
+            FRAMES_IN_FLIGHT as u32,
+            &[(vk::DescriptorType::UNIFORM_BUFFER, FRAMES_IN_FLIGHT as u32)],
+        )?;
+        let mut uniforms = Vec::new();
+        let mut sets = Vec::new();
+        for _ in 0..FRAMES_IN_FLIGHT {
+            let buffer = Buffer::new(
+                device,
+                "frame uniforms",
+                std::mem::size_of::<FrameUniforms>() as u64,
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+                MemoryLocation::CpuToGpu,
+            )?;
+            let set = pool.allocate(&set_layout)?;
+            pool.write_buffer(set, 0, vk::DescriptorType::UNIFORM_BUFFER, &buffer);
+            uniforms.push(buffer);
+            sets.push(set);
+        }
+        let layout = PipelineLayout::new(
+            device,
+            &[&set_layout],
+            std::mem::size_of::<DrawPush>() as u32,
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+        )?;
+        let (lit, line_pipeline) = pipelines(setup, &layout)?;
+        Ok(Self {
+            device: device.clone(),
+            meshes,
+            marker,
+            axes,
+            axes_vertex_count: axes_lines.len() as u32,
+            uniforms,
+            sets,
+            lines: FrameBuffer::new(
+                device,
+                "dynamic lines",
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+                4096,
+            ),
+            lit,
+            line_pipeline,
+            layout,
+            _pool: pool,
+            _set_layout: set_layout,
+        })
+    }
+
+    /// Bytes of line vertex buffer held per frame in flight (it grows, never shrinks).
+    pub fn line_capacity(&self) -> Vec<u64> {
+        self.lines.capacities()
+    }
+
+    /// Meshes resident on the GPU (the scene's plus the light marker).
+    pub fn mesh_count(&self) -> usize {
+        self.meshes.len() + 1
+    }
+
+    /// Brings the GPU meshes in line with `scene`: uploads new and replaced meshes,
+    /// and retires the buffers of replaced and removed ones to the frame.
+    fn sync_meshes(&mut self, frame: &Frame<'_>, scene: &Scene) -> gpu::Result<()> {
+        for (id, entry) in scene.meshes() {
+            if self
+                .meshes
+                .get(id)
+                .is_some_and(|(v, _)| *v == entry.version)
+            {
+                continue;
+            }
+            let fresh = GpuMesh::mapped(&self.device, &entry.mesh)?;
+            if let Some((_, old)) = self.meshes.insert(id, (entry.version, fresh)) {
+                frame.retire(old);
+            }
+        }
+        let gone: Vec<MeshId> = self
+            .meshes
+            .keys()
+            .filter(|id| scene.mesh(*id).is_none())
+            .collect();
+        for id in gone {
+            if let Some((_, old)) = self.meshes.remove(id) {
+                frame.retire(old);
+            }
+        }
+        Ok(())
+    }
+
+    /// Records the scene as pass "raster": clears the output and depth, draws, and
+    /// leaves the output in `ColorAttachment` use.
+    pub fn record(&mut self, frame: &mut Frame<'_>, scene: &Scene) -> gpu::Result<()> {
+        self.record_with(
+            frame,
+            scene,
+            LoadOp::Clear(scene.clear_color.extend(1.0).to_array()),
+        )
+    }
+
+    /// As `record`, starting from `load` (a scene drawn over an earlier pass's
+    /// colour and depth with `LoadOp::Load`).
+    pub fn record_with(
+        &mut self,
+        frame: &mut Frame<'_>,
+        scene: &Scene,
+        load: LoadOp,
+    ) -> gpu::Result<()> {
+        self.sync_meshes(frame, scene)?;
+        let mut lights = scene.lights;
+        lights.movable = frame.light;
+        let lights = lights.all();
+        let slot = frame.slot;
+        self.uniforms[slot].write(
+            0,
+            &[FrameUniforms::new(
+                frame.camera.view_proj(),
+                frame.camera.eye,
+                lights,
+            )],
+        )?;
+        let lines = if scene.lines.is_empty() {
+            None
+        } else {
+            self.lines.write(slot, &scene.lines)?;
+            self.lines.get(slot)
+        };
+        frame.begin_pass("raster");
+        let recorder = frame.recorder;
+        let view = frame.view;
+        recorder.begin_rendering(frame.targets, frame.output, load);
+        recorder.bind_graphics_set(&self.layout, 0, self.sets[slot]);
+
+        if view.outline {
+            // A flat fill in each object's own colour, its edges drawn over it.
+            recorder.bind_graphics_pipeline(&self.lit.fill);
+            self.draw_objects(recorder, scene, |m| Material::emissive(outline_fill(m)));
+            recorder.bind_graphics_pipeline(&self.lit.edges);
+            self.draw_objects(recorder, scene, |m| Material::emissive(outline_edge(m)));
+        } else {
+            recorder.bind_graphics_pipeline(self.lit.get(view.polygon_mode));
+            self.draw_objects(recorder, scene, |m| *m);
+        }
+        if view.light_markers {
+            recorder.bind_graphics_pipeline(&self.lit.fill);
+            for light in lights {
+                let marker = Material::emissive(light.color / light.color.max_element().max(1e-3));
+                recorder.push_constants(
+                    &self.layout,
+                    &DrawPush::new(Mat4::from_translation(light.position), &marker),
+                );
+                self.marker.draw(recorder);
+            }
+        }
+        if let Some((buffer, count)) = lines {
+            recorder.bind_graphics_pipeline(&self.line_pipeline);
+            recorder.push_constants(
+                &self.layout,
+                &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
+            );
+            recorder.bind_vertex_buffer(buffer);
+            recorder.draw(count as u32, 0);
+        }
+        if view.axes {
+            recorder.bind_graphics_pipeline(&self.line_pipeline);
+            recorder.push_constants(
+                &self.layout,
+                &DrawPush::new(AXES_LIFT, &Material::emissive(Vec3::ONE)),
+            );
+            recorder.bind_vertex_buffer(&self.axes);
+            recorder.draw(self.axes_vertex_count, 0);
+        }
+        recorder.end_rendering();
+        frame.end_pass();
+        Ok(())
+    }
+
+    fn draw_objects(
+        &self,
+        recorder: &Recorder<'_>,
+        scene: &Scene,
+        material: impl Fn(&Material) -> Material,
+    ) {
+        for object in scene.visible_objects() {
+            let Some((_, mesh)) = self.meshes.get(object.mesh) else {
+                continue;
+            };
+            recorder.push_constants(
+                &self.layout,
+                &DrawPush::new(object.transform, &material(&object.material)),
+            );
+            mesh.draw(recorder);
+        }
+    }
+}
+
+/// The lit pipelines (fill, line, point, outline edges) and the line pipeline.
+fn pipelines(
+    setup: &GpuSetup<'_>,
+    layout: &PipelineLayout,
+) -> gpu::Result<(LitPipelines, GraphicsPipeline)> {
+    let device = setup.device;
+    let lit_vert = ShaderModule::new(device, shaders::LIT_VERT)?;
+    let lit_frag = ShaderModule::new(device, shaders::LIT_FRAG)?;
+    let lines_vert = ShaderModule::new(device, shaders::LINES_VERT)?;
+    let lines_frag = ShaderModule::new(device, shaders::LINES_FRAG)?;
+    let attributes = [
+        VertexAttribute {
+            location: 0,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 0,
+        },
+        VertexAttribute {
+            location: 1,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 12,
+        },
+    ];
+    let lit = GraphicsPipelineDesc::new(
+        &lit_vert,
+        &lit_frag,
+        std::mem::size_of::<Vertex>() as u32,
+        &attributes,
+    )
+    .targets(setup.color_format, Some(gpu::DEPTH_FORMAT), setup.samples);
+    let wire = lit
+        .polygon_mode(vk::PolygonMode::LINE)
+        .cull_mode(vk::CullModeFlags::NONE);
+    let lit = LitPipelines {
+        fill: GraphicsPipeline::new(device, layout, &lit)?,
+        line: GraphicsPipeline::new(device, layout, &wire)?,
+        point: GraphicsPipeline::new(device, layout, &wire.polygon_mode(vk::PolygonMode::POINT))?,
+        edges: GraphicsPipeline::new(device, layout, &wire.depth_bias(true))?,
+    };
+    // Line vertices share the lit layout: position at 0, colour at 12.
+    let lines_desc = GraphicsPipelineDesc::new(
+        &lines_vert,
+        &lines_frag,
+        std::mem::size_of::<LineVertex>() as u32,
+        &attributes,
+    )
+    .targets(setup.color_format, Some(gpu::DEPTH_FORMAT), setup.samples)
+    .topology(vk::PrimitiveTopology::LINE_LIST)
+    .cull_mode(vk::CullModeFlags::NONE)
+    .blend(Blend::Opaque);
+    Ok((lit, GraphicsPipeline::new(device, layout, &lines_desc)?))
+}
+
+/// The flat colour of an object in outline mode: its diffuse colour, unlit.
+pub fn outline_fill(material: &Material) -> Vec3 {
+    material.diffuse * 0.8 + material.emission
+}
+
+/// The colour of an object's edges in outline mode: a lighter shade of its own.
+pub fn outline_edge(material: &Material) -> Vec3 {
+    (material.diffuse * 2.2 + Vec3::splat(0.12)).min(Vec3::ONE)
+}

@@ -1,0 +1,20 @@
+//! The app shell: the command line, the program interface, the one frame loop over
+//! its two outputs (an offscreen image or a window's swapchain), the session of
+//! controls and script, and the headless, benchmark and windowed runs.
+
+pub mod benchmark;
+pub mod cli;
+pub mod context;
+pub mod frame_loop;
+pub mod headless;
+pub mod offscreen;
+pub mod png;
+pub mod program;
+pub mod run;
+pub mod screenshot;
+pub mod session;
+pub mod window;
+pub mod window_keys;
+
+pub use program::{InputContext, NoFlags, Program, Stage};
+pub use run::run;

@@ -1,0 +1,84 @@
+//! The program interface: what a program is to the frame loop. Every binary is one
+//! type implementing [`Program`] handed to [`crate::shell::run`], which parses its
+//! flags, then runs it in a window, headless to PNG or as a benchmark.
+//!
+//! The calls, in order: `new` (pure: flags and seed, no GPU), `build` (its passes on
+//! the device), then each frame `input` for every event before the camera controls
+//! see it, `update` to the simulated time, and `record`. `resize` follows a change
+//! of the output's size.
+
+use crate::logic::camera::{CameraView, SphericalCamera};
+use crate::logic::input::InputEvent;
+use crate::logic::scene::Scene;
+use crate::render::{Frame, GpuSetup};
+
+/// Where the camera controls start: the spherical camera and the movable light's own
+/// spherical camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stage {
+    pub camera: SphericalCamera,
+    pub light: SphericalCamera,
+}
+
+impl Stage {
+    /// The starting camera and light of `scene`.
+    pub fn of(scene: &Scene) -> Self {
+        Self {
+            camera: scene.camera,
+            light: scene.lights.movable,
+        }
+    }
+}
+
+/// What a program's `input` may look at: the camera of the current frame and the
+/// output's size in pixels (to turn a cursor position into a ray).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputContext {
+    pub camera: CameraView,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// A program with no flags of its own.
+#[derive(clap::Args, Clone, Debug, Default, PartialEq)]
+pub struct NoFlags {}
+
+pub trait Program: Sized {
+    /// The program's own command-line flags, parsed beside the common ones.
+    type Flags: clap::Args + clap::FromArgMatches;
+    /// Its GPU resources and passes.
+    type Gpu;
+
+    /// Short name used in window titles, file names and `--help` (`ex1`).
+    const NAME: &'static str;
+    /// One line for `--help`.
+    const ABOUT: &'static str;
+
+    /// The program's state for `flags` and `seed`. Bad parameters are errors here,
+    /// before anything is rendered (exit code 2).
+    fn new(flags: Self::Flags, seed: u64) -> anyhow::Result<Self>;
+
+    /// Where the camera controls start.
+    fn stage(&self) -> Stage;
+
+    /// Builds the program's passes and resources on `setup.device`.
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<Self::Gpu>;
+
+    /// The output changed size (the device is idle): rebuild size-dependent images.
+    fn resize(&self, _gpu: &mut Self::Gpu, _setup: &GpuSetup<'_>) -> anyhow::Result<()> {
+        Ok(())
+    }
+
+    /// Sees every input event before the camera controls; returns true when it used
+    /// the event, which the controls then do not see.
+    fn input(&mut self, _event: &InputEvent, _context: &InputContext) -> bool {
+        false
+    }
+
+    /// Moves the program to simulated time `time` (seconds from the start). All that
+    /// is animated is a function of time and seed, never of the frame count.
+    fn update(&mut self, _time: f64) {}
+
+    /// Records the frame; leaves `frame.output` in `ColorAttachment` use.
+    fn record(&mut self, gpu: &mut Self::Gpu, frame: &mut Frame<'_>) -> anyhow::Result<()>;
+}

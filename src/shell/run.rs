@@ -1,0 +1,113 @@
+//! The entry every binary calls: parse the command line, build the program, then
+//! run it in a window, headless to PNG, or as a benchmark. Exit codes: 0 success,
+//! 1 runtime error (no Vulkan, no display, I/O), 2 bad input (arguments, script
+//! files, parameters), 3 the validation layer reported something.
+
+use std::process::ExitCode;
+
+use anyhow::Context;
+use gpu::ValidationLog;
+
+use crate::logic::input::{Script, ScriptError};
+use crate::shell::cli::{self, Common};
+use crate::shell::context::Validation;
+use crate::shell::program::Program;
+use crate::shell::{benchmark, headless, screenshot, window};
+
+/// The validation layer said something: exit code 3.
+#[derive(Debug, thiserror::Error)]
+#[error("the Vulkan validation layer reported {count} message(s); first: {first}")]
+pub struct ValidationFailed {
+    pub count: u32,
+    pub first: String,
+}
+
+/// The program refused its parameters: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0:#}")]
+pub struct BadParameters(anyhow::Error);
+
+/// Runs program `P` with the process's arguments.
+pub fn run<P: Program>() -> ExitCode {
+    let name = P::NAME;
+    let (common, flags) = match cli::parse::<P::Flags>(name, P::ABOUT, std::env::args().skip(1)) {
+        Ok(parsed) => parsed,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    let result = P::new(flags, common.seed)
+        .map_err(|e| BadParameters(e).into())
+        .and_then(|program| run_program(program, &common));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{name}: error: {e:#}");
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+fn exit_code(e: &anyhow::Error) -> u8 {
+    if e.is::<ValidationFailed>() {
+        3
+    } else if e.is::<ScriptError>() || e.is::<BadParameters>() {
+        2
+    } else {
+        1
+    }
+}
+
+/// Runs a program already built from its flags, in the mode `common` asks for.
+pub fn run_program<P: Program>(program: P, common: &Common) -> anyhow::Result<()> {
+    let script = load_script(common)?;
+    if common.benchmark {
+        println!(
+            "{}",
+            benchmark::run(program, common, Validation::from_env())?
+        );
+        Ok(())
+    } else if common.headless {
+        write_headless(program, common, script)
+    } else {
+        window::run(program, common, script)
+    }
+}
+
+/// The `--script` file, parsed before anything is rendered.
+pub fn load_script(common: &Common) -> anyhow::Result<Script> {
+    Ok(match &common.script {
+        Some(path) => Script::load(path)?,
+        None => Script::default(),
+    })
+}
+
+/// An error if the validation layer said anything.
+pub fn check_validation(log: &ValidationLog) -> anyhow::Result<()> {
+    match log.count() {
+        0 => Ok(()),
+        count => Err(ValidationFailed {
+            count,
+            first: log.messages().first().cloned().unwrap_or_default(),
+        }
+        .into()),
+    }
+}
+
+fn write_headless<P: Program>(program: P, common: &Common, script: Script) -> anyhow::Result<()> {
+    let out = common.frames_dir();
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let log = headless::render(program, common, script, Validation::from_env(), |frame| {
+        let path = screenshot::frame_path(&out, P::NAME, frame.index);
+        let image = frame.image;
+        crate::shell::png::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
+        println!("{}", path.display());
+        if frame.screenshot {
+            let shot = screenshot::write_next(&common.screenshot_dir(), P::NAME, image)?;
+            println!("screenshot: {}", shot.display());
+        }
+        Ok(())
+    })?;
+    check_validation(&log)
+}

@@ -1,0 +1,470 @@
+//! The windowed run: a winit window whose swapchain is the frame loop's output,
+//! recreated on resize (lavapipe never reports OUT_OF_DATE on resize, so the window's
+//! resize event is acted on too) and after a suboptimal acquire or present; nothing
+//! rendered while the window has no area; a frame limiter for the 60 FPS cap (FIFO is
+//! not vsync-limited under Xvfb); F12 reads the presented frame back when its slot
+//! comes round again, with no wait.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, bail};
+use gpu::{
+    Acquired, Device, Frames, ImageHandle, ImageUse, PresentPreference, Semaphore, Surface,
+    Swapchain, ValidationLog, vk,
+};
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::{Window, WindowId};
+
+use crate::logic::input::{AppCommand, InputEvent, Script};
+use crate::shell::cli::Common;
+use crate::shell::context;
+use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Output};
+use crate::shell::program::Program;
+use crate::shell::session::Session;
+use crate::shell::{screenshot, window_keys};
+
+const TITLE_INTERVAL: Duration = Duration::from_millis(500);
+const CAPPED_FRAME: Duration = Duration::from_nanos(1_000_000_000 / 60);
+/// The format asked of a window's swapchain (the surface may give another).
+const WINDOW_FORMAT: vk::Format = vk::Format::B8G8R8A8_SRGB;
+
+/// Runs `program` in a window until Escape, the window closes or `--frames` frames
+/// are presented.
+pub fn run<P: Program>(program: P, common: &Common, script: Script) -> anyhow::Result<()> {
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
+    let headless_hint = format!(
+        "run it headless instead: {} --headless --out DIR (PNG frames)",
+        P::NAME
+    );
+    if !has_display {
+        bail!("no display found (neither DISPLAY nor WAYLAND_DISPLAY is set); {headless_hint}");
+    }
+    let event_loop =
+        EventLoop::new().with_context(|| format!("cannot open the display; {headless_hint}"))?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App {
+        session: Session::new(program, common.at, script),
+        common,
+        state: None,
+        error: None,
+        log: None,
+        started: Instant::now(),
+        last_frame: None,
+        frames_presented: 0,
+        screenshots: Vec::new(),
+        title: TitleStats::default(),
+    };
+    event_loop.run_app(&mut app)?;
+    app.state = None;
+    if let Some(e) = app.error {
+        return Err(e);
+    }
+    match &app.log {
+        Some(log) => crate::shell::run::check_validation(log),
+        None => Ok(()),
+    }
+}
+
+struct App<'a, P: Program> {
+    session: Session<P>,
+    common: &'a Common,
+    state: Option<WindowState<P>>,
+    error: Option<anyhow::Error>,
+    log: Option<Arc<ValidationLog>>,
+    started: Instant,
+    last_frame: Option<Instant>,
+    frames_presented: u32,
+    /// Serials of the frames F12 asked for, not yet read back.
+    screenshots: Vec<u64>,
+    title: TitleStats,
+}
+
+impl<P: Program> App<'_, P> {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: anyhow::Error) {
+        self.error.get_or_insert(error);
+        event_loop.exit();
+    }
+
+    fn command(&mut self, event_loop: &ActiveEventLoop, command: AppCommand) {
+        match command {
+            AppCommand::Quit => event_loop.exit(),
+            AppCommand::Screenshot => {
+                if let Some(state) = self.state.as_mut() {
+                    state.screenshot_requested = true;
+                }
+            }
+            AppCommand::FpsCap(capped) => {
+                if let Some(state) = self.state.as_mut() {
+                    state.output.present = if capped {
+                        PresentPreference::Fifo
+                    } else {
+                        PresentPreference::Unlimited
+                    };
+                    state.output.needs_recreate = true;
+                }
+            }
+        }
+    }
+
+    fn size(&self) -> (u32, u32) {
+        match &self.state {
+            Some(state) => {
+                let size = state.window.inner_size();
+                (size.width.max(1), size.height.max(1))
+            }
+            None => (self.common.width(), self.common.height()),
+        }
+    }
+
+    /// Screenshots among `finished` frames are written out.
+    fn deliver(&mut self, finished: Vec<Finished>) -> anyhow::Result<()> {
+        for frame in finished {
+            let Some(image) = frame.image else {
+                continue;
+            };
+            self.screenshots.retain(|s| *s != frame.serial);
+            let dir = self.common.screenshot_dir();
+            let path = screenshot::write_next(&dir, P::NAME, &image)?;
+            println!("screenshot: {}", path.display());
+        }
+        Ok(())
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        if self.session.controls.fps_cap
+            && let Some(last) = self.last_frame
+        {
+            let next = last + CAPPED_FRAME;
+            let now = Instant::now();
+            if next > now {
+                std::thread::sleep(next - now);
+            }
+        }
+        let frame_started = Instant::now();
+        let frame_time = self.last_frame.map(|l| frame_started - l);
+        self.last_frame = Some(frame_started);
+
+        let (width, height) = self.size();
+        for command in self
+            .session
+            .advance_to(self.started.elapsed().as_secs_f64(), width, height)
+        {
+            self.command(event_loop, command);
+        }
+        let Some(state) = self.state.as_mut() else {
+            return Ok(());
+        };
+        let finished = state.recreate_if_needed(&self.session.program)?;
+        let extent = state.frame_loop.extent();
+        let view = FrameView {
+            camera: self.session.camera_view(extent.width, extent.height),
+            light: self.session.light,
+            view: self.session.controls.view,
+        };
+        let readback = std::mem::take(&mut state.screenshot_requested);
+        let step = state.frame_loop.frame(
+            &mut self.session.program,
+            &mut state.output,
+            &view,
+            readback,
+        )?;
+        if step.submitted.is_none() && state.output.swapchain.is_none() {
+            // Minimised: wait for a resize rather than spinning.
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let presented = step.submitted.is_some();
+        if let (Some(serial), true) = (step.submitted, readback) {
+            self.screenshots.push(serial);
+        }
+        let window = state.window.clone();
+        self.deliver(finished.into_iter().chain(step.finished).collect())?;
+        if presented {
+            self.frames_presented += 1;
+            if let Some(stats) = frame_time.and_then(|t| self.title.frame(t)) {
+                let camera = self.session.controls.rig.name();
+                window.set_title(&format!("{} | {camera} | {stats}", P::NAME));
+            }
+            if self
+                .common
+                .frames
+                .is_some_and(|n| self.frames_presented >= n)
+            {
+                event_loop.exit();
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads back the screenshots still in flight before the window goes.
+    fn close(&mut self) -> anyhow::Result<()> {
+        if let Some(state) = self.state.as_mut() {
+            let finished = state.frame_loop.finish()?;
+            self.deliver(finished)?;
+        }
+        Ok(())
+    }
+}
+
+impl<P: Program> ApplicationHandler for App<'_, P> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_some() {
+            return;
+        }
+        let attributes = Window::default_attributes()
+            .with_title(P::NAME)
+            .with_inner_size(PhysicalSize::new(self.common.width(), self.common.height()));
+        let result = event_loop
+            .create_window(attributes)
+            .context("creating the window")
+            .and_then(|window| WindowState::new(Arc::new(window), &self.session.program));
+        match result {
+            Ok(state) => {
+                self.log = Some(state.log.clone());
+                self.state = Some(state);
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let input = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                None
+            }
+            WindowEvent::Resized(_) => {
+                if let Some(state) = self.state.as_mut() {
+                    state.output.needs_recreate = true;
+                }
+                None
+            }
+            WindowEvent::Focused(false) => {
+                self.session.controls.release_all();
+                None
+            }
+            WindowEvent::KeyboardInput { event, .. } => {
+                window_keys::key(event.physical_key).map(|key| {
+                    if event.state == ElementState::Pressed {
+                        InputEvent::KeyDown(key)
+                    } else {
+                        InputEvent::KeyUp(key)
+                    }
+                })
+            }
+            WindowEvent::CursorMoved { position, .. } => Some(InputEvent::MouseMove {
+                x: position.x as f32,
+                y: position.y as f32,
+            }),
+            WindowEvent::MouseInput { state, button, .. } => {
+                window_keys::button(button).map(|button| InputEvent::Button {
+                    button,
+                    pressed: state == ElementState::Pressed,
+                })
+            }
+            WindowEvent::MouseWheel { delta, .. } => Some(InputEvent::Wheel {
+                dy: window_keys::wheel(delta),
+            }),
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.redraw(event_loop) {
+                    self.fail(event_loop, e);
+                }
+                None
+            }
+            _ => None,
+        };
+        let (width, height) = self.size();
+        if let Some(command) = input.and_then(|e| self.session.handle(e, width, height)) {
+            self.command(event_loop, command);
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(state) = &self.state {
+            state.window.request_redraw();
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Err(e) = self.close() {
+            self.error.get_or_insert(e);
+        }
+    }
+}
+
+/// Frames per second and frame time, averaged over about half a second.
+#[derive(Default)]
+struct TitleStats {
+    since: Option<Instant>,
+    frames: u32,
+    total: Duration,
+}
+
+impl TitleStats {
+    fn frame(&mut self, frame_time: Duration) -> Option<String> {
+        let since = *self.since.get_or_insert_with(Instant::now);
+        self.frames += 1;
+        self.total += frame_time;
+        if since.elapsed() < TITLE_INTERVAL {
+            return None;
+        }
+        let mean = self.total.as_secs_f64() / f64::from(self.frames);
+        *self = Self::default();
+        Some(format!("{:.1} FPS | {:.2} ms", 1.0 / mean, mean * 1000.0))
+    }
+}
+
+/// A window's swapchain as the frame loop's output. `None` while the window has no
+/// area.
+struct SwapchainOutput {
+    swapchain: Option<Swapchain>,
+    surface: Surface,
+    device: Arc<Device>,
+    window: Arc<Window>,
+    present: PresentPreference,
+    needs_recreate: bool,
+    format: vk::Format,
+}
+
+impl SwapchainOutput {
+    fn extent(&self) -> vk::Extent2D {
+        let size = self.window.inner_size();
+        vk::Extent2D {
+            width: size.width,
+            height: size.height,
+        }
+    }
+
+    /// A new swapchain for the window's size; the device is idle.
+    fn recreate(&mut self) -> anyhow::Result<()> {
+        let swapchain = Swapchain::new(
+            &self.device,
+            &self.surface,
+            self.extent(),
+            self.present,
+            self.swapchain.as_ref(),
+        )?;
+        self.swapchain = swapchain;
+        if let Some(s) = &self.swapchain {
+            self.format = s.format();
+        }
+        Ok(())
+    }
+}
+
+impl Output for SwapchainOutput {
+    fn format(&self) -> vk::Format {
+        self.format
+    }
+
+    fn extent(&self) -> vk::Extent2D {
+        self.swapchain
+            .as_ref()
+            .map_or_else(|| SwapchainOutput::extent(self), Swapchain::extent)
+    }
+
+    fn final_use(&self) -> ImageUse {
+        ImageUse::Present
+    }
+
+    fn acquire(
+        &mut self,
+        _slot: usize,
+        acquired: &Semaphore,
+    ) -> anyhow::Result<Option<(u32, ImageHandle)>> {
+        let Some(swapchain) = &self.swapchain else {
+            return Ok(None);
+        };
+        match swapchain.acquire(acquired)? {
+            Acquired::Image { index, recreate } => {
+                self.needs_recreate |= recreate;
+                Ok(Some((index, swapchain.image(index))))
+            }
+            Acquired::OutOfDate => {
+                self.needs_recreate = true;
+                Ok(None)
+            }
+        }
+    }
+
+    fn submit(&mut self, frames: &mut Frames, index: u32) -> anyhow::Result<()> {
+        let swapchain = self
+            .swapchain
+            .as_ref()
+            .context("submitting with no swapchain")?;
+        frames.submit(true, Some(swapchain.render_finished(index)))?;
+        if swapchain.present(index)? {
+            self.needs_recreate = true;
+        }
+        Ok(())
+    }
+}
+
+/// Everything tied to the window. Fields drop in order: the frame loop (which waits
+/// for the GPU), then the swapchain before its surface, and the window last.
+struct WindowState<P: Program> {
+    frame_loop: FrameLoop<P>,
+    output: SwapchainOutput,
+    log: Arc<ValidationLog>,
+    window: Arc<Window>,
+    screenshot_requested: bool,
+}
+
+impl<P: Program> WindowState<P> {
+    fn new(window: Arc<Window>, program: &P) -> anyhow::Result<Self> {
+        let instance = context::create_instance(
+            Surface::required_extensions(window.as_ref())?,
+            context::Validation::from_env(),
+        )?;
+        let log = instance.validation_log().clone();
+        let surface = Surface::new(&instance, window.as_ref())?;
+        let device = Device::new(&instance, Some(&surface))?;
+        let mut output = SwapchainOutput {
+            swapchain: None,
+            surface,
+            device: device.clone(),
+            window: window.clone(),
+            present: PresentPreference::Fifo,
+            needs_recreate: false,
+            format: WINDOW_FORMAT,
+        };
+        output.recreate()?;
+        let samples = context::msaa_samples(&device, None);
+        let extent = Output::extent(&output);
+        let extent = vk::Extent2D {
+            width: extent.width.max(1),
+            height: extent.height.max(1),
+        };
+        let frame_loop = FrameLoop::new(&device, program, output.format, extent, samples)?;
+        Ok(Self {
+            frame_loop,
+            output,
+            log,
+            window,
+            screenshot_requested: false,
+        })
+    }
+
+    /// Recreates the swapchain and the targets when a resize, F4 or a suboptimal or
+    /// out-of-date swapchain asked for it. Returns the frames finished on the way.
+    fn recreate_if_needed(&mut self, program: &P) -> anyhow::Result<Vec<Finished>> {
+        if !std::mem::take(&mut self.output.needs_recreate) {
+            return Ok(Vec::new());
+        }
+        let finished = self.frame_loop.finish()?;
+        self.frame_loop.device().wait_idle()?;
+        self.output.recreate()?;
+        let mut more = Vec::new();
+        if let Some(swapchain) = &self.output.swapchain
+            && swapchain.extent() != self.frame_loop.extent()
+        {
+            more = self.frame_loop.resize(program, swapchain.extent())?;
+        }
+        Ok(finished.into_iter().chain(more).collect())
+    }
+}
