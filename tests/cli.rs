@@ -227,3 +227,29 @@ fn a_scripted_headless_run_takes_screenshots_and_stops_on_escape() {
     assert!(printed.contains("screenshot: "), "{printed}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn benchmark_prints_its_table_and_summary_line() {
+    let out = ex1(&["--benchmark", "--frames", "12", "--size", "64x48"]);
+    let err = stderr(&out);
+    if out.status.code() == Some(1) && err.contains("Vulkan") && std::env::var("CI").is_err() {
+        return eprintln!("skipping: {err}");
+    }
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let printed = String::from_utf8_lossy(&out.stdout);
+    assert!(printed.contains("| wall (frame to frame) |"), "{printed}");
+    let last = printed.lines().last().unwrap();
+    let values: Vec<f64> = last
+        .split(' ')
+        .map(|field| {
+            let (_, value) = field.split_once('=').expect("key=value");
+            value.parse().expect("a number")
+        })
+        .collect();
+    assert!(
+        last.starts_with("frame_ms=") && last.contains(" gpu_ms=") && last.contains(" cpu_ms=")
+    );
+    assert_eq!(values.len(), 3, "{last}");
+    assert!(values[0] > 0.0 && values[2] > 0.0, "{last}");
+    assert!(!err.contains("validation"), "{err}");
+}

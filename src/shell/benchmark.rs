@@ -90,7 +90,9 @@ impl Samples {
 pub struct Benchmark<P: Program> {
     headless: Headless<P>,
     last: Option<Instant>,
+    /// Frames (by serial) dropped as warm-up.
     warmup: u32,
+    steps: u32,
     pub samples: Samples,
 }
 
@@ -106,37 +108,39 @@ impl<P: Program> Benchmark<P> {
             headless: Headless::new(program, common, Script::default(), validation, samples)?,
             last: None,
             warmup,
+            steps: 0,
             samples: Samples::default(),
         })
     }
 
     /// Renders `frames` more frames; frames after the warm-up are measured. A block
     /// ends with the frames in flight finished, so the next block (of this or another
-    /// configuration) starts on an idle device.
+    /// configuration) starts on an idle device; its first frame has no wall time.
     pub fn run(&mut self, frames: u32) -> anyhow::Result<()> {
         self.last = None;
         for _ in 0..frames {
             let (_, step) = self.headless.step(false)?;
             let now = Instant::now();
-            let measuring = self.warmup == 0;
-            self.warmup = self.warmup.saturating_sub(1);
-            if let Some(finished) = step.and_then(|s| s.finished)
-                && measuring
-            {
-                self.samples.add(&finished);
+            if let Some(finished) = step.and_then(|s| s.finished) {
+                self.add(&finished);
             }
             if let Some(last) = self.last.replace(now)
-                && measuring
+                && self.steps >= self.warmup
             {
                 self.samples.wall.push(now - last);
             }
+            self.steps += 1;
         }
         for finished in self.headless.finish()? {
-            if self.warmup == 0 {
-                self.samples.add(&finished);
-            }
+            self.add(&finished);
         }
         Ok(())
+    }
+
+    fn add(&mut self, finished: &Finished) {
+        if finished.serial >= u64::from(self.warmup) {
+            self.samples.add(finished);
+        }
     }
 
     pub fn headless(&self) -> &Headless<P> {

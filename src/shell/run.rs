@@ -37,6 +37,7 @@ pub fn run<P: Program>() -> ExitCode {
             return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
         }
     };
+    init_logging();
     let result = P::new(flags, common.seed)
         .map_err(|e| BadParameters(e).into())
         .and_then(|program| run_program(program, &common));
@@ -46,6 +47,17 @@ pub fn run<P: Program>() -> ExitCode {
             eprintln!("{name}: error: {e:#}");
             ExitCode::from(exit_code(&e))
         }
+    }
+}
+
+/// With validation on, warnings of the libraries below (gpu-allocator's leak report
+/// among them) go to stderr through the `log` crate; `RUST_LOG` sets the level.
+fn init_logging() {
+    if Validation::from_env() != Validation::Off {
+        let _ = env_logger::Builder::new()
+            .filter_level(log::LevelFilter::Warn)
+            .parse_default_env()
+            .try_init();
     }
 }
 

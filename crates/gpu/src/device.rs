@@ -29,6 +29,8 @@ pub struct DeviceInfo {
     pub max_compute_workgroup_invocations: u32,
     /// The most workgroups one dispatch may have along x, y and z.
     pub max_compute_workgroup_count: [u32; 3],
+    /// Fragment shaders may write storage images and buffers (enabled when offered).
+    pub fragment_stores: bool,
 }
 
 /// The logical device, its one graphics+compute queue and the memory allocator.
@@ -110,7 +112,9 @@ impl Device {
         // Swapchains only for windows: a headless instance has no surface extension.
         let extensions: &[*const i8] = if presents { &extensions } else { &[] };
 
-        let core = vk::PhysicalDeviceFeatures::default().fill_mode_non_solid(true);
+        let core = vk::PhysicalDeviceFeatures::default()
+            .fill_mode_non_solid(true)
+            .fragment_stores_and_atomics(info.fragment_stores);
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true)
@@ -407,6 +411,7 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         max_compute_workgroup_size: limits.max_compute_work_group_size,
         max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
         max_compute_workgroup_count: limits.max_compute_work_group_count,
+        fragment_stores: core.fragment_stores_and_atomics != 0,
     })
 }
 

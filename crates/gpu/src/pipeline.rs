@@ -186,11 +186,17 @@ impl GraphicsPipeline {
                 .module(desc.fragment.raw)
                 .name(c"main"),
         ];
-        let bindings = [vk::VertexInputBindingDescription {
+        // No attributes: a pass that makes its vertices in the shader (full-screen).
+        let binding = [vk::VertexInputBindingDescription {
             binding: 0,
             stride: desc.vertex_stride,
             input_rate: vk::VertexInputRate::VERTEX,
         }];
+        let bindings: &[_] = if desc.attributes.is_empty() {
+            &[]
+        } else {
+            &binding
+        };
         let attributes: Vec<_> = desc
             .attributes
             .iter()
@@ -202,7 +208,7 @@ impl GraphicsPipeline {
             })
             .collect();
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-            .vertex_binding_descriptions(&bindings)
+            .vertex_binding_descriptions(bindings)
             .vertex_attribute_descriptions(&attributes);
         let input_assembly =
             vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);

@@ -1,0 +1,522 @@
+//! The gpu crate's building blocks on the real driver (lavapipe in CI) with the
+//! validation layer and its synchronization validation on: buffer and memory
+//! barriers, storage and sampled images in compute and fragment shaders, samplers,
+//! 2-D and 3-D uploads, load-op passes, growing per-frame buffers, deferred deletion,
+//! named pass timings and the compute limits. Each test requires the layer to stay
+//! silent; one shows that it does speak up when a barrier is missing.
+
+mod support;
+
+use std::sync::Arc;
+
+use frankenlab::render::shaders;
+use frankenlab::shell::context::{self, Validation};
+use gpu::{
+    Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, FrameBuffer,
+    Frames, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp,
+    MemoryLocation, PassTimer, PipelineLayout, Readback, RenderTargets, Sampler, SamplerDesc,
+    ShaderModule, ValidationLog, vk,
+};
+
+struct Gpu {
+    device: Arc<Device>,
+    log: Arc<ValidationLog>,
+}
+
+impl Gpu {
+    fn new() -> Option<Self> {
+        if !support::vulkan_available() {
+            return None;
+        }
+        let instance = context::create_instance(Vec::new(), Validation::Required).unwrap();
+        let log = instance.validation_log().clone();
+        let device = Device::new(&instance, None).unwrap();
+        Some(Self { device, log })
+    }
+
+    /// Drops the device and returns the log, leak reports included.
+    fn finish(self) -> Arc<ValidationLog> {
+        drop(self.device);
+        self.log
+    }
+
+    fn assert_silent(self) {
+        let log = self.finish();
+        assert_eq!(log.count(), 0, "validation: {:#?}", log.messages());
+    }
+}
+
+const COUNT: u32 = 256;
+
+/// The fill shader's pipeline over one storage buffer.
+struct Fill {
+    pipeline: ComputePipeline,
+    layout: PipelineLayout,
+    set: gpu::DescriptorSet,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+}
+
+impl Fill {
+    fn new(device: &Arc<Device>, buffer: &Buffer) -> Self {
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            &[(
+                0,
+                vk::DescriptorType::STORAGE_BUFFER,
+                vk::ShaderStageFlags::COMPUTE,
+            )],
+        )
+        .unwrap();
+        let pool =
+            DescriptorPool::new(device, 1, &[(vk::DescriptorType::STORAGE_BUFFER, 1)]).unwrap();
+        let set = pool.allocate(&set_layout).unwrap();
+        pool.write_buffer(set, 0, vk::DescriptorType::STORAGE_BUFFER, buffer);
+        let layout =
+            PipelineLayout::new(device, &[&set_layout], 12, vk::ShaderStageFlags::COMPUTE).unwrap();
+        let shader = ShaderModule::new(device, shaders::CHECK_FILL_COMP).unwrap();
+        Self {
+            pipeline: ComputePipeline::new(device, &layout, &shader).unwrap(),
+            layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+        }
+    }
+
+    fn dispatch(&self, r: &gpu::Recorder<'_>, mode: u32) {
+        r.bind_compute_pipeline(&self.pipeline);
+        r.bind_compute_set(&self.layout, 0, self.set);
+        r.push_constants(&self.layout, &[COUNT, 3, mode]);
+        r.dispatch(COUNT / 64, 1, 1);
+    }
+}
+
+fn storage_buffer(device: &Arc<Device>) -> Buffer {
+    Buffer::new(
+        device,
+        "values",
+        u64::from(COUNT) * 4,
+        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC,
+        MemoryLocation::GpuOnly,
+    )
+    .unwrap()
+}
+
+fn host_buffer(device: &Arc<Device>, bytes: u64, usage: vk::BufferUsageFlags) -> Buffer {
+    Buffer::new(device, "host copy", bytes, usage, MemoryLocation::GpuToCpu).unwrap()
+}
+
+fn words(buffer: &Buffer) -> Vec<u32> {
+    bytemuck::cast_slice(&buffer.mapped().unwrap()[..(COUNT * 4) as usize]).to_vec()
+}
+
+#[test]
+fn compute_writes_reach_a_later_dispatch_and_the_host_through_barriers() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let values = storage_buffer(device);
+    let host = host_buffer(
+        device,
+        u64::from(COUNT) * 4,
+        vk::BufferUsageFlags::TRANSFER_DST,
+    );
+    let fill = Fill::new(device, &values);
+    device
+        .immediate_submit(|r| {
+            fill.dispatch(r, 0);
+            r.buffer_barrier(&values, Access::ComputeWrite, Access::ComputeWrite);
+            fill.dispatch(r, 1);
+            r.buffer_barrier(&values, Access::ComputeWrite, Access::TransferRead);
+            r.copy_buffer(&values, &host, u64::from(COUNT) * 4);
+            r.memory_barrier(Access::TransferWrite, Access::HostRead);
+        })
+        .unwrap();
+    let expected: Vec<u32> = (0..COUNT).map(|i| (i * 3 + 1) * 2).collect();
+    assert_eq!(words(&host), expected);
+    drop((fill, values, host));
+    gpu.assert_silent();
+}
+
+/// The zero the other tests check means something: with the barrier between a
+/// dispatch and the copy of what it wrote left out, synchronization validation
+/// reports the hazard.
+#[test]
+fn synchronization_validation_reports_a_missing_barrier() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let values = storage_buffer(device);
+    let host = host_buffer(
+        device,
+        u64::from(COUNT) * 4,
+        vk::BufferUsageFlags::TRANSFER_DST,
+    );
+    let fill = Fill::new(device, &values);
+    device
+        .immediate_submit(|r| {
+            fill.dispatch(r, 0);
+            r.copy_buffer(&values, &host, u64::from(COUNT) * 4);
+        })
+        .unwrap();
+    drop((fill, values, host));
+    let log = gpu.finish();
+    assert!(
+        log.messages().iter().any(|m| m.contains("SYNC-HAZARD")),
+        "no hazard reported: {:#?}",
+        log.messages()
+    );
+}
+
+fn texels(count: usize, salt: u8) -> Vec<u8> {
+    (0..count * 4)
+        .map(|i| (i as u8).wrapping_mul(7).wrapping_add(salt))
+        .collect()
+}
+
+fn sampled_image(device: &Arc<Device>, desc: ImageDesc, data: &[u8]) -> Image {
+    let image = Image::new(device, "sampled", desc).unwrap();
+    image.upload(data, ImageUse::ShaderRead).unwrap();
+    image
+}
+
+#[test]
+fn images_upload_in_2d_and_3d_and_read_through_samplers() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+    let format = vk::Format::R8G8B8A8_UNORM;
+    let (fw, fh) = (4u32, 3u32);
+    let volume_extent = vk::Extent3D {
+        width: 3,
+        height: 2,
+        depth: 2,
+    };
+    let flat_data = texels((fw * fh) as usize, 1);
+    let volume_data = texels(12, 100);
+    let flat = sampled_image(device, ImageDesc::new_2d(fw, fh, format, usage), &flat_data);
+    let volume = sampled_image(
+        device,
+        ImageDesc::new_3d(volume_extent, format, usage),
+        &volume_data,
+    );
+    let sampler = Sampler::new(device, SamplerDesc::NEAREST_CLAMP).unwrap();
+    let out = host_buffer(device, 24 * 16, vk::BufferUsageFlags::STORAGE_BUFFER);
+
+    let stage = vk::ShaderStageFlags::COMPUTE;
+    let set_layout = DescriptorSetLayout::new(
+        device,
+        &[
+            (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage),
+            (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage),
+            (2, vk::DescriptorType::STORAGE_BUFFER, stage),
+        ],
+    )
+    .unwrap();
+    let pool = DescriptorPool::new(
+        device,
+        1,
+        &[
+            (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2),
+            (vk::DescriptorType::STORAGE_BUFFER, 1),
+        ],
+    )
+    .unwrap();
+    let set = pool.allocate(&set_layout).unwrap();
+    pool.write_combined_image_sampler(set, 0, flat.handle(), &sampler, ImageUse::ShaderRead);
+    pool.write_combined_image_sampler(set, 1, volume.handle(), &sampler, ImageUse::ShaderRead);
+    pool.write_buffer(set, 2, vk::DescriptorType::STORAGE_BUFFER, &out);
+    let layout = PipelineLayout::new(device, &[&set_layout], 32, stage).unwrap();
+    let shader = ShaderModule::new(device, shaders::CHECK_SAMPLE_COMP).unwrap();
+    let pipeline = ComputePipeline::new(device, &layout, &shader).unwrap();
+    device
+        .immediate_submit(|r| {
+            r.bind_compute_pipeline(&pipeline);
+            r.bind_compute_set(&layout, 0, set);
+            r.push_constants(&layout, &[fw, fh, 0, 0, 3u32, 2, 2, 0]);
+            r.dispatch(1, 1, 1);
+            r.memory_barrier(Access::ComputeWrite, Access::HostRead);
+        })
+        .unwrap();
+    let read: &[f32] = bytemuck::cast_slice(out.mapped().unwrap());
+    let bytes: Vec<u8> = read.iter().map(|v| (v * 255.0).round() as u8).collect();
+    assert_eq!(&bytes[..flat_data.len()], &flat_data[..], "the 2-D image");
+    assert_eq!(&bytes[flat_data.len()..], &volume_data[..], "the 3-D image");
+    drop((
+        pipeline, shader, layout, pool, set_layout, out, sampler, flat, volume,
+    ));
+    gpu.assert_silent();
+}
+
+#[test]
+fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    if !device.info().fragment_stores {
+        return eprintln!("skipping: the device has no fragmentStoresAndAtomics");
+    }
+    let format = vk::Format::R8G8B8A8_UNORM;
+    let size = 8u32;
+    let extent = vk::Extent2D {
+        width: size,
+        height: size,
+    };
+    let colour = [200u8, 100, 50, 255];
+    let source = sampled_image(
+        device,
+        ImageDesc::new_2d(
+            size,
+            size,
+            format,
+            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+        ),
+        &colour.repeat((size * size) as usize),
+    );
+    let written = Image::new(
+        device,
+        "written",
+        ImageDesc::new_2d(
+            size,
+            size,
+            format,
+            vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC,
+        ),
+    )
+    .unwrap();
+    let output = Image::new(
+        device,
+        "output",
+        ImageDesc::new_2d(
+            size,
+            size,
+            format,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+        ),
+    )
+    .unwrap();
+    let targets = RenderTargets::new(device, extent, format, vk::SampleCountFlags::TYPE_1).unwrap();
+    let sampler = Sampler::new(device, SamplerDesc::LINEAR_CLAMP).unwrap();
+    let stage = vk::ShaderStageFlags::FRAGMENT;
+    let set_layout = DescriptorSetLayout::new(
+        device,
+        &[
+            (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage),
+            (1, vk::DescriptorType::STORAGE_IMAGE, stage),
+        ],
+    )
+    .unwrap();
+    let pool = DescriptorPool::new(
+        device,
+        1,
+        &[
+            (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 1),
+            (vk::DescriptorType::STORAGE_IMAGE, 1),
+        ],
+    )
+    .unwrap();
+    let set = pool.allocate(&set_layout).unwrap();
+    pool.write_combined_image_sampler(set, 0, source.handle(), &sampler, ImageUse::ShaderRead);
+    pool.write_storage_image(set, 1, written.handle());
+    let layout = PipelineLayout::new(device, &[&set_layout], 0, stage).unwrap();
+    let vert = ShaderModule::new(device, shaders::CHECK_FULLSCREEN_VERT).unwrap();
+    let frag = ShaderModule::new(device, shaders::CHECK_FRAGMENT_FRAG).unwrap();
+    let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
+        .targets(
+            format,
+            Some(gpu::DEPTH_FORMAT),
+            vk::SampleCountFlags::TYPE_1,
+        )
+        .cull_mode(vk::CullModeFlags::NONE)
+        .depth(false, false);
+    let pipeline = GraphicsPipeline::new(device, &layout, &desc).unwrap();
+    let colour_back = Readback::new(device, extent).unwrap();
+    let written_back = Readback::new(device, extent).unwrap();
+    device
+        .immediate_submit(|r| {
+            r.transition(
+                written.handle(),
+                ImageUse::Undefined,
+                ImageUse::FragmentStorage,
+            );
+            r.begin_rendering(&targets, output.handle(), LoadOp::Clear([0.0; 4]));
+            r.bind_graphics_pipeline(&pipeline);
+            r.bind_graphics_set(&layout, 0, set);
+            r.draw(3, 0);
+            r.end_render(output.handle(), ImageUse::CopySource);
+            r.transition(
+                written.handle(),
+                ImageUse::FragmentStorage,
+                ImageUse::CopySource,
+            );
+            colour_back.record_copy(r, output.handle());
+            written_back.record_copy(r, written.handle());
+            r.memory_barrier(Access::TransferWrite, Access::HostRead);
+        })
+        .unwrap();
+    let colours = colour_back.rgba8();
+    assert!(
+        colours.chunks(4).all(|p| p == colour),
+        "the sampled colour everywhere: {:?}",
+        &colours[..8]
+    );
+    let stored = written_back.rgba8();
+    for y in 0..size {
+        for x in 0..size {
+            let i = ((y * size + x) * 4) as usize;
+            assert_eq!(
+                &stored[i..i + 4],
+                &[x as u8, y as u8, 128, 255],
+                "texel {x},{y}"
+            );
+        }
+    }
+    drop((pipeline, vert, frag, layout, pool, set_layout, sampler));
+    drop((targets, output, written, source, colour_back, written_back));
+    gpu.assert_silent();
+}
+
+#[test]
+fn a_load_pass_keeps_what_the_clear_pass_drew() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let format = vk::Format::R8G8B8A8_UNORM;
+    let extent = vk::Extent2D {
+        width: 16,
+        height: 16,
+    };
+    let output = Image::new(
+        device,
+        "output",
+        ImageDesc::new_2d(
+            16,
+            16,
+            format,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+        ),
+    )
+    .unwrap();
+    let targets = RenderTargets::new(device, extent, format, vk::SampleCountFlags::TYPE_1).unwrap();
+    let back = Readback::new(device, extent).unwrap();
+    device
+        .immediate_submit(|r| {
+            r.begin_rendering(
+                &targets,
+                output.handle(),
+                LoadOp::Clear([1.0, 0.0, 0.0, 1.0]),
+            );
+            r.end_rendering();
+            r.begin_rendering(
+                &targets,
+                output.handle(),
+                LoadOp::Load {
+                    output_from: ImageUse::ColorAttachment,
+                },
+            );
+            r.end_render(output.handle(), ImageUse::CopySource);
+            back.record_copy(r, output.handle());
+            r.memory_barrier(Access::TransferWrite, Access::HostRead);
+        })
+        .unwrap();
+    assert!(back.rgba8().chunks(4).all(|p| p == [255, 0, 0, 255]));
+    drop((targets, output, back));
+    gpu.assert_silent();
+}
+
+#[test]
+fn frame_buffers_grow_and_retired_resources_wait_for_their_frames() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let mut frames = Frames::new(device).unwrap();
+    let mut data = FrameBuffer::<u32>::new(
+        device,
+        "per-frame data",
+        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC,
+        16,
+    );
+    let mut most_retired = 0;
+    for frame in 0..12u32 {
+        let slot = frames.index();
+        frames.wait().unwrap();
+        let items: Vec<u32> = (0..frame * 1000 + 1).collect();
+        let bytes = std::mem::size_of_val(&items[..]) as u64;
+        data.write(slot, &items).unwrap();
+        let (buffer, len) = data.get(slot).unwrap();
+        assert_eq!(len, items.len());
+        // A buffer the frame copies into, replaced every frame: retired, not dropped.
+        let copy = Buffer::new(
+            device,
+            "replaced every frame",
+            bytes,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )
+        .unwrap();
+        {
+            let r = frames.record().unwrap();
+            r.copy_buffer(buffer, &copy, bytes);
+        }
+        frames.retire(copy);
+        frames.submit(false, None).unwrap();
+        most_retired = most_retired.max(frames.retired_count());
+    }
+    assert!(
+        (1..=gpu::FRAMES_IN_FLIGHT + 1).contains(&most_retired),
+        "retired buffers go once their frames are done: at most {most_retired} waited"
+    );
+    assert!(data.capacities().iter().all(|&c| c >= 11_001 * 4), "grown");
+    frames.wait_all().unwrap();
+    assert_eq!(frames.retired_count(), 0);
+    drop((data, frames));
+    gpu.assert_silent();
+}
+
+#[test]
+fn named_passes_are_timed_in_order() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let mut timer = PassTimer::new(device, 4).unwrap();
+    if !timer.enabled() {
+        return eprintln!("skipping: no timestamps on this device");
+    }
+    let values = storage_buffer(device);
+    let fill = Fill::new(device, &values);
+    let mut frames = Frames::new(device).unwrap();
+    let slot = frames.index();
+    frames.wait().unwrap();
+    timer.begin_frame(slot);
+    {
+        let r = frames.record().unwrap();
+        timer.begin(&r, slot, "first");
+        fill.dispatch(&r, 0);
+        timer.end(&r, slot);
+        r.buffer_barrier(&values, Access::ComputeWrite, Access::ComputeWrite);
+        timer.begin(&r, slot, "second");
+        fill.dispatch(&r, 1);
+        timer.end(&r, slot);
+    }
+    frames.submit(false, None).unwrap();
+    frames.wait_all().unwrap();
+    let names: Vec<_> = timer
+        .results(slot)
+        .unwrap()
+        .into_iter()
+        .map(|(name, ns)| {
+            assert!(ns >= 0.0);
+            name
+        })
+        .collect();
+    assert_eq!(names, ["first", "second"]);
+    drop((frames, fill, values, timer));
+    gpu.assert_silent();
+}
+
+#[test]
+fn compute_limits_are_reported() {
+    let Some(gpu) = Gpu::new() else { return };
+    let info = gpu.device.info().clone();
+    // Vulkan's required minimums.
+    assert!(info.max_compute_shared_memory >= 16384, "{info:?}");
+    assert!(info.max_compute_workgroup_invocations >= 128, "{info:?}");
+    assert!(info.max_compute_workgroup_size[0] >= 128, "{info:?}");
+    assert!(info.max_compute_workgroup_count[0] >= 65535, "{info:?}");
+    gpu.assert_silent();
+}
