@@ -7,7 +7,7 @@
 //! - [`shell`]: the command line, the [`shell::Program`] interface, the one frame loop
 //!   and its outputs (offscreen PNGs, a window, a benchmark).
 //! - [`programs`]: one module per program; each binary in `src/bin/` hands one of them
-//!   to [`shell::run`].
+//!   to [`shell::run()`].
 
 pub mod logic;
 pub mod programs;

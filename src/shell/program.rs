@@ -1,5 +1,5 @@
 //! The program interface: what a program is to the frame loop. Every binary is one
-//! type implementing [`Program`] handed to [`crate::shell::run`], which parses its
+//! type implementing [`Program`] handed to [`crate::shell::run()`], which parses its
 //! flags, then runs it in a window, headless to PNG or as a benchmark.
 //!
 //! The calls, in order: `new` (pure: flags and seed, no GPU), `build` (its passes on
