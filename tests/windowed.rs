@@ -13,6 +13,15 @@ use std::time::Duration;
 use image::RgbaImage;
 use support::xvfb::{Xvfb, wait_for};
 
+/// One window test at a time: Xvfb servers started side by side with `-displayfd`
+/// were seen to lose each other's connections (a program then fails to open its
+/// display), and two cores gain nothing from running them together.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner())
+}
+
 struct Running {
     name: &'static str,
     child: Child,
@@ -134,6 +143,7 @@ fn keys_drag_wheel_resizes_minimise_and_screenshots_in_a_real_window() {
     if !support::vulkan_available() {
         return;
     }
+    let _serial = serial();
     let Some(x) = Xvfb::start() else { return };
     let mut app = start(&x, "windowed-interface");
     let w = app.window.clone();
@@ -221,6 +231,7 @@ fn a_resize_storm_leaves_a_working_window_and_no_growth() {
     if !support::vulkan_available() {
         return;
     }
+    let _serial = serial();
     let Some(x) = Xvfb::start() else { return };
     let mut app = start(&x, "windowed-storm");
     let w = app.window.clone();
@@ -271,6 +282,7 @@ fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
     if !support::vulkan_available() {
         return;
     }
+    let _serial = serial();
     let Some(x) = Xvfb::start() else { return };
     for (name, _) in PROGRAMS {
         let mut app = start_program(&x, &format!("windowed-{name}"), name);
@@ -303,4 +315,61 @@ fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
         assert!(green_share(&resized) > 0.2, "{name}: filled again");
         app.quit(&x);
     }
+}
+
+/// A screenshot that cannot be saved (its folder cannot be made, stdout is full) is
+/// reported and the session goes on.
+#[test]
+fn a_failed_screenshot_is_reported_and_the_window_stays() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let dir = support::output_dir().join("windowed-failed-f12");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("stderr.txt");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ex1"))
+        .args([
+            "--size",
+            "320x180",
+            "--out",
+            "/proc/frankenlab-cannot-write",
+        ])
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("FRANKENLAB_VALIDATION", "1")
+        .stdout(std::fs::File::create("/dev/full").unwrap())
+        .stderr(std::fs::File::create(&log).unwrap())
+        .spawn()
+        .unwrap();
+    let window = x.wait_for_window("^ex1");
+    wait_for("a rendered frame", Duration::from_secs(60), || {
+        x.window_name(&window).contains("FPS").then_some(())
+    });
+    x.xdotool(&["windowfocus", "--sync", &window]).unwrap();
+    x.xdotool(&["key", "F12"]).unwrap();
+    wait_for("the report", Duration::from_secs(30), || {
+        std::fs::read_to_string(&log)
+            .unwrap()
+            .contains("the screenshot was not saved")
+            .then_some(())
+    });
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "ex1 ended after a failed F12"
+    );
+    x.xdotool(&["windowfocus", "--sync", &window]).unwrap();
+    x.xdotool(&["key", "Escape"]).unwrap();
+    let status = wait_for("ex1 to exit on Escape", Duration::from_secs(30), || {
+        child.try_wait().unwrap()
+    });
+    let stderr = std::fs::read_to_string(&log).unwrap();
+    assert_eq!(status.code(), Some(0), "{stderr}");
+    assert!(
+        !stderr.contains("validation") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
 }

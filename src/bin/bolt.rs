@@ -5,9 +5,13 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use frankenlab::programs::bolt::BoltArgs;
+use frankenlab::shell::stdout::print_clap;
 
 fn main() -> ExitCode {
-    let args = BoltArgs::parse();
+    let args = match BoltArgs::try_parse() {
+        Ok(args) => args,
+        Err(e) => return ExitCode::from(print_clap(&e)),
+    };
     let text = match args.text() {
         Ok(text) => text,
         Err(e) => {

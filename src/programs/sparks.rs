@@ -47,6 +47,9 @@ pub fn pulse(t: f64) -> f32 {
 }
 
 /// ex5c's on/off schedule: alternating on and off spans, each uniform in [0.25, 0.5] s.
+/// Time is cut into blocks of `BLOCK` seconds, each starting with an on span and made
+/// of an even number of spans from its own generator, so finding the span at any time
+/// costs the same (one block's spans), however late the time.
 #[derive(Clone, Debug)]
 pub struct OnOff {
     seed: u64,
@@ -55,24 +58,47 @@ pub struct OnOff {
 impl OnOff {
     pub const MIN: f64 = 0.25;
     pub const MAX: f64 = 0.5;
+    /// Seconds in one block of spans.
+    pub const BLOCK: f64 = 60.0;
 
     pub fn new(seed: u64) -> Self {
         Self { seed }
     }
 
+    /// The spans of block `block`, in order: they alternate on and off, starting on,
+    /// and fill exactly `BLOCK` seconds. Uniform draws while more than 1.5 s are left;
+    /// the rest is cut into three or four equal spans, whichever makes the count even.
+    fn spans(&self, block: u64) -> Vec<f64> {
+        let mut rng =
+            SplitMix64::new(self.seed ^ 0x5EED_0FF5 ^ block.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut spans = Vec::new();
+        let mut left = Self::BLOCK;
+        while left > 1.5 {
+            let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            let span = Self::MIN + (Self::MAX - Self::MIN) * u;
+            spans.push(span);
+            left -= span;
+        }
+        // 1.0 <= left <= 1.5: three spans of left / 3 or four of left / 4 both lie in
+        // [0.25, 0.5].
+        let tail: u32 = if spans.len() % 2 == 0 { 4 } else { 3 };
+        spans.extend(std::iter::repeat_n(left / f64::from(tail), tail as usize));
+        spans
+    }
+
     /// `Some(start of the current on span)` when the spark is on at `t`.
     pub fn on_since(&self, t: f64) -> Option<f64> {
-        let mut rng = SplitMix64::new(self.seed ^ 0x5EED_0FF5);
-        let (mut start, mut on) = (0.0, true);
-        loop {
-            let span = Self::MIN
-                + (Self::MAX - Self::MIN) * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let t = t.max(0.0);
+        let block = (t / Self::BLOCK).floor();
+        let mut start = block * Self::BLOCK;
+        for (index, span) in self.spans(block as u64).into_iter().enumerate() {
             if t < start + span {
-                return on.then_some(start);
+                return (index % 2 == 0).then_some(start);
             }
             start += span;
-            on = !on;
         }
+        // Rounding at the block's very end: the next block starts on.
+        Some(start)
     }
 }
 
@@ -95,6 +121,9 @@ pub struct SparkShow {
     posts: Vec<ObjectId>,
     /// The spark shown and which regeneration it belongs to.
     current: Option<(u64, Bolt)>,
+    /// Sparks not drawn because they went over their segment budget (the first is
+    /// reported on stderr).
+    pub skipped: u32,
 }
 
 impl SparkShow {
@@ -141,6 +170,7 @@ impl SparkShow {
             scene,
             posts,
             current: None,
+            skipped: 0,
         })
     }
 
@@ -184,9 +214,20 @@ impl SparkShow {
         }
         let number = self.spark_number(time);
         if number != self.current.as_ref().map(|(n, _)| *n) {
-            // Parameters were validated in new(); a budget error shows no spark.
+            // Parameters were validated in new(); a budget error shows no spark, and
+            // says so once.
             self.current = match (number, self.bolt_at(time)) {
                 (Some(n), Ok(Some(bolt))) => Some((n, bolt)),
+                (_, Err(e)) => {
+                    self.skipped += 1;
+                    if self.skipped == 1 {
+                        eprintln!(
+                            "{:?} spark: not drawn, and later ones like it will not be: {e:#}",
+                            self.kind
+                        );
+                    }
+                    None
+                }
                 _ => None,
             };
         }
@@ -312,6 +353,31 @@ mod tests {
     }
 
     #[test]
+    fn the_schedule_holds_across_blocks_and_costs_the_same_late() {
+        let schedule = OnOff::new(9);
+        for block in 0..20 {
+            let spans = schedule.spans(block);
+            assert_eq!(
+                spans.len() % 2,
+                0,
+                "block {block} ends off, the next starts on"
+            );
+            assert!((spans.iter().sum::<f64>() - OnOff::BLOCK).abs() < 1e-9);
+            assert!(
+                spans
+                    .iter()
+                    .all(|s| (OnOff::MIN - 1e-12..=OnOff::MAX + 1e-12).contains(s))
+            );
+        }
+        assert_eq!(schedule.on_since(60.0), Some(60.0), "each block starts on");
+        let started = std::time::Instant::now();
+        for t in [1e9, 1e16, 1e300, f64::MAX] {
+            let _ = schedule.on_since(t);
+        }
+        assert!(started.elapsed() < std::time::Duration::from_secs(1));
+    }
+
+    #[test]
     fn sparks_regenerate_on_schedule() {
         let a = SparkShow::new(SparkKind::Single, 1).unwrap();
         assert_eq!(a.spark_number(0.1), a.spark_number(0.24));
@@ -320,6 +386,20 @@ mod tests {
         let since = OnOff::new(1).on_since(0.0).unwrap();
         assert_eq!(c.spark_number(since + 0.05), c.spark_number(since + 0.15));
         assert_ne!(c.spark_number(since + 0.15), c.spark_number(since + 0.21));
+    }
+
+    #[test]
+    fn sparks_over_budget_are_counted_and_the_show_goes_on() {
+        let mut show = SparkShow::new(SparkKind::Branching, 3).unwrap();
+        show.branching.spark.budget = 5;
+        for i in 0..8 {
+            show.show(f64::from(i) * 0.25);
+        }
+        assert_eq!(show.skipped, 8, "each regeneration went over the budget");
+        assert!(show.scene.lines.is_empty());
+        show.branching.spark.budget = lightning::DEFAULT_BUDGET;
+        show.show(2.5);
+        assert!(!show.scene.lines.is_empty(), "sparks return once they fit");
     }
 
     #[test]

@@ -119,6 +119,9 @@ impl<P: Program> Benchmark<P> {
     pub fn run(&mut self, frames: u32) -> anyhow::Result<()> {
         self.last = None;
         for _ in 0..frames {
+            if crate::shell::signals::stop_requested() {
+                break;
+            }
             let (_, step) = self.headless.step(false)?;
             let now = Instant::now();
             if let Some(finished) = step.and_then(|s| s.finished) {

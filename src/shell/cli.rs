@@ -129,17 +129,24 @@ impl Default for Common {
     }
 }
 
+/// The range of `--fps`: at the slowest, a million frames span 10^8 s.
+pub const FPS_RANGE: (f64, f64) = (0.01, 100_000.0);
+/// The latest `--at`: with the frames after it, simulated time stays below about
+/// 1.1 x 10^9 s, where an f64 still resolves a tenth of a microsecond.
+pub const MAX_AT: f64 = 1.0e9;
+
 fn parse_fps(text: &str) -> Result<f64, String> {
+    let (lo, hi) = FPS_RANGE;
     match text.trim().parse::<f64>() {
-        Ok(fps) if fps.is_finite() && fps > 0.0 && fps <= 100_000.0 => Ok(fps),
-        _ => Err("expected a positive number up to 100000".into()),
+        Ok(fps) if (lo..=hi).contains(&fps) => Ok(fps),
+        _ => Err(format!("expected frames per second from {lo} to {hi}")),
     }
 }
 
 fn parse_at(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
-        Ok(at) if at.is_finite() && at >= 0.0 => Ok(at),
-        _ => Err("expected a time in seconds, 0 or more".into()),
+        Ok(at) if (0.0..=MAX_AT).contains(&at) => Ok(at),
+        _ => Err(format!("expected a time in seconds from 0 to {MAX_AT}")),
     }
 }
 
@@ -243,6 +250,9 @@ mod tests {
             &["--fps", "NaN"],
             &["--at", "-1"],
             &["--at", "inf"],
+            &["--at", "1e16"],
+            &["--fps", "1e-8"],
+            &["--fps", "1e6"],
             &["--seed", "-1"],
             &["--out", ""],
             &["--script"],

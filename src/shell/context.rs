@@ -15,25 +15,58 @@ pub const MSAA_ENV: &str = "FRANKENLAB_MSAA";
 /// The MSAA sample count to render with: `wanted` if given, else `FRANKENLAB_MSAA`,
 /// else 4 on GPUs and 1 on CPU implementations such as lavapipe, where 4x MSAA makes
 /// an ex1 frame several times slower (docs/PERFORMANCE.md). Capped by the device.
-pub fn msaa_samples(device: &Device, wanted: Option<u32>) -> vk::SampleCountFlags {
+pub fn msaa_samples(
+    device: &Device,
+    wanted: Option<u32>,
+) -> Result<vk::SampleCountFlags, EnvError> {
     let info = device.info();
-    let from_env = || {
-        std::env::var(MSAA_ENV)
-            .ok()
-            .and_then(|v| v.parse::<u32>().ok())
-    };
-    let wanted = match wanted.or_else(from_env) {
+    let wanted = match wanted.or(msaa_from_env()?) {
         Some(n) => n,
         None if info.kind == vk::PhysicalDeviceType::CPU => 1,
         None => 4,
     };
     let max = info.max_msaa_samples.as_raw();
-    vk::SampleCountFlags::from_raw(
+    Ok(vk::SampleCountFlags::from_raw(
         [4, 2, 1]
             .into_iter()
             .find(|&n| n <= wanted && n <= max)
             .unwrap_or(1),
-    )
+    ))
+}
+
+/// An environment variable with a value outside the documented ones: exit code 2.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{name}={value:?} is not one of {expected}")]
+pub struct EnvError {
+    pub name: &'static str,
+    pub value: String,
+    pub expected: &'static str,
+}
+
+/// `FRANKENLAB_MSAA`: 1, 2 or 4, or unset.
+pub fn msaa_from_env() -> Result<Option<u32>, EnvError> {
+    parse_msaa(std::env::var(MSAA_ENV).ok().as_deref())
+}
+
+fn parse_msaa(value: Option<&str>) -> Result<Option<u32>, EnvError> {
+    match value.map(str::trim) {
+        None | Some("") => Ok(None),
+        Some("1") => Ok(Some(1)),
+        Some("2") => Ok(Some(2)),
+        Some("4") => Ok(Some(4)),
+        Some(other) => Err(EnvError {
+            name: MSAA_ENV,
+            value: other.to_string(),
+            expected: "1, 2 or 4",
+        }),
+    }
+}
+
+/// Checks every environment variable the programs read, before anything runs.
+pub fn check_environment() -> Result<(), EnvError> {
+    Validation::from_env()?;
+    msaa_from_env()?;
+    Ok(())
 }
 
 /// Whether the Khronos validation layer runs.
@@ -47,13 +80,23 @@ pub enum Validation {
 }
 
 impl Validation {
-    /// The choice from `FRANKENLAB_VALIDATION`, else on in debug builds.
-    pub fn from_env() -> Self {
-        match std::env::var(VALIDATION_ENV).ok().as_deref() {
-            Some("1" | "true" | "on") => Self::Required,
-            Some("0" | "false" | "off") => Self::Off,
-            _ if cfg!(debug_assertions) => Self::IfInstalled,
-            _ => Self::Off,
+    /// The choice from `FRANKENLAB_VALIDATION` (1, true, on; 0, false, off), else on
+    /// in debug builds; any other value is an error.
+    pub fn from_env() -> Result<Self, EnvError> {
+        Self::parse(std::env::var(VALIDATION_ENV).ok().as_deref())
+    }
+
+    fn parse(value: Option<&str>) -> Result<Self, EnvError> {
+        match value.map(str::trim) {
+            Some("1" | "true" | "on") => Ok(Self::Required),
+            Some("0" | "false" | "off") => Ok(Self::Off),
+            None | Some("") if cfg!(debug_assertions) => Ok(Self::IfInstalled),
+            None | Some("") => Ok(Self::Off),
+            Some(other) => Err(EnvError {
+                name: VALIDATION_ENV,
+                value: other.to_string(),
+                expected: "1, true, on, 0, false or off",
+            }),
         }
     }
 }
@@ -83,5 +126,25 @@ pub fn create_instance(
             })
         }
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_documented_values_are_accepted() {
+        assert_eq!(parse_msaa(None), Ok(None));
+        assert_eq!(parse_msaa(Some("4")), Ok(Some(4)));
+        for bad in ["3", "8", "0", "four", "-1"] {
+            let e = parse_msaa(Some(bad)).unwrap_err();
+            assert!(e.to_string().contains("1, 2 or 4"), "{e}");
+        }
+        assert_eq!(Validation::parse(Some("on")), Ok(Validation::Required));
+        assert_eq!(Validation::parse(Some("0")), Ok(Validation::Off));
+        for bad in ["yes", "2", "maybe"] {
+            assert!(Validation::parse(Some(bad)).is_err(), "{bad}");
+        }
     }
 }

@@ -13,6 +13,7 @@ use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Step};
 use crate::shell::offscreen::{OFFSCREEN_FORMAT, Offscreen};
 use crate::shell::program::Program;
 use crate::shell::session::Session;
+use crate::shell::signals;
 
 /// A program, its session and its frame loop on an offscreen output. Fields drop in
 /// order: the loop waits for the GPU before anything GPU-side goes.
@@ -38,7 +39,7 @@ impl<P: Program> Headless<P> {
         let instance = context::create_instance(Vec::new(), validation)?;
         let log = instance.validation_log().clone();
         let device = Device::new(&instance, None)?;
-        let samples = context::msaa_samples(&device, samples);
+        let samples = context::msaa_samples(&device, samples)?;
         let extent = vk::Extent2D {
             width: common.width(),
             height: common.height(),
@@ -100,7 +101,8 @@ pub struct RenderedFrame<'a> {
 
 /// Renders up to `common.frames` frames (default 1), feeding `script` to the
 /// controls, and hands each frame to `sink` in order. Escape in the script ends the
-/// run early. Returns the validation log once every GPU object is destroyed, so it
+/// run early; so does SIGINT or SIGTERM, after the frames in flight are handed on
+/// (then the result is `signals::Interrupted`). Returns the validation log once every GPU object is destroyed, so it
 /// includes leak reports.
 pub fn render<P: Program>(
     program: P,
@@ -120,7 +122,12 @@ pub fn render<P: Program>(
         }),
         None => Ok(()),
     };
+    let mut interrupted = false;
     for _ in 0..common.frames.unwrap_or(1) {
+        if signals::stop_requested() {
+            interrupted = true;
+            break;
+        }
         let (commands, step) = headless.step(true)?;
         let Some(step) = step else {
             break;
@@ -138,5 +145,8 @@ pub fn render<P: Program>(
         deliver(finished, &screenshots)?;
     }
     drop(headless);
+    if interrupted {
+        return Err(signals::Interrupted.into());
+    }
     Ok(log)
 }

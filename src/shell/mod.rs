@@ -13,6 +13,8 @@ pub mod program;
 pub mod run;
 pub mod screenshot;
 pub mod session;
+pub mod signals;
+pub mod stdout;
 pub mod window;
 pub mod window_keys;
 

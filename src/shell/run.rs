@@ -1,7 +1,11 @@
 //! The entry every binary calls: parse the command line, build the program, then
-//! run it in a window, headless to PNG, or as a benchmark. Exit codes: 0 success,
-//! 1 runtime error (no Vulkan, no display, I/O), 2 bad input (arguments, script
-//! files, parameters), 3 the validation layer reported something.
+//! run it in a window, headless to PNG, or as a benchmark.
+//!
+//! Exit codes: 0 success (also when stdout's reader went away: `| head`), 1 runtime
+//! error (no Vulkan, no display, I/O, a full disk), 2 bad input (arguments, script
+//! files, parameters, environment variables), 3 the validation layer reported
+//! something, 130 interrupted by SIGINT or SIGTERM (the frames finished by then are
+//! written whole).
 
 use std::process::ExitCode;
 
@@ -10,9 +14,10 @@ use gpu::ValidationLog;
 
 use crate::logic::input::{Script, ScriptError};
 use crate::shell::cli::{self, Common};
-use crate::shell::context::Validation;
+use crate::shell::context::{self, EnvError, Validation};
 use crate::shell::program::Program;
-use crate::shell::{benchmark, headless, screenshot, window};
+use crate::shell::stdout::{self, StdoutClosed};
+use crate::shell::{benchmark, headless, screenshot, signals, window};
 
 /// The validation layer said something: exit code 3.
 #[derive(Debug, thiserror::Error)]
@@ -32,17 +37,19 @@ pub fn run<P: Program>() -> ExitCode {
     let name = P::NAME;
     let (common, flags) = match cli::parse::<P::Flags>(name, P::ABOUT, std::env::args().skip(1)) {
         Ok(parsed) => parsed,
-        Err(e) => {
-            let _ = e.print();
-            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
-        }
+        Err(e) => return ExitCode::from(stdout::print_clap(&e)),
     };
-    init_logging();
-    let result = P::new(flags, common.seed)
-        .map_err(|e| BadParameters(e).into())
+    let result = context::check_environment()
+        .map_err(anyhow::Error::from)
+        .and_then(|()| {
+            init_logging();
+            signals::install();
+            P::new(flags, common.seed).map_err(|e| BadParameters(e).into())
+        })
         .and_then(|program| run_program(program, &common));
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("{name}: error: {e:#}");
             ExitCode::from(exit_code(&e))
@@ -53,7 +60,7 @@ pub fn run<P: Program>() -> ExitCode {
 /// With validation on, warnings of the libraries below (gpu-allocator's leak report
 /// among them) go to stderr through the `log` crate; `RUST_LOG` sets the level.
 fn init_logging() {
-    if Validation::from_env() != Validation::Off {
+    if Validation::from_env().is_ok_and(|v| v != Validation::Off) {
         let _ = env_logger::Builder::new()
             .filter_level(log::LevelFilter::Warn)
             .parse_default_env()
@@ -64,8 +71,10 @@ fn init_logging() {
 fn exit_code(e: &anyhow::Error) -> u8 {
     if e.is::<ValidationFailed>() {
         3
-    } else if e.is::<ScriptError>() || e.is::<BadParameters>() {
+    } else if e.is::<ScriptError>() || e.is::<BadParameters>() || e.is::<EnvError>() {
         2
+    } else if e.is::<signals::Interrupted>() {
+        130
     } else {
         1
     }
@@ -75,11 +84,7 @@ fn exit_code(e: &anyhow::Error) -> u8 {
 pub fn run_program<P: Program>(program: P, common: &Common) -> anyhow::Result<()> {
     let script = load_script(common)?;
     if common.benchmark {
-        println!(
-            "{}",
-            benchmark::run(program, common, Validation::from_env())?
-        );
-        Ok(())
+        stdout::say(benchmark::run(program, common, Validation::from_env()?)?)
     } else if common.headless {
         write_headless(program, common, script)
     } else {
@@ -110,14 +115,14 @@ pub fn check_validation(log: &ValidationLog) -> anyhow::Result<()> {
 fn write_headless<P: Program>(program: P, common: &Common, script: Script) -> anyhow::Result<()> {
     let out = common.frames_dir();
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    let log = headless::render(program, common, script, Validation::from_env(), |frame| {
+    let log = headless::render(program, common, script, Validation::from_env()?, |frame| {
         let path = screenshot::frame_path(&out, P::NAME, frame.index);
         let image = frame.image;
         crate::shell::png::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
-        println!("{}", path.display());
+        stdout::say(path.display())?;
         if frame.screenshot {
             let shot = screenshot::write_next(&common.screenshot_dir(), P::NAME, image)?;
-            println!("screenshot: {}", shot.display());
+            stdout::say(format!("screenshot: {}", shot.display()))?;
         }
         Ok(())
     })?;

@@ -25,7 +25,7 @@ use crate::shell::context;
 use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Output};
 use crate::shell::program::Program;
 use crate::shell::session::Session;
-use crate::shell::{screenshot, window_keys};
+use crate::shell::{screenshot, signals, stdout, window_keys};
 
 const TITLE_INTERVAL: Duration = Duration::from_millis(500);
 const CAPPED_FRAME: Duration = Duration::from_nanos(1_000_000_000 / 60);
@@ -122,18 +122,24 @@ impl<P: Program> App<'_, P> {
         }
     }
 
-    /// Screenshots among `finished` frames are written out.
-    fn deliver(&mut self, finished: Vec<Finished>) -> anyhow::Result<()> {
+    /// Screenshots among `finished` frames are written out. A screenshot that cannot
+    /// be written (a read-only folder, a full disk, stdout gone) is reported and the
+    /// session goes on.
+    fn deliver(&mut self, finished: Vec<Finished>) {
         for frame in finished {
             let Some(image) = frame.image else {
                 continue;
             };
             self.screenshots.retain(|s| *s != frame.serial);
             let dir = self.common.screenshot_dir();
-            let path = screenshot::write_next(&dir, P::NAME, &image)?;
-            println!("screenshot: {}", path.display());
+            let written = screenshot::write_next(&dir, P::NAME, &image)
+                .and_then(|path| stdout::say(format!("screenshot: {}", path.display())));
+            if let Err(e) = written
+                && !e.is::<stdout::StdoutClosed>()
+            {
+                eprintln!("{}: the screenshot was not saved: {e:#}", P::NAME);
+            }
         }
-        Ok(())
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
@@ -183,7 +189,7 @@ impl<P: Program> App<'_, P> {
             self.screenshots.push(serial);
         }
         let window = state.window.clone();
-        self.deliver(finished.into_iter().chain(step.finished).collect())?;
+        self.deliver(finished.into_iter().chain(step.finished).collect());
         if presented {
             self.frames_presented += 1;
             if let Some(stats) = frame_time.and_then(|t| self.title.frame(t)) {
@@ -205,7 +211,7 @@ impl<P: Program> App<'_, P> {
     fn close(&mut self) -> anyhow::Result<()> {
         if let Some(state) = self.state.as_mut() {
             let finished = state.frame_loop.finish()?;
-            self.deliver(finished)?;
+            self.deliver(finished);
         }
         Ok(())
     }
@@ -284,8 +290,10 @@ impl<P: Program> ApplicationHandler for App<'_, P> {
         }
     }
 
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
-        if let Some(state) = &self.state {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if signals::stop_requested() {
+            event_loop.exit();
+        } else if let Some(state) = &self.state {
             state.window.request_redraw();
         }
     }
@@ -419,7 +427,7 @@ impl<P: Program> WindowState<P> {
     fn new(window: Arc<Window>, program: &P) -> anyhow::Result<Self> {
         let instance = context::create_instance(
             Surface::required_extensions(window.as_ref())?,
-            context::Validation::from_env(),
+            context::Validation::from_env()?,
         )?;
         let log = instance.validation_log().clone();
         let surface = Surface::new(&instance, window.as_ref())?;
@@ -434,7 +442,7 @@ impl<P: Program> WindowState<P> {
             format: WINDOW_FORMAT,
         };
         output.recreate()?;
-        let samples = context::msaa_samples(&device, None);
+        let samples = context::msaa_samples(&device, None)?;
         let extent = Output::extent(&output);
         let extent = vk::Extent2D {
             width: extent.width.max(1),

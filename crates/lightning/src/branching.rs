@@ -14,7 +14,7 @@ use crate::error::{angle, positive, probability};
 use crate::geometry::{random_unit, rotate};
 use crate::segment::Builder;
 use crate::spark::{SparkParams, Walk};
-use crate::{Bolt, LightningError, Result, Rng};
+use crate::{Bolt, Result, Rng};
 
 /// How many times `branch_range` regenerates before giving up.
 pub const RANGE_ATTEMPTS: usize = 1000;
@@ -57,16 +57,7 @@ impl BranchingParams {
         probability("branch probability", self.branch_probability)?;
         angle("max branch angle", self.max_branch_angle_deg)?;
         positive("mean branch length", self.mean_branch_length)?;
-        if let Some((min, max)) = self.branch_range
-            && min > max
-        {
-            return Err(LightningError::TooSmall {
-                name: "branch range maximum",
-                min,
-                value: max,
-            });
-        }
-        Ok(())
+        crate::error::branch_range(self.branch_range)
     }
 }
 

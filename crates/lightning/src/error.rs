@@ -31,7 +31,30 @@ pub enum LightningError {
     },
     #[error("the target list is empty")]
     NoTarget,
+    #[error("{name} must be at most {max}, got {value}")]
+    TooLarge {
+        name: &'static str,
+        max: f32,
+        value: f32,
+    },
+    #[error("{name} must be at most {max}, got {value}")]
+    TooMany {
+        name: &'static str,
+        max: usize,
+        value: usize,
+    },
+    #[error("the branch range's minimum {min} is above its maximum {max}")]
+    BranchRangeOrder { min: usize, max: usize },
+    #[error("the bolt came out with a non-finite coordinate (parameters too extreme)")]
+    NonFiniteGeometry,
 }
+
+/// The largest coordinate, length or radius a bolt's parameters may have: the
+/// geometry (squared distances included) then stays finite in f32.
+pub const MAX_MAGNITUDE: f32 = 1.0e6;
+
+/// The largest segment budget: a bolt of this many segments takes about 0.8 GB.
+pub const MAX_BUDGET: usize = 20_000_000;
 
 pub type Result<T> = std::result::Result<T, LightningError>;
 
@@ -43,12 +66,19 @@ pub(crate) fn finite(name: &'static str, value: f32) -> Result<f32> {
     }
 }
 
+/// A length or radius: greater than 0, at most `MAX_MAGNITUDE`.
 pub(crate) fn positive(name: &'static str, value: f32) -> Result<f32> {
     finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
+    if value <= 0.0 {
         Err(LightningError::NotPositive { name, value })
+    } else if value > MAX_MAGNITUDE {
+        Err(LightningError::TooLarge {
+            name,
+            max: MAX_MAGNITUDE,
+            value,
+        })
+    } else {
+        Ok(value)
     }
 }
 
@@ -73,14 +103,22 @@ pub(crate) fn angle(name: &'static str, degrees: f32) -> Result<f32> {
     }
 }
 
+/// A point with finite coordinates of at most `MAX_MAGNITUDE`.
 pub(crate) fn point(name: &'static str, p: glam::Vec3) -> Result<glam::Vec3> {
     for c in p.to_array() {
         finite(name, c)?;
+        if c.abs() > MAX_MAGNITUDE {
+            return Err(LightningError::TooLarge {
+                name,
+                max: MAX_MAGNITUDE,
+                value: c,
+            });
+        }
     }
     Ok(p)
 }
 
-/// A segment budget must allow at least one segment.
+/// A segment budget allows at least one segment and at most `MAX_BUDGET`.
 pub(crate) fn budget(budget: usize) -> Result<usize> {
     if budget == 0 {
         Err(LightningError::TooSmall {
@@ -88,7 +126,21 @@ pub(crate) fn budget(budget: usize) -> Result<usize> {
             min: 1,
             value: 0,
         })
+    } else if budget > MAX_BUDGET {
+        Err(LightningError::TooMany {
+            name: "segment budget",
+            max: MAX_BUDGET,
+            value: budget,
+        })
     } else {
         Ok(budget)
+    }
+}
+
+/// A branch range `MIN,MAX` has MIN <= MAX (checked before any attempt).
+pub(crate) fn branch_range(range: Option<(usize, usize)>) -> Result<()> {
+    match range {
+        Some((min, max)) if min > max => Err(LightningError::BranchRangeOrder { min, max }),
+        _ => Ok(()),
     }
 }

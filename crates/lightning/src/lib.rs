@@ -50,7 +50,7 @@ pub mod spline;
 
 pub use branching::{BranchingParams, branching};
 pub use bspline::BSpline;
-pub use error::{LightningError, Result};
+pub use error::{LightningError, MAX_BUDGET, MAX_MAGNITUDE, Result};
 pub use paper::{BranchProperties, PaperParams, Sphere, Target, paper};
 pub use segment::{Bolt, Segment};
 pub use spark::{SparkParams, spark};
@@ -69,6 +69,7 @@ pub(crate) fn with_branch_range(
     seed: u64,
     generate: impl Fn(u64) -> Result<Bolt>,
 ) -> Result<Bolt> {
+    error::branch_range(range)?;
     let Some((min, max)) = range else {
         return generate(seed);
     };

@@ -196,6 +196,7 @@ impl PaperParams {
             return Err(LightningError::SameEnds);
         }
         budget(self.budget)?;
+        crate::error::branch_range(self.branch_range)?;
         Ok(())
     }
 }

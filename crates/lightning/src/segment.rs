@@ -75,11 +75,16 @@ impl Builder {
         }
     }
 
+    /// Adds a segment; past the budget, or with a coordinate that is not finite (the
+    /// parameter checks keep that from happening; this is the last guard), an error.
     pub fn push(&mut self, segment: Segment) -> crate::Result<usize> {
         if self.segments.len() >= self.budget {
             return Err(crate::LightningError::BudgetExceeded {
                 budget: self.budget,
             });
+        }
+        if !(segment.start.is_finite() && segment.end.is_finite() && segment.radius.is_finite()) {
+            return Err(crate::LightningError::NonFiniteGeometry);
         }
         self.segments.push(segment);
         Ok(self.segments.len() - 1)

@@ -95,6 +95,15 @@ impl SplineParams {
         probability("low share", self.low_share)?;
         positive("mean branch length", self.mean_branch_length)?;
         budget(self.budget)?;
+        crate::error::branch_range(self.branch_range)?;
+        if self.resolution > self.budget {
+            // Checked before the spline is sampled: the samples are allocated.
+            return Err(LightningError::TooMany {
+                name: "resolution (spline samples; at most the segment budget)",
+                max: self.budget,
+                value: self.resolution,
+            });
+        }
         let path = spline.sample(self.resolution);
         if path.windows(2).all(|w| w[0] == w[1]) {
             return Err(LightningError::SameEnds);

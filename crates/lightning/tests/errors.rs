@@ -183,9 +183,85 @@ fn spline_errors() {
         spline(&angle, 0),
         Err(LightningError::Angle { .. })
     ));
-    let tiny = SplineParams { budget: 3, ..ok };
+    let tiny = SplineParams {
+        budget: 3,
+        resolution: 2,
+        ..ok.clone()
+    };
     assert_eq!(
         spline(&tiny, 0),
         Err(LightningError::BudgetExceeded { budget: 3 })
     );
+    // Spline samples are allocated: more of them than the budget is refused first,
+    // at once, whatever the resolution.
+    for resolution in [1_000_001, 1_000_000_000, usize::MAX] {
+        let huge = SplineParams {
+            resolution,
+            ..ok.clone()
+        };
+        assert!(
+            matches!(spline(&huge, 0), Err(LightningError::TooMany { .. })),
+            "resolution {resolution}"
+        );
+    }
+}
+
+#[test]
+fn geometry_too_large_for_f32_is_refused() {
+    let far = SparkParams {
+        end: Vec3::new(1e30, 0.0, 0.0),
+        ..SparkParams::default()
+    };
+    assert!(matches!(
+        spark(&far, 0),
+        Err(LightningError::TooLarge { .. })
+    ));
+    let paper_far = PaperParams {
+        start: Vec3::new(0.0, 3e19, 0.0),
+        target: Target::Point(Vec3::new(0.0, -3e19, 0.0)),
+        ..PaperParams::default()
+    };
+    assert!(matches!(
+        paper(&paper_far, 0),
+        Err(LightningError::TooLarge { .. })
+    ));
+    let long = SparkParams {
+        mean_length: 1e20,
+        ..SparkParams::default()
+    };
+    assert!(matches!(
+        spark(&long, 0),
+        Err(LightningError::TooLarge { .. })
+    ));
+    let budget = SparkParams {
+        budget: usize::MAX,
+        ..SparkParams::default()
+    };
+    assert!(matches!(
+        spark(&budget, 0),
+        Err(LightningError::TooMany { .. })
+    ));
+}
+
+/// A branch range with MIN above MAX is refused at once by every model, before any
+/// attempt is made.
+#[test]
+fn an_inverted_branch_range_is_refused_by_every_model() {
+    let range = Some((5, 3));
+    let expected = Err(LightningError::BranchRangeOrder { min: 5, max: 3 });
+    let b = BranchingParams {
+        branch_range: range,
+        ..BranchingParams::default()
+    };
+    assert_eq!(branching(&b, 0), expected);
+    let p = PaperParams {
+        branch_range: range,
+        ..PaperParams::default()
+    };
+    assert_eq!(paper(&p, 0), expected);
+    let s = SplineParams {
+        branch_range: range,
+        ..SplineParams::default()
+    };
+    assert_eq!(spline(&s, 0), expected);
 }

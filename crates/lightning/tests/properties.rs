@@ -114,3 +114,71 @@ proptest! {
         }
     }
 }
+
+/// A magnitude from 1e-6 to 1e38 with either sign.
+fn magnitude() -> impl Strategy<Value = f32> {
+    (-6i32..=38, any::<bool>(), 1.0f32..10.0)
+        .prop_map(|(e, negative, m)| m * 10f32.powi(e) * if negative { -1.0 } else { 1.0 })
+}
+
+fn extreme_point() -> impl Strategy<Value = Vec3> {
+    (magnitude(), magnitude(), magnitude()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn all_finite(bolt: &lightning::Bolt) -> bool {
+    bolt.segments
+        .iter()
+        .all(|s| s.start.is_finite() && s.end.is_finite() && s.radius.is_finite())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Whatever the magnitudes, a model either refuses the parameters or makes a bolt
+    /// of finite numbers only.
+    #[test]
+    fn extreme_magnitudes_give_an_error_or_a_finite_bolt(
+        start in extreme_point(),
+        end in extreme_point(),
+        length in magnitude(),
+        radius in magnitude(),
+        seed in any::<u64>(),
+    ) {
+        let s = SparkParams {
+            start,
+            end,
+            mean_length: length.abs(),
+            radius: radius.abs(),
+            budget: 5_000,
+            ..SparkParams::default()
+        };
+        if let Ok(bolt) = spark(&s, seed) {
+            prop_assert!(all_finite(&bolt));
+        }
+        let b = BranchingParams { spark: s, ..BranchingParams::default() };
+        if let Ok(bolt) = branching(&b, seed) {
+            prop_assert!(all_finite(&bolt));
+        }
+        let p = lightning::PaperParams {
+            start,
+            target: lightning::Target::NearestSphere(vec![lightning::Sphere {
+                centre: end,
+                radius: radius.abs(),
+            }]),
+            budget: 5_000,
+            ..lightning::PaperParams::default()
+        };
+        if let Ok(bolt) = lightning::paper(&p, seed) {
+            prop_assert!(all_finite(&bolt));
+        }
+        let l = lightning::SplineParams {
+            control: vec![start, (start + end) * 0.5, end, end + Vec3::splat(length)],
+            mean_segment_length: length.abs(),
+            budget: 5_000,
+            ..lightning::SplineParams::default()
+        };
+        if let Ok(bolt) = lightning::spline(&l, seed) {
+            prop_assert!(all_finite(&bolt));
+        }
+    }
+}

@@ -8,6 +8,6 @@ mod ypr;
 
 pub use projection::Projection;
 pub use rig::{ActiveCamera, CameraRig};
-pub use spherical::SphericalCamera;
+pub use spherical::{MAX_RADIUS, SphericalCamera};
 pub use view::CameraView;
-pub use ypr::YawPitchRollCamera;
+pub use ypr::{MAX_DISTANCE, YawPitchRollCamera};

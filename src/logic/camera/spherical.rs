@@ -3,6 +3,22 @@ use glam::{Mat4, Vec3};
 /// Psi stays this far (radians) from the poles so the view never flips.
 pub const PSI_LIMIT: f32 = std::f32::consts::FRAC_PI_2 - 0.01;
 pub const MIN_RADIUS: f32 = 0.1;
+/// The farthest a spherical camera goes from the origin.
+pub const MAX_RADIUS: f32 = 1.0e4;
+/// Angles beyond this many radians are wrapped back into one turn.
+pub const WRAP_ANGLE: f32 = 1.0e3;
+
+/// `angle` back within one turn once it has grown past `WRAP_ANGLE` (the view is the
+/// same; f32 keeps its precision); 0 if it is not finite.
+pub fn wrap_angle(angle: f32) -> f32 {
+    if !angle.is_finite() {
+        0.0
+    } else if angle.abs() > WRAP_ANGLE {
+        angle.rem_euclid(std::f32::consts::TAU)
+    } else {
+        angle
+    }
+}
 
 /// A camera on a sphere about the origin, looking at it: `theta` turns about the y
 /// axis (0 on +z, increasing towards +x), `psi` lifts above the xz plane, `radius` is
@@ -21,10 +37,17 @@ impl SphericalCamera {
         camera
     }
 
-    /// Keeps psi short of the poles and the radius positive.
+    /// Keeps psi short of the poles, the radius in [MIN_RADIUS, MAX_RADIUS] and every
+    /// value finite, whatever the input did.
     pub fn clamp(&mut self) {
-        self.psi = self.psi.clamp(-PSI_LIMIT, PSI_LIMIT);
-        self.radius = self.radius.max(MIN_RADIUS);
+        self.theta = wrap_angle(self.theta);
+        self.psi = if self.psi.is_nan() { 0.0 } else { self.psi }.clamp(-PSI_LIMIT, PSI_LIMIT);
+        self.radius = if self.radius.is_nan() {
+            MIN_RADIUS
+        } else {
+            self.radius
+        }
+        .clamp(MIN_RADIUS, MAX_RADIUS);
     }
 
     pub fn eye(&self) -> Vec3 {

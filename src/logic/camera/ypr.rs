@@ -1,5 +1,7 @@
 use glam::{Mat4, Quat, Vec3};
 
+use super::spherical::wrap_angle;
+
 /// A free-flying camera: a position and an orientation built from yaw (about the
 /// world's y axis), then pitch (about the camera's x axis), then roll (about its
 /// viewing axis). At zero angles it looks down -z with +y up.
@@ -49,7 +51,25 @@ impl YawPitchRollCamera {
     pub fn view(&self) -> Mat4 {
         Mat4::from_rotation_translation(self.orientation(), self.position).inverse()
     }
+
+    /// Keeps every value finite: angles wrapped, the position within `MAX_DISTANCE`
+    /// of the origin on each axis.
+    pub fn clamp(&mut self) {
+        self.yaw = wrap_angle(self.yaw);
+        self.pitch = wrap_angle(self.pitch);
+        self.roll = wrap_angle(self.roll);
+        self.position = Vec3::from_array(self.position.to_array().map(|c| {
+            if c.is_nan() {
+                0.0
+            } else {
+                c.clamp(-MAX_DISTANCE, MAX_DISTANCE)
+            }
+        }));
+    }
 }
+
+/// The farthest a free-flying camera goes from the origin along any axis.
+pub const MAX_DISTANCE: f32 = 1.0e4;
 
 #[cfg(test)]
 mod tests {

@@ -76,6 +76,13 @@ impl Controls {
 
     /// Applies one event at once (mouse motion, wheel and toggles act immediately).
     pub fn handle(&mut self, event: InputEvent) -> Option<AppCommand> {
+        let command = self.apply(event);
+        self.rig.spherical.clamp();
+        self.rig.ypr.clamp();
+        command
+    }
+
+    fn apply(&mut self, event: InputEvent) -> Option<AppCommand> {
         match event {
             InputEvent::KeyDown(key) => {
                 let first = self.held.insert(key);
@@ -93,6 +100,9 @@ impl Controls {
             }
             InputEvent::MouseMove { x, y } => {
                 let at = Vec2::new(x, y);
+                if !at.is_finite() {
+                    return None;
+                }
                 if let Some(last) = self.cursor.replace(at)
                     && self.left_button
                 {
@@ -101,7 +111,9 @@ impl Controls {
                 None
             }
             InputEvent::Wheel { dy } => {
-                self.wheel(dy);
+                if dy.is_finite() {
+                    self.wheel(dy);
+                }
                 None
             }
         }
@@ -130,6 +142,13 @@ impl Controls {
     /// Moves by the held keys over `dt` seconds of simulated time; `light` is the
     /// movable light's spherical camera.
     pub fn advance(&mut self, dt: f32, light: &mut SphericalCamera) {
+        self.steer(dt, light);
+        self.rig.spherical.clamp();
+        self.rig.ypr.clamp();
+        light.clamp();
+    }
+
+    fn steer(&mut self, dt: f32, light: &mut SphericalCamera) {
         let axis = |plus: Key, minus: Key| {
             f32::from(u8::from(self.held(plus))) - f32::from(u8::from(self.held(minus)))
         };

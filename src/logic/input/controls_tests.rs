@@ -254,3 +254,53 @@ fn spherical_limits_hold_under_input() {
     hold(&mut c, &mut light, &[Alt, Ctrl, Up], 100.0);
     assert!(light.radius > 0.0);
 }
+
+/// Whatever the events, both cameras and the light stay finite and in range.
+#[test]
+fn extreme_input_leaves_every_camera_finite() {
+    for active in [ActiveCamera::Spherical, ActiveCamera::YawPitchRoll] {
+        let (mut c, mut light) = controls(active);
+        for _ in 0..3 {
+            c.handle(InputEvent::Wheel { dy: -3e38 });
+        }
+        c.handle(InputEvent::MouseMove { x: 3e38, y: 3e38 });
+        c.handle(InputEvent::Button {
+            button: MouseButton::Left,
+            pressed: true,
+        });
+        c.handle(InputEvent::MouseMove { x: -3e38, y: -3e38 });
+        c.handle(InputEvent::MouseMove {
+            x: f32::NAN,
+            y: f32::INFINITY,
+        });
+        for modifiers in [
+            &[][..],
+            &[Key::Ctrl],
+            &[Key::Shift],
+            &[Key::Shift, Key::Ctrl],
+        ] {
+            for &k in modifiers {
+                c.handle(InputEvent::KeyDown(k));
+            }
+            c.handle(InputEvent::MouseMove { x: 3e38, y: -3e38 });
+            c.handle(InputEvent::Wheel { dy: 3e38 });
+            hold(&mut c, &mut light, &[Key::Left, Key::Up], 1e30);
+            for &k in modifiers {
+                c.handle(InputEvent::KeyUp(k));
+            }
+        }
+        hold(
+            &mut c,
+            &mut light,
+            &[Key::Alt, Key::Ctrl, Key::Up],
+            f32::MAX,
+        );
+        let finite = |m: glam::Mat4| m.is_finite();
+        assert!(finite(c.rig.view()), "{active:?}: {:?}", c.rig);
+        assert!(
+            c.rig.eye().is_finite() && light.eye().is_finite(),
+            "{active:?}"
+        );
+        assert!(c.rig.spherical.radius <= crate::logic::camera::MAX_RADIUS);
+    }
+}

@@ -43,28 +43,56 @@ pub struct Script {
     pub events: Vec<TimedEvent>,
 }
 
+/// The most characters of a bad line an error repeats.
+pub const ECHOED_CHARS: usize = 80;
+/// The largest cursor coordinate, in window pixels, a script may give.
+pub const MAX_POSITION: f32 = 1.0e6;
+/// The most wheel notches one script line may turn.
+pub const MAX_NOTCHES: f32 = 1000.0;
+
+/// `text` cut to `ECHOED_CHARS` characters, with an ellipsis when cut.
+fn echo(text: &str) -> String {
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(ECHOED_CHARS).collect();
+    if chars.next().is_some() {
+        format!("{head}...")
+    } else {
+        head
+    }
+}
+
 impl Script {
     pub fn load(path: &Path) -> Result<Self, ScriptError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScriptError::Io(e.to_string(), name.clone()))?;
-        Self::parse(&text, &name)
+        let bytes =
+            std::fs::read(path).map_err(|e| ScriptError::Io(e.to_string(), name.clone()))?;
+        Self::parse_bytes(&bytes, &name)
     }
 
     /// Parses `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScriptError> {
+        Self::parse_bytes(text.as_bytes(), file)
+    }
+
+    /// Parses a script file's bytes: a UTF-8 byte-order mark is skipped, comments may
+    /// hold any bytes, and the rest of each line must be UTF-8.
+    pub fn parse_bytes(bytes: &[u8], file: &str) -> Result<Self, ScriptError> {
+        let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
         let mut events = Vec::new();
-        for (index, raw) in text.lines().enumerate() {
-            let content = raw.split('#').next().unwrap_or("").trim();
-            if content.is_empty() {
-                continue;
-            }
+        for (index, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+            let code = raw.split(|&b| b == b'#').next().unwrap_or_default();
             let fail = |message: &str| ScriptError::Line {
                 file: file.to_string(),
                 line: index + 1,
                 message: message.to_string(),
-                text: raw.trim().to_string(),
+                text: echo(String::from_utf8_lossy(raw).trim()),
             };
+            let content = std::str::from_utf8(code)
+                .map_err(|_| fail("the line is not UTF-8 text"))?
+                .trim();
+            if content.is_empty() {
+                continue;
+            }
             let words: Vec<&str> = content.split_whitespace().collect();
             let time: f64 = words[0]
                 .parse()
@@ -76,10 +104,10 @@ impl Script {
                 let name = w.ok_or_else(|| fail("missing key name"))?;
                 Key::from_name(name).ok_or_else(|| fail("unknown key (known: Escape C O L K F1 F2 F3 F4 F12 Left Right Up Down Ctrl Shift Alt Z S X)"))
             };
-            let number = |w: Option<&&str>, what: &str| -> Result<f32, ScriptError> {
+            let number = |w: Option<&&str>, what: &str, max: f32| -> Result<f32, ScriptError> {
                 w.and_then(|w| w.parse::<f32>().ok())
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| fail(&format!("{what} must be a number")))
+                    .filter(|v| v.is_finite() && v.abs() <= max)
+                    .ok_or_else(|| fail(&format!("{what} must be a number from -{max} to {max}")))
             };
             let (parsed, arity): (Vec<InputEvent>, usize) = match words.get(1).copied() {
                 Some("key") => {
@@ -89,8 +117,8 @@ impl Script {
                 Some("down") => (vec![InputEvent::KeyDown(key(words.get(2))?)], 3),
                 Some("up") => (vec![InputEvent::KeyUp(key(words.get(2))?)], 3),
                 Some("move") => {
-                    let x = number(words.get(2), "x")?;
-                    let y = number(words.get(3), "y")?;
+                    let x = number(words.get(2), "x", MAX_POSITION)?;
+                    let y = number(words.get(3), "y", MAX_POSITION)?;
                     (vec![InputEvent::MouseMove { x, y }], 4)
                 }
                 Some("button") => {
@@ -109,7 +137,7 @@ impl Script {
                 }
                 Some("wheel") => (
                     vec![InputEvent::Wheel {
-                        dy: number(words.get(2), "the wheel amount")?,
+                        dy: number(words.get(2), "the wheel amount", MAX_NOTCHES)?,
                     }],
                     3,
                 ),
@@ -207,5 +235,52 @@ mod tests {
             Script::load(Path::new("/nonexistent/script")),
             Err(ScriptError::Io(..))
         ));
+    }
+
+    #[test]
+    fn a_byte_order_mark_and_odd_bytes_in_comments_are_fine() {
+        let mut bytes = b"\xEF\xBB\xBF0.5 key F2 # caf\xE9\n".to_vec();
+        bytes.extend_from_slice(b"# \xFF\xFE\r\n1.0 key F1\r\n");
+        let script = Script::parse_bytes(&bytes, "bom.txt").unwrap();
+        assert_eq!(script.events.len(), 4);
+    }
+
+    #[test]
+    fn a_non_utf8_byte_outside_a_comment_names_its_line() {
+        let bytes = b"0.5 key F2\n1.0 key F\xFF\n";
+        match Script::parse_bytes(bytes, "odd.txt") {
+            Err(ScriptError::Line { line, message, .. }) => {
+                assert_eq!(line, 2);
+                assert!(message.contains("UTF-8"), "{message}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_huge_bad_line_is_echoed_cut_short() {
+        let text = format!("1 {}", "x".repeat(10_000_000));
+        let message = Script::parse(&text, "big.txt").unwrap_err().to_string();
+        assert!(message.len() < 300, "{} characters", message.len());
+        assert!(message.contains("line 1") && message.contains("..."));
+    }
+
+    #[test]
+    fn extreme_positions_and_wheel_turns_are_refused() {
+        for text in [
+            "0.01 wheel -3e38",
+            "0 move 3e38 3e38",
+            "0 move -2000000 0",
+            "0 wheel 1001",
+        ] {
+            assert!(
+                matches!(
+                    Script::parse(text, "x"),
+                    Err(ScriptError::Line { line: 1, .. })
+                ),
+                "{text}"
+            );
+        }
+        assert!(Script::parse("0 move -999999 999999\n0 wheel -1000", "x").is_ok());
     }
 }

@@ -1,0 +1,35 @@
+//! What programs print on stdout (frame paths, screenshots, benchmark tables). A closed
+//! pipe (`ex1 --headless | head -1`) is not a failure: it ends the run quietly with
+//! exit 0. Any other failure (a full device) is an error, exit 1.
+
+use std::io::Write;
+
+/// Stdout was closed by its reader.
+#[derive(Debug, thiserror::Error)]
+#[error("stdout was closed")]
+pub struct StdoutClosed;
+
+/// Prints `text` and a newline on stdout, flushed.
+pub fn say(text: impl std::fmt::Display) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(StdoutClosed.into()),
+        Err(e) => Err(anyhow::anyhow!("writing to stdout: {e}")),
+    }
+}
+
+/// Prints a clap error, `--help` or `--version` where clap sends it, and returns the
+/// exit code: clap's own (0 for help, 2 for bad arguments), 1 when the text could not
+/// be written (a full device); a closed pipe keeps clap's code.
+pub fn print_clap(error: &clap::Error) -> u8 {
+    let code = error.exit_code().clamp(0, 255) as u8;
+    match error.print() {
+        Ok(()) => code,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => code,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "writing the message: {e}");
+            1
+        }
+    }
+}
