@@ -1,6 +1,8 @@
 //! Rendering passes over the `gpu` crate, safe Rust: the frame a program records
-//! into ([`frame`]) and the raster pass that draws a scene ([`raster`]).
+//! into ([`frame`]), the raster pass that draws a scene ([`raster`]), and the
+//! lightning paper's renderer as a compute pass ([`bolt_trace`]).
 
+pub mod bolt_trace;
 pub mod frame;
 mod gpu_mesh;
 pub mod raster;

@@ -1,34 +1,86 @@
-use std::io::BufWriter;
+//! Image files, written whole or not at all.
+
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use anyhow::Context;
 use image::ImageEncoder;
 
-/// Writes tightly packed RGBA8 pixels as a PNG. The file appears whole or not at all:
-/// the PNG goes to a temporary file of a unique name in the same folder, which is
-/// renamed onto `path` at the end (atomically, so two runs writing the same name
-/// never see a half file, and the last one wins) and removed on every error path.
+/// Writes tightly packed RGBA8 pixels as a PNG, through `write_atomic`.
 pub fn write_rgba(path: &Path, width: u32, height: u32, rgba: &[u8]) -> anyhow::Result<()> {
-    let expected = u64::from(width) * u64::from(height) * 4;
+    write_pixels(path, width, height, rgba, image::ExtendedColorType::Rgba8)
+}
+
+/// As `write_rgba`, for tightly packed RGB8: a PNG, or a binary PPM when `path` ends
+/// in `.ppm`.
+pub fn write_rgb(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
+    let is_ppm = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ppm"));
+    if is_ppm {
+        check_size(path, width, height, rgb, 3)?;
+        write_atomic(path, |w| {
+            Ok(w.write_all(&raytrace::ppm(width, height, rgb))?)
+        })
+    } else {
+        write_pixels(path, width, height, rgb, image::ExtendedColorType::Rgb8)
+    }
+}
+
+fn check_size(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[u8],
+    bytes: u64,
+) -> anyhow::Result<()> {
+    let expected = u64::from(width) * u64::from(height) * bytes;
     anyhow::ensure!(
-        rgba.len() as u64 == expected,
+        pixels.len() as u64 == expected,
         "writing {}: {} bytes of pixels for a {width}x{height} image",
         path.display(),
-        rgba.len()
+        pixels.len()
     );
+    Ok(())
+}
+
+fn write_pixels(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[u8],
+    colour: image::ExtendedColorType,
+) -> anyhow::Result<()> {
+    let bytes = if colour == image::ExtendedColorType::Rgb8 {
+        3
+    } else {
+        4
+    };
+    check_size(path, width, height, pixels, bytes)?;
+    write_atomic(path, |w| {
+        Ok(image::codecs::png::PngEncoder::new(w).write_image(pixels, width, height, colour)?)
+    })
+}
+
+/// Writes a file that appears whole or not at all: `write` fills a temporary file of
+/// a unique name in the same folder, which is renamed onto `path` at the end
+/// (atomically, so two runs writing the same name never see a half file, and the last
+/// one wins) and removed on every error path.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<tempfile::NamedTempFile>) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
     let file = tempfile::Builder::new()
         .prefix(".frankenlab-")
-        .suffix(".png.partial")
+        .suffix(".partial")
         .tempfile_in(dir)
         .with_context(|| format!("creating a file in {}", dir.display()))?;
     let mut writer = BufWriter::new(file);
-    image::codecs::png::PngEncoder::new(&mut writer)
-        .write_image(rgba, width, height, image::ExtendedColorType::Rgba8)
-        .with_context(|| format!("writing {}", path.display()))?;
+    write(&mut writer).with_context(|| format!("writing {}", path.display()))?;
     let file = writer
         .into_inner()
         .map_err(|e| e.into_error())

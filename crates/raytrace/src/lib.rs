@@ -1,0 +1,41 @@
+//! The renderer of Atkinson and Chamberlain's "Visual Simulation and Rendering of
+//! Lightning", as plain Rust with no Vulkan. `frankenlab`'s compute shader
+//! (`shaders/raytrace.comp`) implements the same formulas; this crate is its
+//! reference, used by the tests and by `raytrace --cpu`.
+//!
+//! Per pixel, one ray from a pinhole [`Camera`]. For every segment, d is the shortest
+//! distance between the ray (t >= 0) and the segment:
+//! - channel: I = sum of exp(-(d/w)^6), w the segment's radius;
+//! - glow: G = sum of 0.08 exp(-(d/W)^2), W = max(3w, 0.08);
+//! - a segment behind the first surface the ray hits adds nothing, and one adds nothing
+//!   beyond its [`reach`], where both terms fall under [`CUTOFF`] (a quarter of 1/255).
+//!
+//! The [`Scene`] (spheres, planes, boxes) is lit by the bolt: each pixel takes
+//! `light_samples` points on the bolt, chosen at random in proportion to segment
+//! length from a hash of (seed, pixel, sample), casts a shadow ray to each, and adds
+//! `light_power x cos / (1 + distance^2)` per unit of bolt length. The pixel is
+//! `I x channel colour + G x glow colour + scene`, clamped to [0, 1] (or through a
+//! filmic curve with `exposure`), 8 bits, linear unless `srgb`.
+//!
+//! [`bin`] sorts segments into 16 x 16 pixel tiles by the screen box of their reach,
+//! so a pixel only visits the segments that can touch it.
+
+mod camera;
+mod cpu;
+mod formulas;
+mod light;
+mod params;
+mod scene;
+mod segments;
+mod tiles;
+mod tone;
+
+pub use camera::{Camera, CameraError};
+pub use cpu::{Method, render};
+pub use formulas::{CUTOFF, channel, glow, glow_width, ray_segment, reach};
+pub use light::{LightSampler, hash, unit_float};
+pub use params::{RenderParams, TraceError};
+pub use scene::{Hit, Primitive, Scene};
+pub use segments::{TraceSegment, segments_of};
+pub use tiles::{TILE, TileLists, bin};
+pub use tone::{encode, ppm};

@@ -1,0 +1,100 @@
+//! The bolt as a light: points drawn along it in proportion to segment length, from
+//! a hash that the compute shader computes the same way, bit for bit.
+
+use glam::Vec3;
+
+use crate::segments::TraceSegment;
+
+/// PCG's output hash of `v` (the shader's `hash`).
+pub fn hash(v: u32) -> u32 {
+    let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+    (word >> 22) ^ word
+}
+
+/// A float in [0, 1) from the top 24 bits of `h`.
+pub fn unit_float(h: u32) -> f32 {
+    (h >> 8) as f32 * (1.0 / 16_777_216.0)
+}
+
+/// The cumulative lengths of the segments, for drawing points along the bolt.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LightSampler {
+    /// cdf[i] is the length of segments 0..=i divided by the total.
+    pub cdf: Vec<f32>,
+    pub total_length: f32,
+}
+
+impl LightSampler {
+    pub fn new(segments: &[TraceSegment]) -> Self {
+        let mut running = 0.0f32;
+        let mut sums: Vec<f32> = segments
+            .iter()
+            .map(|s| {
+                running += s.length();
+                running
+            })
+            .collect();
+        let total_length = running;
+        if total_length > 0.0 {
+            for c in &mut sums {
+                *c /= total_length;
+            }
+        }
+        Self {
+            cdf: sums,
+            total_length,
+        }
+    }
+
+    /// The first segment whose cumulative share exceeds `u` (a binary search the
+    /// shader repeats exactly).
+    pub fn pick(&self, u: f32) -> usize {
+        let (mut lo, mut hi) = (0usize, self.cdf.len());
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if self.cdf[mid] <= u {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo.min(self.cdf.len().saturating_sub(1))
+    }
+
+    /// Sample `k` of pixel `pixel` for `seed`: a point on the bolt.
+    pub fn sample(&self, segments: &[TraceSegment], seed: u32, pixel: u32, k: u32) -> Vec3 {
+        let h = hash(seed ^ hash(pixel ^ hash(k)));
+        let segment = &segments[self.pick(unit_float(h))];
+        let along = unit_float(hash(h));
+        segment.a + (segment.b - segment.a) * along
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn picks_follow_length() {
+        let segments = [
+            TraceSegment::new(Vec3::ZERO, Vec3::X, 0.01),
+            TraceSegment::new(Vec3::X, Vec3::X * 4.0, 0.01),
+        ];
+        let sampler = LightSampler::new(&segments);
+        assert_eq!(sampler.total_length, 4.0);
+        assert_eq!(sampler.pick(0.1), 0);
+        assert_eq!(sampler.pick(0.3), 1);
+        assert_eq!(sampler.pick(0.999), 1);
+        let long = (0..4000)
+            .filter(|&i| sampler.pick(unit_float(hash(i))) == 1)
+            .count();
+        assert!((2800..3200).contains(&long), "{long}");
+    }
+
+    #[test]
+    fn the_hash_is_pcg() {
+        assert_eq!(hash(0), 129_708_002);
+        assert!(unit_float(u32::MAX) < 1.0);
+    }
+}

@@ -1,0 +1,273 @@
+#version 460
+// The lightning paper's renderer (crates/raytrace has the same formulas on the CPU):
+// one ray per pixel; channel exp(-(d/w)^6) and glow 0.08 exp(-(d/W)^2) summed over the
+// segments binned into this workgroup's 16 x 16 tile (or all of them, brute force),
+// staged through shared memory; the scene lit by points sampled along the bolt, with
+// shadow rays; tone mapping to packed RGBA8.
+layout(local_size_x = 16, local_size_y = 16) in;
+
+const uint BRUTE_FORCE = 1u;
+const uint SCENE = 2u;
+const uint SRGB = 4u;
+const uint EXPOSURE = 8u;
+const float EPSILON = 1e-3;
+const float GLOW_PEAK = 0.08;
+const float MIN_GLOW_WIDTH = 0.08;
+
+layout(set = 0, binding = 0) uniform Params {
+    vec4 eye;            // w: unused
+    vec4 forward;        // w: tan(fovy / 2)
+    vec4 right;          // w: aspect
+    vec4 up;
+    vec4 channel_color;
+    vec4 glow_color;
+    vec4 light_color;    // w: light power
+    vec4 ambient;        // w: total bolt length
+    uvec4 size;          // width, height, tiles_x, segment count
+    uvec4 counts;        // primitives, light samples, seed, flags
+    vec4 tone;           // x: exposure
+} p;
+
+struct Segment {
+    vec4 a; // w: radius w
+    vec4 b; // w: reach
+};
+layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
+layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
+layout(set = 0, binding = 4) readonly buffer Cdf { float cdf[]; };
+struct Primitive {
+    vec4 a;      // sphere: centre, radius; plane: normal, offset; box: min
+    vec4 b;      // box: max
+    vec4 albedo; // w: 0 sphere, 1 plane, 2 box
+};
+layout(set = 0, binding = 5) readonly buffer Primitives { Primitive primitives[]; };
+layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
+
+shared Segment staged[256];
+
+uint hash(uint v) {
+    uint state = v * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+float unit_float(uint h) {
+    return float(h >> 8u) * (1.0 / 16777216.0);
+}
+
+// Distance between the ray o + t d (t >= 0) and the segment a..b; .y is t.
+vec2 ray_segment(vec3 o, vec3 d, vec3 a, vec3 b) {
+    vec3 e = b - a;
+    vec3 w0 = o - a;
+    float de = dot(d, e);
+    float ee = dot(e, e);
+    float dw = dot(d, w0);
+    float ew = dot(e, w0);
+    float s;
+    float t;
+    if (ee <= 1e-20) {
+        s = 0.0;
+        t = max(-dw, 0.0);
+    } else {
+        float den = ee - de * de;
+        t = den > 1e-12 * ee ? max((de * ew - ee * dw) / den, 0.0) : 0.0;
+        s = (t * de + ew) / ee;
+        if (s < 0.0) {
+            s = 0.0;
+            t = max(-dw, 0.0);
+        } else if (s > 1.0) {
+            s = 1.0;
+            t = max(de - dw, 0.0);
+        }
+    }
+    return vec2(length((o + d * t) - (a + e * s)), t);
+}
+
+// Nearest t > EPSILON on primitive k, and the outward normal there; t < 0 for none.
+vec4 intersect(uint k, vec3 o, vec3 d) {
+    Primitive q = primitives[k];
+    uint kind = uint(q.albedo.w);
+    if (kind == 0u) {
+        vec3 oc = o - q.a.xyz;
+        float b = dot(oc, d);
+        float c = dot(oc, oc) - q.a.w * q.a.w;
+        float disc = b * b - c;
+        if (disc < 0.0) {
+            return vec4(-1.0);
+        }
+        float root = sqrt(disc);
+        float t = -b - root > EPSILON ? -b - root : -b + root;
+        if (t <= EPSILON) {
+            return vec4(-1.0);
+        }
+        return vec4((o + d * t - q.a.xyz) / q.a.w, t);
+    } else if (kind == 1u) {
+        float denom = dot(q.a.xyz, d);
+        if (abs(denom) < 1e-9) {
+            return vec4(-1.0);
+        }
+        float t = (q.a.w - dot(q.a.xyz, o)) / denom;
+        return t > EPSILON ? vec4(q.a.xyz, t) : vec4(-1.0);
+    }
+    vec3 inv = 1.0 / d;
+    vec3 t0 = (q.a.xyz - o) * inv;
+    vec3 t1 = (q.b.xyz - o) * inv;
+    vec3 near = min(t0, t1);
+    vec3 far = max(t0, t1);
+    float t_near = max(max(near.x, near.y), near.z);
+    float t_far = min(min(far.x, far.y), far.z);
+    if (t_near > t_far || t_far <= EPSILON) {
+        return vec4(-1.0);
+    }
+    float t = t_near > EPSILON ? t_near : t_far;
+    vec3 centre = (q.a.xyz + q.b.xyz) * 0.5;
+    vec3 half_size = max((q.b.xyz - q.a.xyz) * 0.5, vec3(1e-9));
+    vec3 local = (o + d * t - centre) / half_size;
+    vec3 m = abs(local);
+    vec3 n;
+    if (m.x >= m.y && m.x >= m.z) {
+        n = vec3(sign(local.x), 0.0, 0.0);
+    } else if (m.y >= m.z) {
+        n = vec3(0.0, sign(local.y), 0.0);
+    } else {
+        n = vec3(0.0, 0.0, sign(local.z));
+    }
+    return vec4(n, t);
+}
+
+bool occluded(vec3 from, vec3 to) {
+    vec3 delta = to - from;
+    float distance = length(delta);
+    if (distance <= EPSILON) {
+        return false;
+    }
+    vec3 d = delta / distance;
+    for (uint k = 0u; k < p.counts.x; k++) {
+        float t = intersect(k, from, d).w;
+        if (t > 0.0 && t < distance - EPSILON) {
+            return true;
+        }
+    }
+    return false;
+}
+
+uint pick(float u) {
+    uint lo = 0u;
+    uint hi = p.size.w;
+    while (lo < hi) {
+        uint mid = (lo + hi) / 2u;
+        if (cdf[mid] <= u) {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
+    }
+    return min(lo, p.size.w - 1u);
+}
+
+vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
+    float sum = 0.0;
+    float total = p.ambient.w;
+    if (total > 0.0) {
+        vec3 from = point + normal * 1e-3;
+        for (uint k = 0u; k < p.counts.y; k++) {
+            uint h = hash(p.counts.z ^ hash(pixel ^ hash(k)));
+            Segment s = segments[pick(unit_float(h))];
+            vec3 q = s.a.xyz + (s.b.xyz - s.a.xyz) * unit_float(hash(h));
+            vec3 to = q - from;
+            float d2 = dot(to, to);
+            float c = dot(normal, to) / max(sqrt(d2), 1e-6);
+            if (c <= 0.0 || occluded(from, q)) {
+                continue;
+            }
+            sum += c / (1.0 + d2);
+        }
+    }
+    float energy = sum * p.light_color.w * total / float(p.counts.y);
+    return albedo * (p.ambient.xyz + p.light_color.xyz * energy);
+}
+
+float srgb(float c) {
+    return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+void main() {
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    uint width = p.size.x;
+    uint height = p.size.y;
+    bool inside = pixel.x < width && pixel.y < height;
+    uint flags = p.counts.w;
+
+    vec3 o = p.eye.xyz;
+    float aspect = p.right.w;
+    float tan_half = p.forward.w;
+    float x = (2.0 * (float(pixel.x) + 0.5) / float(width) - 1.0) * aspect * tan_half;
+    float y = (1.0 - 2.0 * (float(pixel.y) + 0.5) / float(height)) * tan_half;
+    vec3 d = normalize(p.forward.xyz + x * p.right.xyz + y * p.up.xyz);
+
+    float limit = 1.0 / 0.0;
+    vec3 hit_normal = vec3(0.0);
+    vec3 hit_albedo = vec3(0.0);
+    bool hit = false;
+    if (inside && (flags & SCENE) != 0u) {
+        for (uint k = 0u; k < p.counts.x; k++) {
+            vec4 h = intersect(k, o, d);
+            if (h.w > 0.0 && (!hit || h.w < limit)) {
+                hit = true;
+                limit = h.w;
+                hit_normal = dot(h.xyz, d) > 0.0 ? -h.xyz : h.xyz;
+                hit_albedo = primitives[k].albedo.xyz;
+            }
+        }
+    }
+
+    uint tile = gl_WorkGroupID.y * p.size.z + gl_WorkGroupID.x;
+    bool brute = (flags & BRUTE_FORCE) != 0u;
+    uint begin = brute ? 0u : offsets[tile];
+    uint end = brute ? p.size.w : offsets[tile + 1u];
+    float channel_sum = 0.0;
+    float glow_sum = 0.0;
+    for (uint base = begin; base < end; base += 256u) {
+        uint k = base + gl_LocalInvocationIndex;
+        if (k < end) {
+            staged[gl_LocalInvocationIndex] = segments[brute ? k : indices[k]];
+        }
+        barrier();
+        uint n = min(256u, end - base);
+        if (inside) {
+            for (uint m = 0u; m < n; m++) {
+                Segment s = staged[m];
+                vec2 dt = ray_segment(o, d, s.a.xyz, s.b.xyz);
+                if (dt.x > s.b.w || dt.y > limit) {
+                    continue;
+                }
+                float w = s.a.w;
+                float cx = dt.x / w;
+                float cx2 = cx * cx;
+                channel_sum += exp(-(cx2 * cx2 * cx2));
+                float gx = dt.x / max(3.0 * w, MIN_GLOW_WIDTH);
+                glow_sum += GLOW_PEAK * exp(-(gx * gx));
+            }
+        }
+        barrier();
+    }
+    if (!inside) {
+        return;
+    }
+    vec3 colour = p.channel_color.xyz * channel_sum + p.glow_color.xyz * glow_sum;
+    uint index = pixel.y * width + pixel.x;
+    if (hit) {
+        colour += light(o + d * limit, hit_normal, hit_albedo, index);
+    }
+    if ((flags & EXPOSURE) != 0u) {
+        vec3 v = max(colour * p.tone.x, vec3(0.0));
+        colour = (v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14);
+    }
+    colour = clamp(colour, vec3(0.0), vec3(1.0));
+    if ((flags & SRGB) != 0u) {
+        colour = vec3(srgb(colour.r), srgb(colour.g), srgb(colour.b));
+    }
+    uvec3 bytes = uvec3(colour * 255.0 + 0.5);
+    pixels[index] = bytes.r | (bytes.g << 8u) | (bytes.b << 16u) | (255u << 24u);
+}

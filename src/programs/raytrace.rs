@@ -1,0 +1,392 @@
+//! The `raytrace` program: bolts rendered as the lightning paper does (channel, glow
+//! and the bolt lighting a scene), on the GPU by a compute pass, or on the CPU with
+//! `--cpu`. Prints `render_ms=<milliseconds>` for every image: the GPU time of the
+//! dispatch from timestamps, or the CPU time.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Parser;
+use glam::Vec3;
+use lightning::{PaperParams, Target};
+use raytrace::{Camera, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
+
+use crate::programs::bolt::BoltDocument;
+use crate::render::bolt_trace::BoltTracer;
+use crate::shell::cli::Size;
+use crate::shell::context::{self, Validation};
+use crate::shell::{png, stdout};
+
+const AFTER_HELP: &str = "\
+Bolt files are the JSON that `bolt` prints. --scene paper builds the paper's figure: two
+strikes of the paper's model (fixed seeds) on a ground plane with two spheres and a box,
+each aimed at the nearest primitive, seen from its own camera unless --camera is given.
+
+Exit codes: 0 success, 1 runtime error (no Vulkan, I/O), 2 bad input (arguments, bolt
+files, parameters).";
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "raytrace",
+    about = "Renders lightning bolts as the Atkinson-Chamberlain paper does, as a Vulkan compute pass",
+    after_help = AFTER_HELP
+)]
+pub struct RaytraceArgs {
+    /// A bolt to render (the JSON of `bolt`); repeatable
+    #[arg(long = "bolt", value_name = "FILE")]
+    pub bolts: Vec<PathBuf>,
+    /// A built-in scene: `paper`
+    #[arg(long, value_name = "NAME")]
+    pub scene: Option<String>,
+    /// Pinhole camera: eye, target, up and the vertical field of view in degrees
+    #[arg(long, value_name = "EX,EY,EZ:TX,TY,TZ:UX,UY,UZ:FOVY", value_parser = camera, allow_hyphen_values = true)]
+    pub camera: Option<Camera>,
+    #[arg(long, value_name = "WxH", default_value = "700x700")]
+    pub size: Size,
+    #[arg(long, value_name = "R,G,B", value_parser = colour)]
+    pub channel_color: Option<Vec3>,
+    #[arg(long, value_name = "R,G,B", value_parser = colour)]
+    pub glow_color: Option<Vec3>,
+    /// Only the channel and glow, on black
+    #[arg(long)]
+    pub no_scene: bool,
+    /// A filmic tone curve of the exposed value instead of clamping
+    #[arg(long, value_name = "E")]
+    pub exposure: Option<f32>,
+    /// sRGB-encode the output (else 8-bit linear, as the paper)
+    #[arg(long)]
+    pub srgb: bool,
+    /// Points on the bolt each lit pixel samples with a shadow ray
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub light_samples: u32,
+    /// Seed of the light samples and of the --scene paper bolts
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u32,
+    /// Render on the CPU (the reference, all threads) instead of the GPU
+    #[arg(long)]
+    pub cpu: bool,
+    /// Threads of the CPU reference [default: all]
+    #[arg(long, value_name = "N", requires = "cpu")]
+    pub threads: Option<usize>,
+    /// Every pixel visits every segment (no tiles), for comparison
+    #[arg(long)]
+    pub brute_force: bool,
+    /// Write N frames of the bolt growing from its start into the --out folder
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub animate: Option<u32>,
+    /// Encode the animation's frames into this video with ffmpeg
+    #[arg(long, value_name = "FILE.mp4", requires = "animate")]
+    pub video: Option<PathBuf>,
+    /// The image (FILE.png or FILE.ppm), or the folder of an animation
+    #[arg(long, value_name = "FILE|DIR")]
+    pub out: PathBuf,
+}
+
+fn numbers(text: &str, count: usize, what: &str) -> Result<Vec<f32>, String> {
+    let values: Vec<f32> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("expected {what}, got {text:?}"))?;
+    if values.len() != count || values.iter().any(|v| !v.is_finite()) {
+        return Err(format!("expected {what} of finite numbers, got {text:?}"));
+    }
+    Ok(values)
+}
+
+fn colour(text: &str) -> Result<Vec3, String> {
+    let v = numbers(text, 3, "R,G,B")?;
+    if v.iter().any(|c| *c < 0.0) {
+        return Err(format!("colours are 0 or more, got {text:?}"));
+    }
+    Ok(Vec3::new(v[0], v[1], v[2]))
+}
+
+fn camera(text: &str) -> Result<Camera, String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [eye, target, up, fovy] = parts[..] else {
+        return Err(format!(
+            "expected EX,EY,EZ:TX,TY,TZ:UX,UY,UZ:FOVY, got {text:?}"
+        ));
+    };
+    let point = |p: &str| numbers(p, 3, "X,Y,Z").map(|v| Vec3::new(v[0], v[1], v[2]));
+    let camera = Camera {
+        eye: point(eye)?,
+        target: point(target)?,
+        up: point(up)?,
+        fovy_deg: numbers(fovy, 1, "FOVY")?[0],
+    };
+    camera.basis().map_err(|e| e.to_string())?;
+    Ok(camera)
+}
+
+/// Reads a bolt file, with every number checked.
+pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let document: BoltDocument = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a bolt file (the JSON of `bolt`)", path.display()))?;
+    for (index, s) in document.segments.iter().enumerate() {
+        if !(s.start.is_finite() && s.end.is_finite() && s.radius.is_finite() && s.radius > 0.0) {
+            bail!(
+                "{}: segment {index} has a number that is not finite, or a radius of 0 or less",
+                path.display()
+            );
+        }
+    }
+    Ok(lightning::Bolt {
+        segments: document.segments,
+    })
+}
+
+/// The paper's figure: its scene, its camera and two strikes at the nearest primitive.
+pub fn paper_figure(seed: u32) -> anyhow::Result<(Scene, Camera, Vec<lightning::Bolt>)> {
+    let scene = Scene::paper();
+    let camera = Camera {
+        eye: Vec3::new(0.0, 2.4, 8.5),
+        target: Vec3::new(0.0, 1.9, 0.0),
+        up: Vec3::Y,
+        fovy_deg: 45.0,
+    };
+    let mut bolts = Vec::new();
+    for (k, start) in [Vec3::new(-1.3, 5.0, 0.2), Vec3::new(1.1, 5.0, -0.5)]
+        .into_iter()
+        .enumerate()
+    {
+        let target = nearest_point(&scene.primitives, start);
+        let params = PaperParams {
+            start,
+            target: Target::Point(target),
+            branch_range: Some((2, 40)),
+            ..PaperParams::default()
+        };
+        bolts.push(lightning::paper(
+            &params,
+            u64::from(seed) * 2 + k as u64 + 11,
+        )?);
+    }
+    Ok((scene, camera, bolts))
+}
+
+/// The closest point of the scene to `p`: where a bolt from `p` strikes.
+pub fn nearest_point(primitives: &[Primitive], p: Vec3) -> Vec3 {
+    primitives
+        .iter()
+        .map(|q| q.closest_point(p))
+        .min_by(|a, b| a.distance(p).total_cmp(&b.distance(p)))
+        .unwrap_or(p - Vec3::Y)
+}
+
+/// The order segments appear in as the bolt grows: by path length from the bolt's
+/// start to each segment's far end.
+pub fn arrival(bolt: &lightning::Bolt) -> Vec<f32> {
+    let mut arrived = vec![0.0f32; bolt.segments.len()];
+    for (i, s) in bolt.segments.iter().enumerate() {
+        let before = match (s.parent, i) {
+            (Some(parent), _) => arrived[parent],
+            (None, 0) => 0.0,
+            (None, _) => arrived[i - 1],
+        };
+        arrived[i] = before + s.length();
+    }
+    arrived
+}
+
+enum Renderer {
+    Gpu(BoltTracer, std::sync::Arc<gpu::Device>),
+    Cpu(Option<usize>),
+}
+
+impl Renderer {
+    fn render(
+        &self,
+        params: &RenderParams,
+        segments: &[TraceSegment],
+        method: Method,
+    ) -> anyhow::Result<(Vec<u8>, f64)> {
+        match self {
+            Self::Gpu(tracer, _) => {
+                let started = Instant::now();
+                let traced = tracer.render(params, segments, method)?;
+                let ms = traced
+                    .gpu_ms
+                    .unwrap_or_else(|| started.elapsed().as_secs_f64() * 1000.0);
+                Ok((traced.rgb, ms))
+            }
+            Self::Cpu(threads) => {
+                let started = Instant::now();
+                let rgb = raytrace::render(params, segments, method, *threads)?;
+                Ok((rgb, started.elapsed().as_secs_f64() * 1000.0))
+            }
+        }
+    }
+}
+
+/// Bad input: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0:#}")]
+pub struct BadInput(anyhow::Error);
+
+/// Runs `raytrace` with `args`.
+pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
+    let (mut params, bolts) = prepare(args).map_err(BadInput)?;
+    if params.scene.is_none() {
+        params.light_samples = 1;
+    }
+    let floor = params.scene.as_ref().and_then(|s| {
+        s.primitives.iter().find_map(|p| match *p {
+            Primitive::Plane { normal, offset, .. } if normal == Vec3::Y => Some(offset),
+            _ => None,
+        })
+    });
+    let segments = segments_of(&bolts, floor);
+    params.validate(&segments).map_err(|e| BadInput(e.into()))?;
+    let method = if args.brute_force {
+        Method::BruteForce
+    } else {
+        Method::Tiled
+    };
+    let renderer = if args.cpu {
+        Renderer::Cpu(args.threads)
+    } else {
+        let instance = context::create_instance(Vec::new(), Validation::from_env()?)?;
+        let device = gpu::Device::new(&instance, None)?;
+        Renderer::Gpu(BoltTracer::new(&device)?, device)
+    };
+    match args.animate {
+        None => {
+            check_parent(&args.out)?;
+            let (rgb, ms) = renderer.render(&params, &segments, method)?;
+            png::write_rgb(&args.out, params.width, params.height, &rgb)?;
+            stdout::say(format!("render_ms={ms:.3}"))?;
+            stdout::say(args.out.display())?;
+        }
+        Some(frames) => animate(args, &renderer, &params, &bolts, floor, method, frames)?,
+    }
+    if let Renderer::Gpu(_, device) = &renderer {
+        let log = device.instance().validation_log().clone();
+        drop(renderer);
+        crate::shell::run::check_validation(&log)?;
+    }
+    Ok(())
+}
+
+fn check_parent(path: &Path) -> anyhow::Result<()> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(parent) = parent
+        && !parent.is_dir()
+    {
+        return Err(BadInput(anyhow::anyhow!(
+            "the folder of {} does not exist",
+            path.display()
+        ))
+        .into());
+    }
+    Ok(())
+}
+
+fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::Bolt>)> {
+    let (scene, default_camera, mut bolts) = match args.scene.as_deref() {
+        Some("paper") => {
+            let (scene, camera, bolts) = paper_figure(args.seed)?;
+            (Some(scene), Some(camera), bolts)
+        }
+        Some(other) => bail!("unknown --scene {other:?} (known: paper)"),
+        None => (Some(Scene::paper()), None, Vec::new()),
+    };
+    for path in &args.bolts {
+        bolts.push(load_bolt(path)?);
+    }
+    if bolts.is_empty() {
+        bail!("nothing to render: give --bolt FILE (from `bolt`) or --scene paper");
+    }
+    let camera = args.camera.or(default_camera).unwrap_or(Camera {
+        eye: Vec3::new(0.0, 0.5, 7.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fovy_deg: 45.0,
+    });
+    let mut params = RenderParams::new(args.size.width, args.size.height, camera);
+    if let Some(c) = args.channel_color {
+        params.channel_color = c;
+    }
+    if let Some(c) = args.glow_color {
+        params.glow_color = c;
+    }
+    params.scene = if args.no_scene { None } else { scene };
+    params.exposure = args.exposure;
+    params.srgb = args.srgb;
+    params.light_samples = args.light_samples;
+    params.seed = args.seed;
+    Ok((params, bolts))
+}
+
+fn animate(
+    args: &RaytraceArgs,
+    renderer: &Renderer,
+    params: &RenderParams,
+    bolts: &[lightning::Bolt],
+    floor: Option<f32>,
+    method: Method,
+    frames: u32,
+) -> anyhow::Result<()> {
+    let dir = &args.out;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let arrivals: Vec<Vec<f32>> = bolts.iter().map(arrival).collect();
+    let longest = arrivals.iter().flatten().fold(0.0f32, |a, &b| a.max(b));
+    let bar = indicatif::ProgressBar::new(u64::from(frames));
+    let mut total_ms = 0.0;
+    for frame in 0..frames {
+        if crate::shell::signals::stop_requested() {
+            bar.finish_and_clear();
+            return Err(crate::shell::signals::Interrupted.into());
+        }
+        let reached = longest * (frame + 1) as f32 / frames as f32;
+        let grown: Vec<lightning::Bolt> = bolts
+            .iter()
+            .zip(&arrivals)
+            .map(|(bolt, arrived)| lightning::Bolt {
+                segments: bolt
+                    .segments
+                    .iter()
+                    .zip(arrived)
+                    .filter(|(_, a)| **a <= reached * 1.0001)
+                    .map(|(s, _)| *s)
+                    .collect(),
+            })
+            .collect();
+        let segments = segments_of(&grown, floor);
+        let (rgb, ms) = renderer.render(params, &segments, method)?;
+        total_ms += ms;
+        let path = dir.join(format!("raytrace-{frame:04}.png"));
+        png::write_rgb(&path, params.width, params.height, &rgb)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    stdout::say(format!("render_ms={total_ms:.3}"))?;
+    stdout::say(format!("{} frames in {}", frames, dir.display()))?;
+    if let Some(video) = &args.video {
+        encode_video(dir, video)?;
+        stdout::say(video.display())?;
+    }
+    Ok(())
+}
+
+fn encode_video(dir: &Path, video: &Path) -> anyhow::Result<()> {
+    let status = std::process::Command::new("ffmpeg")
+        .args(["-loglevel", "error", "-y", "-framerate", "15", "-i"])
+        .arg(dir.join("raytrace-%04d.png"))
+        .args(["-pix_fmt", "yuv420p"])
+        .arg(video)
+        .status();
+    match status {
+        Ok(s) if s.success() => Ok(()),
+        Ok(s) => bail!("ffmpeg failed ({s}); the frames are in {}", dir.display()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => bail!(
+            "ffmpeg is not installed (apt-get install ffmpeg); the frames are in {}",
+            dir.display()
+        ),
+        Err(e) => bail!("running ffmpeg: {e}"),
+    }
+}

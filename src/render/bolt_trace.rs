@@ -1,0 +1,253 @@
+//! The lightning paper's renderer as a compute pass (`shaders/raytrace.comp`): the
+//! segments, their screen-tile lists and the scene go to storage buffers, one
+//! dispatch shades every pixel (a 16 x 16 workgroup per tile, segments staged in
+//! shared memory), and the packed pixels come back to the host. `raytrace::render`
+//! on the CPU is its reference.
+
+use std::sync::Arc;
+
+use gpu::{
+    Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, MemoryLocation,
+    PipelineLayout, ShaderModule, TimestampQueries, vk,
+};
+use raytrace::{LightSampler, Method, Primitive, RenderParams, TraceSegment, bin};
+
+use super::shaders;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    eye: [f32; 4],
+    forward: [f32; 4],
+    right: [f32; 4],
+    up: [f32; 4],
+    channel_color: [f32; 4],
+    glow_color: [f32; 4],
+    light_color: [f32; 4],
+    ambient: [f32; 4],
+    size: [u32; 4],
+    counts: [u32; 4],
+    tone: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct GpuSegment {
+    a: [f32; 4],
+    b: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct GpuPrimitive {
+    a: [f32; 4],
+    b: [f32; 4],
+    albedo: [f32; 4],
+}
+
+const BRUTE_FORCE: u32 = 1;
+const SCENE: u32 = 2;
+const SRGB: u32 = 4;
+const EXPOSURE: u32 = 8;
+const BINDINGS: u32 = 7;
+
+/// An image rendered on the GPU.
+pub struct Traced {
+    /// Tightly packed RGB8, top row first.
+    pub rgb: Vec<u8>,
+    /// GPU time of the dispatch, where the device has timestamps.
+    pub gpu_ms: Option<f64>,
+    /// Pixel-segment pairs the tiles list (brute force: pixels x segments).
+    pub pairs: u64,
+}
+
+pub struct BoltTracer {
+    device: Arc<Device>,
+    pipeline: ComputePipeline,
+    layout: PipelineLayout,
+    set_layout: DescriptorSetLayout,
+}
+
+fn primitive(p: &Primitive) -> GpuPrimitive {
+    let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
+    match *p {
+        Primitive::Sphere {
+            centre,
+            radius,
+            albedo,
+        } => GpuPrimitive {
+            a: v4(centre, radius),
+            b: [0.0; 4],
+            albedo: v4(albedo, 0.0),
+        },
+        Primitive::Plane {
+            normal,
+            offset,
+            albedo,
+        } => GpuPrimitive {
+            a: v4(normal, offset),
+            b: [0.0; 4],
+            albedo: v4(albedo, 1.0),
+        },
+        Primitive::Box { min, max, albedo } => GpuPrimitive {
+            a: v4(min, 0.0),
+            b: v4(max, 0.0),
+            albedo: v4(albedo, 2.0),
+        },
+    }
+}
+
+impl BoltTracer {
+    pub fn new(device: &Arc<Device>) -> gpu::Result<Self> {
+        let stage = vk::ShaderStageFlags::COMPUTE;
+        let mut bindings = vec![(0, vk::DescriptorType::UNIFORM_BUFFER, stage)];
+        bindings.extend((1..BINDINGS).map(|b| (b, vk::DescriptorType::STORAGE_BUFFER, stage)));
+        let set_layout = DescriptorSetLayout::new(device, &bindings)?;
+        let layout = PipelineLayout::new(device, &[&set_layout], 0, stage)?;
+        let shader = ShaderModule::new(device, shaders::RAYTRACE_COMP)?;
+        Ok(Self {
+            device: device.clone(),
+            pipeline: ComputePipeline::new(device, &layout, &shader)?,
+            layout,
+            set_layout,
+        })
+    }
+
+    fn storage<T: bytemuck::Pod>(&self, name: &str, items: &[T]) -> gpu::Result<Buffer> {
+        let bytes: &[u8] = bytemuck::cast_slice(items);
+        let mut buffer = Buffer::new(
+            &self.device,
+            name,
+            bytes.len().max(16) as u64,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        buffer.write(0, bytes)?;
+        Ok(buffer)
+    }
+
+    /// Renders `segments` as `params` says; the parameters are validated first.
+    pub fn render(
+        &self,
+        params: &RenderParams,
+        segments: &[TraceSegment],
+        method: Method,
+    ) -> anyhow::Result<Traced> {
+        params.validate(segments)?;
+        let basis = params.camera.basis()?;
+        let (width, height) = (params.width, params.height);
+        let tiles = bin(segments, params.camera.eye, &basis, width, height);
+        let sampler = LightSampler::new(segments);
+        let scene = params.scene.as_ref();
+        let primitives: Vec<GpuPrimitive> = scene
+            .map(|s| s.primitives.iter().map(primitive).collect())
+            .unwrap_or_default();
+        let mut flags = 0;
+        if method == Method::BruteForce {
+            flags |= BRUTE_FORCE;
+        }
+        if scene.is_some() {
+            flags |= SCENE;
+        }
+        if params.srgb {
+            flags |= SRGB;
+        }
+        if params.exposure.is_some() {
+            flags |= EXPOSURE;
+        }
+        let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
+        let uniforms = Params {
+            eye: v4(params.camera.eye, 0.0),
+            forward: v4(basis.forward, basis.tan_half),
+            right: v4(basis.right, width as f32 / height as f32),
+            up: v4(basis.up, 0.0),
+            channel_color: v4(params.channel_color, 0.0),
+            glow_color: v4(params.glow_color, 0.0),
+            light_color: v4(params.light_color, params.light_power),
+            ambient: v4(
+                scene.map_or(glam::Vec3::ZERO, |s| s.ambient),
+                sampler.total_length,
+            ),
+            size: [width, height, tiles.tiles_x, segments.len() as u32],
+            counts: [
+                primitives.len() as u32,
+                params.light_samples,
+                params.seed,
+                flags,
+            ],
+            tone: [params.exposure.unwrap_or(1.0), 0.0, 0.0, 0.0],
+        };
+        let mut uniform = Buffer::new(
+            &self.device,
+            "raytrace params",
+            std::mem::size_of::<Params>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        uniform.write(0, &[uniforms])?;
+        let gpu_segments: Vec<GpuSegment> = segments
+            .iter()
+            .map(|s| GpuSegment {
+                a: v4(s.a, s.w),
+                b: v4(s.b, s.reach),
+            })
+            .collect();
+        let buffers = [
+            self.storage("segments", &gpu_segments)?,
+            self.storage("tile offsets", &tiles.offsets)?,
+            self.storage("tile indices", &tiles.indices)?,
+            self.storage("light cdf", &sampler.cdf)?,
+            self.storage("primitives", &primitives)?,
+        ];
+        let pixels = Buffer::new(
+            &self.device,
+            "raytrace pixels",
+            u64::from(width) * u64::from(height) * 4,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let pool = DescriptorPool::new(
+            &self.device,
+            1,
+            &[
+                (vk::DescriptorType::UNIFORM_BUFFER, 1),
+                (vk::DescriptorType::STORAGE_BUFFER, BINDINGS - 1),
+            ],
+        )?;
+        let set = pool.allocate(&self.set_layout)?;
+        pool.write_buffer(set, 0, vk::DescriptorType::UNIFORM_BUFFER, &uniform);
+        for (binding, buffer) in (1..).zip(buffers.iter().chain([&pixels])) {
+            pool.write_buffer(set, binding, vk::DescriptorType::STORAGE_BUFFER, buffer);
+        }
+        let timestamps = TimestampQueries::new(&self.device, 2)?;
+        if let Some(q) = &timestamps {
+            q.reset(0, 2);
+        }
+        self.device.immediate_submit(|r| {
+            if let Some(q) = &timestamps {
+                r.write_timestamp(q, 0);
+            }
+            r.bind_compute_pipeline(&self.pipeline);
+            r.bind_compute_set(&self.layout, 0, set);
+            r.dispatch(tiles.tiles_x, tiles.tiles_y, 1);
+            if let Some(q) = &timestamps {
+                r.write_timestamp(q, 1);
+            }
+            r.memory_barrier(Access::ComputeWrite, Access::HostRead);
+        })?;
+        let gpu_ms = match &timestamps {
+            Some(q) => q.elapsed_ns(0)?.map(|ns| ns / 1e6),
+            None => None,
+        };
+        let packed: &[u8] = pixels.mapped().unwrap_or_default();
+        let rgb = packed
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        let pairs = match method {
+            Method::Tiled => tiles.pairs(),
+            Method::BruteForce => u64::from(width) * u64::from(height) * segments.len() as u64,
+        };
+        Ok(Traced { rgb, gpu_ms, pairs })
+    }
+}

@@ -1,0 +1,294 @@
+//! `raytrace` on the real driver against the CPU reference: the compute pass matches
+//! it within 2/255 on 99.5% of pixels (channel and glow alone, and the full scene),
+//! tiled matches brute force, bolts crossing behind the camera and zero-length
+//! segments included; PNG and PPM hold the same pixels; bad input is refused with
+//! nothing written.
+
+mod support;
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use frankenlab::programs::raytrace::paper_figure;
+use frankenlab::render::bolt_trace::BoltTracer;
+use frankenlab::shell::context::{Validation, create_instance};
+use glam::Vec3;
+use raytrace::{Camera, Method, RenderParams, TraceSegment, segments_of};
+
+/// Share of the channels of `a` and `b` more than 2/255 apart, and the largest gap.
+fn mismatch(a: &[u8], b: &[u8]) -> (f64, u8) {
+    assert_eq!(a.len(), b.len());
+    let off = a.iter().zip(b).filter(|(x, y)| x.abs_diff(**y) > 2).count();
+    let worst = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| x.abs_diff(*y))
+        .max()
+        .unwrap_or(0);
+    (off as f64 / a.len() as f64, worst)
+}
+
+struct Gpu {
+    tracer: BoltTracer,
+    device: std::sync::Arc<gpu::Device>,
+}
+
+impl Gpu {
+    fn new() -> Option<Self> {
+        if !support::vulkan_available() {
+            return None;
+        }
+        let instance = create_instance(Vec::new(), Validation::Required).unwrap();
+        let device = gpu::Device::new(&instance, None).unwrap();
+        Some(Self {
+            tracer: BoltTracer::new(&device).unwrap(),
+            device,
+        })
+    }
+
+    fn assert_silent(self) {
+        let log = self.device.instance().validation_log().clone();
+        drop(self.tracer);
+        drop(self.device);
+        assert_eq!(log.count(), 0, "{:#?}", log.messages());
+    }
+}
+
+fn figure(size: u32) -> (RenderParams, Vec<TraceSegment>) {
+    let (scene, camera, bolts) = paper_figure(0).unwrap();
+    let mut params = RenderParams::new(size, size, camera);
+    params.scene = Some(scene);
+    (params, segments_of(&bolts, Some(0.0)))
+}
+
+/// The figure's segments plus ones that pass behind the camera and ones of zero length.
+fn hostile_segments(camera: &Camera, mut segments: Vec<TraceSegment>) -> Vec<TraceSegment> {
+    let eye = camera.eye;
+    segments.push(TraceSegment::new(
+        eye + Vec3::new(-0.5, 0.2, 2.0),
+        eye + Vec3::new(0.4, -0.1, -3.0),
+        0.03,
+    ));
+    segments.push(TraceSegment::new(
+        eye + Vec3::new(0.0, 0.0, 1.0),
+        eye + Vec3::new(0.0, 0.0, 1.0),
+        0.05,
+    ));
+    segments.push(TraceSegment::new(
+        Vec3::new(0.3, 2.0, 0.0),
+        Vec3::new(0.3, 2.0, 0.0),
+        0.04,
+    ));
+    segments.push(TraceSegment::new(
+        eye + Vec3::new(-2.0, -0.3, -0.5),
+        eye + Vec3::new(2.0, -0.3, -0.5),
+        0.02,
+    ));
+    segments
+}
+
+fn save(name: &str, params: &RenderParams, rgb: &[u8]) {
+    let path = support::output_dir().join(format!("{name}.png"));
+    frankenlab::shell::png::write_rgb(&path, params.width, params.height, rgb).unwrap();
+}
+
+#[test]
+fn the_compute_pass_matches_the_cpu_reference() {
+    let Some(gpu) = Gpu::new() else { return };
+    let (full, segments) = figure(160);
+    let segments = hostile_segments(&full.camera, segments);
+    let mut glow_only = full.clone();
+    glow_only.scene = None;
+    glow_only.light_samples = 1;
+    for (name, params) in [("raytrace-glow", &glow_only), ("raytrace-scene", &full)] {
+        let gpu_image = gpu
+            .tracer
+            .render(params, &segments, Method::Tiled)
+            .unwrap()
+            .rgb;
+        let cpu_image = raytrace::render(params, &segments, Method::Tiled, None).unwrap();
+        save(&format!("{name}-gpu"), params, &gpu_image);
+        save(&format!("{name}-cpu"), params, &cpu_image);
+        let (share, worst) = mismatch(&gpu_image, &cpu_image);
+        assert!(
+            share <= 0.005,
+            "{name}: {:.3}% off by more than 2/255 (worst {worst})",
+            share * 100.0
+        );
+        let lit = gpu_image.iter().filter(|&&c| c > 40).count();
+        assert!(
+            lit > gpu_image.len() / 50,
+            "{name}: the image is nearly black"
+        );
+    }
+    gpu.assert_silent();
+}
+
+#[test]
+fn tiles_match_brute_force_on_the_gpu() {
+    let Some(gpu) = Gpu::new() else { return };
+    let (params, segments) = figure(128);
+    let segments = hostile_segments(&params.camera, segments);
+    let tiled = gpu
+        .tracer
+        .render(&params, &segments, Method::Tiled)
+        .unwrap();
+    let brute = gpu
+        .tracer
+        .render(&params, &segments, Method::BruteForce)
+        .unwrap();
+    let (share, worst) = mismatch(&tiled.rgb, &brute.rgb);
+    assert!(share <= 0.005, "{:.3}% off (worst {worst})", share * 100.0);
+    assert!(
+        tiled.pairs * 5 < brute.pairs,
+        "tiles visit fewer pairs: {} against {}",
+        tiled.pairs,
+        brute.pairs
+    );
+    gpu.assert_silent();
+}
+
+fn raytrace_command(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_raytrace"))
+        .args(args)
+        .env("FRANKENLAB_VALIDATION", "1")
+        .output()
+        .unwrap()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("frankenlab-raytrace-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("formats");
+    for name in ["figure.png", "figure.ppm"] {
+        let path = dir.join(name);
+        let out = raytrace_command(&[
+            "--scene",
+            "paper",
+            "--size",
+            "96x80",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let ms: f64 = stdout
+            .lines()
+            .find_map(|l| l.strip_prefix("render_ms="))
+            .expect("a render_ms line")
+            .parse()
+            .unwrap();
+        assert!(ms > 0.0);
+    }
+    let png = image::open(dir.join("figure.png"))
+        .unwrap()
+        .to_rgb8()
+        .into_raw();
+    let ppm = std::fs::read(dir.join("figure.ppm")).unwrap();
+    let header = b"P6\n96 80\n255\n";
+    assert!(ppm.starts_with(header));
+    assert!(png == ppm[header.len()..], "PNG and PPM differ");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("bad");
+    let bolt = dir.join("bolt.json");
+    let printed = Command::new(env!("CARGO_BIN_EXE_bolt"))
+        .args(["--model", "paper", "--seed", "4"])
+        .output()
+        .unwrap();
+    std::fs::write(&bolt, &printed.stdout).unwrap();
+    let out_path = dir.join("bolt.png");
+    let out = raytrace_command(&[
+        "--bolt",
+        bolt.to_str().unwrap(),
+        "--no-scene",
+        "--size",
+        "64x64",
+        "--camera",
+        "0,0,7:0,0,0:0,1,0:45",
+        "--out",
+        out_path.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out_path.exists());
+
+    let nan = dir.join("nan.json");
+    let mut document: serde_json::Value = serde_json::from_slice(&printed.stdout).unwrap();
+    document["segments"][0]["radius"] = serde_json::json!(1e39);
+    std::fs::write(&nan, document.to_string()).unwrap();
+    let truncated = dir.join("truncated.json");
+    std::fs::write(&truncated, "{\"model\":\"spark\",\"params\":").unwrap();
+    let target = dir.join("never.png");
+    let t = target.to_str().unwrap();
+    for (args, expected) in [
+        (
+            vec!["--bolt", "/nonexistent/bolt.json", "--out", t],
+            "reading",
+        ),
+        (
+            vec!["--bolt", truncated.to_str().unwrap(), "--out", t],
+            "not a bolt file",
+        ),
+        (
+            vec!["--bolt", nan.to_str().unwrap(), "--out", t],
+            "not finite",
+        ),
+        (
+            vec!["--scene", "paper", "--size", "0x10", "--out", t],
+            "--size",
+        ),
+        (
+            vec![
+                "--scene",
+                "paper",
+                "--camera",
+                "0,0,5:0,0,0:0,0,1:45",
+                "--out",
+                t,
+            ],
+            "parallel",
+        ),
+        (
+            vec!["--scene", "paper", "--out", "/nonexistent/folder/x.png"],
+            "does not exist",
+        ),
+        (vec!["--scene", "moon", "--out", t], "unknown --scene"),
+        (vec!["--out", t], "nothing to render"),
+    ] {
+        let out = raytrace_command(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(expected),
+            "{args:?}: expected {expected:?} in {err}"
+        );
+        assert!(!target.exists(), "{args:?} wrote a file");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
