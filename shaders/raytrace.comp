@@ -35,7 +35,9 @@ struct Segment {
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
 layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
-layout(set = 0, binding = 4) readonly buffer Cdf { float cdf[]; };
+// POOL points drawn along the bolt in proportion to length (crates/raytrace/light.rs).
+const uint POOL = 1024u;
+layout(set = 0, binding = 4) readonly buffer Pool { vec4 pool[]; };
 struct Primitive {
     vec4 a;      // sphere: centre, radius; plane: normal, offset; box: min
     vec4 b;      // box: max
@@ -144,6 +146,24 @@ bool occluded(vec3 from, vec3 to) {
     }
     vec3 d = delta / distance;
     for (uint k = 0u; k < p.counts.x; k++) {
+        Primitive q = primitives[k];
+        if (uint(q.albedo.w) == 1u) {
+            // A plane is in the way only when the two points are on its two sides.
+            if ((dot(q.a.xyz, from) - q.a.w) * (dot(q.a.xyz, to) - q.a.w) < 0.0) {
+                return true;
+            }
+            continue;
+        }
+        if (uint(q.albedo.w) == 0u) {
+            // A sphere is in the way when the closest point of the shadow ray to its
+            // centre lies inside it (no square root).
+            float along = clamp(dot(q.a.xyz - from, d), 0.0, distance);
+            vec3 off = from + d * along - q.a.xyz;
+            if (dot(off, off) < q.a.w * q.a.w) {
+                return true;
+            }
+            continue;
+        }
         float t = intersect(k, from, d).w;
         if (t > 0.0 && t < distance - EPSILON) {
             return true;
@@ -152,29 +172,13 @@ bool occluded(vec3 from, vec3 to) {
     return false;
 }
 
-uint pick(float u) {
-    uint lo = 0u;
-    uint hi = p.size.w;
-    while (lo < hi) {
-        uint mid = (lo + hi) / 2u;
-        if (cdf[mid] <= u) {
-            lo = mid + 1u;
-        } else {
-            hi = mid;
-        }
-    }
-    return min(lo, p.size.w - 1u);
-}
-
 vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
     float sum = 0.0;
     float total = p.ambient.w;
     if (total > 0.0) {
         vec3 from = point + normal * 1e-3;
         for (uint k = 0u; k < p.counts.y; k++) {
-            uint h = hash(p.counts.z ^ hash(pixel ^ hash(k)));
-            Segment s = segments[pick(unit_float(h))];
-            vec3 q = s.a.xyz + (s.b.xyz - s.a.xyz) * unit_float(hash(h));
+            vec3 q = pool[hash(p.counts.z ^ hash(pixel ^ hash(k))) % POOL].xyz;
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);

@@ -137,7 +137,7 @@ impl BoltTracer {
         let basis = params.camera.basis()?;
         let (width, height) = (params.width, params.height);
         let tiles = bin(segments, params.camera.eye, &basis, width, height);
-        let sampler = LightSampler::new(segments);
+        let sampler = LightSampler::new(segments, params.seed);
         let scene = params.scene.as_ref();
         let primitives: Vec<GpuPrimitive> = scene
             .map(|s| s.primitives.iter().map(primitive).collect())
@@ -196,7 +196,14 @@ impl BoltTracer {
             self.storage("segments", &gpu_segments)?,
             self.storage("tile offsets", &tiles.offsets)?,
             self.storage("tile indices", &tiles.indices)?,
-            self.storage("light cdf", &sampler.cdf)?,
+            self.storage(
+                "light pool",
+                &sampler
+                    .pool
+                    .iter()
+                    .map(|p| [p.x, p.y, p.z, 0.0])
+                    .collect::<Vec<_>>(),
+            )?,
             self.storage("primitives", &primitives)?,
         ];
         let pixels = Buffer::new(

@@ -61,7 +61,7 @@ impl Frame<'_> {
         if self.sampler.total_length > 0.0 {
             let from = hit.point + hit.normal * 1e-3;
             for k in 0..p.light_samples {
-                let q = self.sampler.sample(self.segments, p.seed, pixel, k);
+                let q = self.sampler.sample(p.seed, pixel, k);
                 let to = q - from;
                 let d2 = to.dot(to);
                 let cos = hit.normal.dot(to) / d2.sqrt().max(1e-6);
@@ -89,7 +89,7 @@ pub fn render(
         params,
         basis: params.camera.basis()?,
         segments,
-        sampler: LightSampler::new(segments),
+        sampler: LightSampler::new(segments, params.seed),
     };
     let tiles: Option<TileLists> = (method == Method::Tiled).then(|| {
         bin(

@@ -10,10 +10,11 @@
 //! - a segment behind the first surface the ray hits adds nothing, and one adds nothing
 //!   beyond its [`reach`], where both terms fall under [`CUTOFF`] (a quarter of 1/255).
 //!
-//! The [`Scene`] (spheres, planes, boxes) is lit by the bolt: each pixel takes
-//! `light_samples` points on the bolt, chosen at random in proportion to segment
-//! length from a hash of (seed, pixel, sample), casts a shadow ray to each, and adds
-//! `light_power x cos / (1 + distance^2)` per unit of bolt length. The pixel is
+//! The [`Scene`] (spheres, planes, boxes) is lit by the bolt: [`POOL`] points are
+//! drawn along it, stratified in proportion to segment length (seeded); each pixel
+//! takes `light_samples` of them, chosen by a hash of (seed, pixel, sample), casts a
+//! shadow ray to each, and adds `light_power x cos / (1 + distance^2)` per unit of
+//! bolt length. The pixel is
 //! `I x channel colour + G x glow colour + scene`, clamped to [0, 1] (or through a
 //! filmic curve with `exposure`), 8 bits, linear unless `srgb`.
 //!
@@ -33,7 +34,7 @@ mod tone;
 pub use camera::{Camera, CameraError};
 pub use cpu::{Method, render};
 pub use formulas::{CUTOFF, channel, glow, glow_width, ray_segment, reach};
-pub use light::{LightSampler, hash, unit_float};
+pub use light::{LightSampler, POOL, hash, unit_float};
 pub use params::{RenderParams, TraceError};
 pub use scene::{Hit, Primitive, Scene};
 pub use segments::{TraceSegment, segments_of};

@@ -17,16 +17,23 @@ pub fn unit_float(h: u32) -> f32 {
     (h >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
-/// The cumulative lengths of the segments, for drawing points along the bolt.
+/// Points drawn along the bolt, stratified in proportion to length; each pixel picks
+/// its light samples among them by a hash of (seed, pixel, sample).
+pub const POOL: usize = 1024;
+
+/// The cumulative lengths of the segments and the pool of points drawn from them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LightSampler {
     /// cdf[i] is the length of segments 0..=i divided by the total.
     pub cdf: Vec<f32>,
     pub total_length: f32,
+    /// `POOL` points on the bolt (empty for a bolt of no length).
+    pub pool: Vec<Vec3>,
 }
 
 impl LightSampler {
-    pub fn new(segments: &[TraceSegment]) -> Self {
+    /// The sampler of `segments`, its pool drawn with `seed`.
+    pub fn new(segments: &[TraceSegment], seed: u32) -> Self {
         let mut running = 0.0f32;
         let mut sums: Vec<f32> = segments
             .iter()
@@ -41,10 +48,22 @@ impl LightSampler {
                 *c /= total_length;
             }
         }
-        Self {
+        let mut sampler = Self {
             cdf: sums,
             total_length,
+            pool: Vec::new(),
+        };
+        if total_length > 0.0 {
+            sampler.pool = (0..POOL as u32)
+                .map(|j| {
+                    let h = hash(seed ^ hash(j ^ 0x51ED_270B));
+                    let u = (j as f32 + unit_float(h)) / POOL as f32;
+                    let s = &segments[sampler.pick(u)];
+                    s.a + (s.b - s.a) * unit_float(hash(h))
+                })
+                .collect();
         }
+        sampler
     }
 
     /// The first segment whose cumulative share exceeds `u` (a binary search the
@@ -62,12 +81,14 @@ impl LightSampler {
         lo.min(self.cdf.len().saturating_sub(1))
     }
 
+    /// The pool index of sample `k` of pixel `pixel` for `seed` (the shader's too).
+    pub fn index(seed: u32, pixel: u32, k: u32) -> usize {
+        (hash(seed ^ hash(pixel ^ hash(k))) % POOL as u32) as usize
+    }
+
     /// Sample `k` of pixel `pixel` for `seed`: a point on the bolt.
-    pub fn sample(&self, segments: &[TraceSegment], seed: u32, pixel: u32, k: u32) -> Vec3 {
-        let h = hash(seed ^ hash(pixel ^ hash(k)));
-        let segment = &segments[self.pick(unit_float(h))];
-        let along = unit_float(hash(h));
-        segment.a + (segment.b - segment.a) * along
+    pub fn sample(&self, seed: u32, pixel: u32, k: u32) -> Vec3 {
+        self.pool[Self::index(seed, pixel, k)]
     }
 }
 
@@ -81,7 +102,7 @@ mod tests {
             TraceSegment::new(Vec3::ZERO, Vec3::X, 0.01),
             TraceSegment::new(Vec3::X, Vec3::X * 4.0, 0.01),
         ];
-        let sampler = LightSampler::new(&segments);
+        let sampler = LightSampler::new(&segments, 0);
         assert_eq!(sampler.total_length, 4.0);
         assert_eq!(sampler.pick(0.1), 0);
         assert_eq!(sampler.pick(0.3), 1);
@@ -90,6 +111,11 @@ mod tests {
             .filter(|&i| sampler.pick(unit_float(hash(i))) == 1)
             .count();
         assert!((2800..3200).contains(&long), "{long}");
+        let beyond = sampler.pool.iter().filter(|p| p.x > 1.0).count();
+        assert!(
+            (700..840).contains(&beyond),
+            "the pool follows length: {beyond}"
+        );
     }
 
     #[test]
