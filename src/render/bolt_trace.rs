@@ -98,19 +98,32 @@ fn primitive(p: &Primitive) -> GpuPrimitive {
 }
 
 impl BoltTracer {
-    pub fn new(device: &Arc<Device>) -> gpu::Result<Self> {
+    /// Builds the pipeline and runs it once on a tiny image: lavapipe compiles a
+    /// shader on its first dispatch, and that is kept out of the timed renders.
+    pub fn new(device: &Arc<Device>) -> anyhow::Result<Self> {
         let stage = vk::ShaderStageFlags::COMPUTE;
         let mut bindings = vec![(0, vk::DescriptorType::UNIFORM_BUFFER, stage)];
         bindings.extend((1..BINDINGS).map(|b| (b, vk::DescriptorType::STORAGE_BUFFER, stage)));
         let set_layout = DescriptorSetLayout::new(device, &bindings)?;
         let layout = PipelineLayout::new(device, &[&set_layout], 0, stage)?;
         let shader = ShaderModule::new(device, shaders::RAYTRACE_COMP)?;
-        Ok(Self {
+        let tracer = Self {
             device: device.clone(),
             pipeline: ComputePipeline::new(device, &layout, &shader)?,
             layout,
             set_layout,
-        })
+        };
+        let camera = raytrace::Camera {
+            eye: glam::Vec3::Z,
+            target: glam::Vec3::ZERO,
+            up: glam::Vec3::Y,
+            fovy_deg: 45.0,
+        };
+        let mut warm = RenderParams::new(16, 16, camera);
+        warm.scene = Some(raytrace::Scene::paper());
+        let point = TraceSegment::new(glam::Vec3::ZERO, glam::Vec3::Y, 0.01);
+        tracer.render(&warm, &[point], Method::Tiled)?;
+        Ok(tracer)
     }
 
     fn storage<T: bytemuck::Pod>(&self, name: &str, items: &[T]) -> gpu::Result<Buffer> {

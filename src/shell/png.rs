@@ -74,9 +74,15 @@ pub fn write_atomic(
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let file = tempfile::Builder::new()
-        .prefix(".frankenlab-")
-        .suffix(".partial")
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".frankenlab-").suffix(".partial");
+    // Temporary files are private (0600); the finished file is an ordinary one.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    let file = builder
         .tempfile_in(dir)
         .with_context(|| format!("creating a file in {}", dir.display()))?;
     let mut writer = BufWriter::new(file);
@@ -111,6 +117,12 @@ mod tests {
         let image = image::open(&path).unwrap().to_rgba8();
         assert_eq!(image.get_pixel(1, 0).0, [0, 255, 0, 255]);
         assert!(leftovers(dir.path()).is_empty());
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&path).unwrap().permissions().mode();
+            assert_eq!(mode & 0o044, 0o044, "others may read it: {mode:o}");
+        }
     }
 
     #[test]
