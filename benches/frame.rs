@@ -9,7 +9,7 @@
 //! Markdown table for docs/PERFORMANCE.md.
 
 use clap::Parser;
-use frankenlab::programs::sparks::{self, Ex5b};
+use frankenlab::programs::sparks::{self, Ex5b, SparkFlags, SparkGpu};
 use frankenlab::programs::tower_show::Ex4;
 use frankenlab::programs::towers::Ex1;
 use frankenlab::render::{Frame, GpuSetup, RasterPass};
@@ -75,12 +75,12 @@ struct HugeSpark(Ex5b);
 
 impl Program for HugeSpark {
     type Flags = NoFlags;
-    type Gpu = RasterPass;
+    type Gpu = SparkGpu;
     const NAME: &'static str = "ex5b-huge";
     const ABOUT: &'static str = "ex5b with a 100,000-segment spark";
 
-    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
-        let mut program = Ex5b::new(flags, seed)?;
+    fn new(_flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        let mut program = Ex5b::new(SparkFlags { glow: false }, seed)?;
         let (a, b) = sparks::spark_ends();
         let params = lightning::SparkParams {
             start: a,
@@ -110,12 +110,12 @@ impl Program for HugeSpark {
         self.0.stage()
     }
 
-    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<SparkGpu> {
         self.0.build(setup)
     }
 
-    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
-        self.0.record(pass, frame)
+    fn record(&mut self, gpu: &mut SparkGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.0.record(gpu, frame)
     }
 }
 

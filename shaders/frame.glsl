@@ -6,10 +6,16 @@ struct PointLight {
     vec4 color;    // rgb intensity, w unused
 };
 
+// The spark's own lights (ex5a to ex5c with the glow on): diffuse only, falling off
+// with distance.
+const int MAX_SPARK_LIGHTS = 16;
+
 layout(set = 0, binding = 0) uniform Frame {
     mat4 view_proj;
     vec4 camera_position;
     PointLight lights[3];
+    PointLight spark_lights[MAX_SPARK_LIGHTS];
+    ivec4 spark_light_count; // x
 } frame;
 
 layout(push_constant) uniform Draw {

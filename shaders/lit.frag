@@ -25,5 +25,11 @@ void main() {
         vec3 light = frame.lights[i].color.rgb;
         color += light * (draw.ambient.rgb + draw.diffuse.rgb * lambert + draw.specular.rgb * highlight);
     }
+    for (int i = 0; i < frame.spark_light_count.x; ++i) {
+        vec3 to_light = frame.spark_lights[i].position.xyz - world_position;
+        float d2 = dot(to_light, to_light);
+        float lambert = max(dot(n, to_light * inversesqrt(max(d2, 1e-8))), 0.0);
+        color += frame.spark_lights[i].color.rgb * draw.diffuse.rgb * lambert / (1.0 + d2);
+    }
     out_color = vec4(color, 1.0);
 }

@@ -4,6 +4,9 @@
 // segments binned into this workgroup's 16 x 16 tile (or all of them, brute force),
 // staged through shared memory; the scene lit by points sampled along the bolt, with
 // shadow rays; tone mapping to packed RGBA8.
+#extension GL_GOOGLE_include_directive : require
+#include "bolt.glsl"
+
 layout(local_size_x = 16, local_size_y = 16) in;
 
 const uint BRUTE_FORCE = 1u;
@@ -11,8 +14,6 @@ const uint SCENE = 2u;
 const uint SRGB = 4u;
 const uint EXPOSURE = 8u;
 const float EPSILON = 1e-3;
-const float GLOW_PEAK = 0.08;
-const float MIN_GLOW_WIDTH = 0.08;
 
 layout(set = 0, binding = 0) uniform Params {
     vec4 eye;            // w: unused
@@ -28,10 +29,6 @@ layout(set = 0, binding = 0) uniform Params {
     vec4 tone;           // x: exposure
 } p;
 
-struct Segment {
-    vec4 a; // w: radius w
-    vec4 b; // w: reach
-};
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
 layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
@@ -56,34 +53,6 @@ uint hash(uint v) {
 
 float unit_float(uint h) {
     return float(h >> 8u) * (1.0 / 16777216.0);
-}
-
-// Distance between the ray o + t d (t >= 0) and the segment a..b; .y is t.
-vec2 ray_segment(vec3 o, vec3 d, vec3 a, vec3 b) {
-    vec3 e = b - a;
-    vec3 w0 = o - a;
-    float de = dot(d, e);
-    float ee = dot(e, e);
-    float dw = dot(d, w0);
-    float ew = dot(e, w0);
-    float s;
-    float t;
-    if (ee <= 1e-20) {
-        s = 0.0;
-        t = max(-dw, 0.0);
-    } else {
-        float den = ee - de * de;
-        t = den > 1e-12 * ee ? max((de * ew - ee * dw) / den, 0.0) : 0.0;
-        s = (t * de + ew) / ee;
-        if (s < 0.0) {
-            s = 0.0;
-            t = max(-dw, 0.0);
-        } else if (s > 1.0) {
-            s = 1.0;
-            t = max(de - dw, 0.0);
-        }
-    }
-    return vec2(length((o + d * t) - (a + e * s)), t);
 }
 
 // Nearest t > EPSILON on primitive k, and the outward normal there; t < 0 for none.
@@ -241,17 +210,9 @@ void main() {
         uint n = min(256u, end - base);
         if (inside) {
             for (uint m = 0u; m < n; m++) {
-                Segment s = staged[m];
-                vec2 dt = ray_segment(o, d, s.a.xyz, s.b.xyz);
-                if (dt.x > s.b.w || dt.y > limit) {
-                    continue;
-                }
-                float w = s.a.w;
-                float cx = dt.x / w;
-                float cx2 = cx * cx;
-                channel_sum += exp(-(cx2 * cx2 * cx2));
-                float gx = dt.x / max(3.0 * w, MIN_GLOW_WIDTH);
-                glow_sum += GLOW_PEAK * exp(-(gx * gx));
+                vec2 cg = channel_glow(staged[m], o, d, limit);
+                channel_sum += cg.x;
+                glow_sum += cg.y;
             }
         }
         barrier();

@@ -317,7 +317,7 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
     pool.write_combined_image_sampler(set, 0, source.handle(), &sampler, ImageUse::ShaderRead);
     pool.write_storage_image(set, 1, written.handle());
     let layout = PipelineLayout::new(device, &[&set_layout], 0, stage).unwrap();
-    let vert = ShaderModule::new(device, shaders::CHECK_FULLSCREEN_VERT).unwrap();
+    let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT).unwrap();
     let frag = ShaderModule::new(device, shaders::CHECK_FRAGMENT_FRAG).unwrap();
     let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
         .targets(

@@ -130,8 +130,8 @@ fn sparks_reuse_their_line_buffers() {
     let mut capacities = Vec::new();
     let mut meshes = Vec::new();
     support::animate(program, 64, 64, 40, 10.0, |headless| {
-        capacities.push(headless.frame_loop.gpu.line_capacity());
-        meshes.push(headless.frame_loop.gpu.mesh_count());
+        capacities.push(headless.frame_loop.gpu.raster.line_capacity());
+        meshes.push(headless.frame_loop.gpu.raster.mesh_count());
     });
     assert!(meshes.iter().all(|&m| m == meshes[0]), "no mesh per spark");
     let last = capacities.last().unwrap();
@@ -143,4 +143,50 @@ fn sparks_reuse_their_line_buffers() {
         &capacities[20], last,
         "buffers are reused once large enough"
     );
+}
+
+fn brightness(image: &RgbaImage) -> f64 {
+    image
+        .pixels()
+        .map(|p| f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2]))
+        .sum::<f64>()
+        / f64::from(image.width() * image.height())
+}
+
+/// G turns on the compute glow over the raster frame, and the spark lights the
+/// scene; headless with validation (and synchronization validation) silent, and
+/// toggled by a script as in a window.
+#[test]
+fn g_adds_the_compute_glow_and_the_spark_lights_the_scene() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let mut options = support::headless(W, H);
+    options.at = 0.3;
+    let plain = support::render(support::program::<Ex5b>(0), &options).remove(0);
+    let mut glowing = support::program::<Ex5b>(0);
+    glowing.glow = true;
+    let glow = support::render(glowing, &options).remove(0);
+    glow.save(support::output_dir().join("ex5b-glow.png"))
+        .unwrap();
+    assert!(
+        brightness(&glow) > brightness(&plain) * 1.02,
+        "the glow and the spark's light brighten the frame: {} against {}",
+        brightness(&glow),
+        brightness(&plain)
+    );
+    let gap = in_gap(&glow).len();
+    assert!(gap > in_gap(&plain).len(), "the glow widens the spark");
+
+    options.frames = Some(3);
+    options.fps = 10.0;
+    options.at = 0.1;
+    let toggled = support::render_script(support::program::<Ex5b>(0), &options, "0.15 key G");
+    assert!(
+        brightness(&toggled[2]) > brightness(&toggled[0]),
+        "G in a script"
+    );
+    let mut animated = support::program::<Ex5c>(0);
+    animated.glow = true;
+    support::animate(animated, 96, 64, 12, 10.0, |_| {});
 }

@@ -2,7 +2,8 @@
 //! keys: winit ignores synthetic events sent to a window). ex1 in depth: keys, a drag
 //! and the wheel change what F12 captures; the window survives resizes down to 1x1, a
 //! minimise and a resize storm. Every program: keys, a resize, F12 and Escape, exit 0
-//! with the validation layer (synchronization validation included) silent.
+//! with the validation layer (synchronization validation included) silent; ex5a to
+//! ex5c also with G, the compute glow.
 
 mod support;
 
@@ -313,6 +314,13 @@ fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
             "{name}: F12 after the resize"
         );
         assert!(green_share(&resized) > 0.2, "{name}: filled again");
+        if name.starts_with("ex5") {
+            // G: the compute glow over the frame, with the spark lighting the scene
+            // (quit checks that the validation layer stayed silent).
+            x.xdotool(&["key", "g"]).unwrap();
+            let glowing = app.screenshot(&x);
+            assert_eq!(glowing.dimensions(), (500, 300), "{name} with the glow on");
+        }
         app.quit(&x);
     }
 }

@@ -45,6 +45,8 @@ pub struct Scene {
     /// Line-list vertices drawn this frame (sparks): rewritten every frame into a
     /// per-frame-in-flight vertex buffer, never a new mesh.
     pub lines: Vec<mesh::LineVertex>,
+    /// Extra point lights this frame (a spark lighting the scene; at most 16 drawn).
+    pub spark_lights: Vec<crate::logic::light::PointLight>,
 }
 
 impl Scene {
@@ -56,6 +58,7 @@ impl Scene {
             camera,
             clear_color: Vec3::new(0.02, 0.02, 0.03),
             lines: Vec::new(),
+            spark_lights: Vec::new(),
         }
     }
 

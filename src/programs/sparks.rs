@@ -13,11 +13,14 @@ use lightning::{Bolt, BranchingParams, SparkParams};
 use mesh::LineVertex;
 
 use crate::logic::camera::SphericalCamera;
+use crate::logic::input::{InputEvent, Key};
+use crate::logic::light::PointLight;
 use crate::logic::material::palette;
 use crate::logic::random::SplitMix64;
 use crate::logic::scene::{ObjectId, Scene};
+use crate::render::spark_glow::SparkGlow;
 use crate::render::{Frame, GpuSetup, RasterPass};
-use crate::shell::{NoFlags, Program, Stage};
+use crate::shell::{InputContext, Program, Stage};
 
 pub const SPHERE_RADIUS: f32 = 0.45;
 pub const POST_RADIUS: f32 = 0.28;
@@ -248,6 +251,56 @@ impl SparkShow {
     }
 }
 
+/// The most points of a spark that light the scene while the glow is on.
+pub const SPARK_LIGHTS: usize = 16;
+/// Each spark light's strength (it falls off as 1 / (1 + d^2)).
+pub const SPARK_LIGHT_POWER: f32 = 0.35;
+/// How often the spark's light flickers, per second.
+pub const FLICKERS_PER_SECOND: f64 = 30.0;
+
+impl SparkShow {
+    /// The spark showing now, if any.
+    pub fn bolt(&self) -> Option<&Bolt> {
+        self.current.as_ref().map(|(_, b)| b)
+    }
+
+    /// Up to `SPARK_LIGHTS` points spread along the spark (main channel first), each
+    /// flickering with (seed, time): the spark lighting the scene.
+    pub fn spark_lights(&self, time: f64) -> Vec<PointLight> {
+        let Some(bolt) = self.bolt() else {
+            return Vec::new();
+        };
+        let n = bolt.segments.len();
+        let count = n.min(SPARK_LIGHTS);
+        let bucket = (time * FLICKERS_PER_SECOND).floor() / FLICKERS_PER_SECOND;
+        let mut rng = SplitMix64::at_time(self.seed ^ 0xF11C_4E55, bucket);
+        (0..count)
+            .map(|k| {
+                let s = &bolt.segments[k * n / count];
+                let flicker = 0.55 + 0.45 * (rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32;
+                PointLight {
+                    position: (s.start + s.end) * 0.5,
+                    color: SPARK_COLOR * SPARK_LIGHT_POWER * flicker,
+                }
+            })
+            .collect()
+    }
+
+    /// The spark as the glow pass sees it.
+    pub fn trace_segments(&self) -> Vec<raytrace::TraceSegment> {
+        self.bolt()
+            .map_or_else(Vec::new, |b| raytrace::segments_of([b], None))
+    }
+}
+
+/// ex5a to ex5c's own flag.
+#[derive(clap::Args, Clone, Debug, PartialEq)]
+pub struct SparkFlags {
+    /// Start with the compute glow on (G toggles it)
+    #[arg(long)]
+    pub glow: bool,
+}
+
 /// What sets ex5a, ex5b and ex5c apart: name, summary and spark.
 pub trait SparkVariant {
     const NAME: &'static str;
@@ -256,20 +309,30 @@ pub trait SparkVariant {
 }
 
 /// A spark show as a program; `Ex5a`, `Ex5b` and `Ex5c` name its three variants.
+/// G toggles the paper's glow, computed over the raster frame, with the spark
+/// lighting the scene.
 pub struct SparkProgram<V> {
     pub show: SparkShow,
+    pub glow: bool,
     variant: PhantomData<V>,
 }
 
+/// The raster pass and the glow pass.
+pub struct SparkGpu {
+    pub raster: RasterPass,
+    pub glow: SparkGlow,
+}
+
 impl<V: SparkVariant> Program for SparkProgram<V> {
-    type Flags = NoFlags;
-    type Gpu = RasterPass;
+    type Flags = SparkFlags;
+    type Gpu = SparkGpu;
     const NAME: &'static str = V::NAME;
     const ABOUT: &'static str = V::ABOUT;
 
-    fn new(_flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+    fn new(flags: SparkFlags, seed: u64) -> anyhow::Result<Self> {
         Ok(Self {
             show: SparkShow::new(V::KIND, seed)?,
+            glow: flags.glow,
             variant: PhantomData,
         })
     }
@@ -278,16 +341,39 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
         Stage::of(&self.show.scene)
     }
 
-    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
-        Ok(RasterPass::new(setup, &self.show.scene)?)
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<SparkGpu> {
+        Ok(SparkGpu {
+            raster: RasterPass::new(setup, &self.show.scene)?,
+            glow: SparkGlow::new(setup)?,
+        })
+    }
+
+    fn input(&mut self, event: &InputEvent, _context: &InputContext) -> bool {
+        match event {
+            InputEvent::KeyDown(Key::G) => {
+                self.glow = !self.glow;
+                true
+            }
+            InputEvent::KeyUp(Key::G) => true,
+            _ => false,
+        }
     }
 
     fn update(&mut self, time: f64) {
         self.show.show(time);
+        self.show.scene.spark_lights = if self.glow {
+            self.show.spark_lights(time)
+        } else {
+            Vec::new()
+        };
     }
 
-    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
-        Ok(pass.record(frame, &self.show.scene)?)
+    fn record(&mut self, gpu: &mut SparkGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        gpu.raster.record(frame, &self.show.scene)?;
+        if self.glow {
+            gpu.glow.record(frame, &self.show.trace_segments())?;
+        }
+        Ok(())
     }
 }
 

@@ -7,6 +7,7 @@ pub mod frame;
 mod gpu_mesh;
 pub mod raster;
 pub mod shaders;
+pub mod spark_glow;
 pub mod uniforms;
 
 pub use frame::{Frame, GpuSetup};

@@ -211,6 +211,7 @@ impl RasterPass {
                 frame.camera.view_proj(),
                 frame.camera.eye,
                 lights,
+                &scene.spark_lights,
             )],
         )?;
         let lines = if scene.lines.is_empty() {

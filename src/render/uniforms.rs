@@ -19,17 +19,42 @@ pub struct FrameUniforms {
     pub view_proj: [[f32; 4]; 4],
     pub camera_position: [f32; 4],
     pub lights: [GpuLight; 3],
+    pub spark_lights: [GpuLight; MAX_SPARK_LIGHTS],
+    pub spark_light_count: [i32; 4],
+}
+
+/// The most spark lights a frame has (`MAX_SPARK_LIGHTS` in frame.glsl).
+pub const MAX_SPARK_LIGHTS: usize = 16;
+
+fn gpu_light(l: &PointLight) -> GpuLight {
+    GpuLight {
+        position: l.position.extend(1.0).to_array(),
+        color: l.color.extend(1.0).to_array(),
+    }
 }
 
 impl FrameUniforms {
-    pub fn new(view_proj: Mat4, eye: Vec3, lights: [PointLight; 3]) -> Self {
+    /// The frame's camera and lights; of `spark_lights`, the first `MAX_SPARK_LIGHTS`.
+    pub fn new(
+        view_proj: Mat4,
+        eye: Vec3,
+        lights: [PointLight; 3],
+        spark_lights: &[PointLight],
+    ) -> Self {
+        let mut sparks = [GpuLight {
+            position: [0.0; 4],
+            color: [0.0; 4],
+        }; MAX_SPARK_LIGHTS];
+        let count = spark_lights.len().min(MAX_SPARK_LIGHTS);
+        for (slot, light) in sparks.iter_mut().zip(spark_lights) {
+            *slot = gpu_light(light);
+        }
         Self {
             view_proj: view_proj.to_cols_array_2d(),
             camera_position: eye.extend(1.0).to_array(),
-            lights: lights.map(|l| GpuLight {
-                position: l.position.extend(1.0).to_array(),
-                color: l.color.extend(1.0).to_array(),
-            }),
+            lights: lights.map(|l| gpu_light(&l)),
+            spark_lights: sparks,
+            spark_light_count: [count as i32, 0, 0, 0],
         }
     }
 }
@@ -63,7 +88,10 @@ mod tests {
 
     #[test]
     fn layouts_match_the_shader() {
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 16 + 3 * 32);
+        assert_eq!(
+            std::mem::size_of::<FrameUniforms>(),
+            64 + 16 + 3 * 32 + MAX_SPARK_LIGHTS * 32 + 16
+        );
         assert_eq!(
             std::mem::size_of::<DrawPush>(),
             128,

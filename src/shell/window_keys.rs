@@ -19,6 +19,7 @@ pub fn key(physical: PhysicalKey) -> Option<Key> {
         KeyCode::KeyO => Key::O,
         KeyCode::KeyL => Key::L,
         KeyCode::KeyK => Key::K,
+        KeyCode::KeyG => Key::G,
         KeyCode::F1 => Key::F1,
         KeyCode::F2 => Key::F2,
         KeyCode::F3 => Key::F3,

@@ -8,6 +8,8 @@ pub enum Key {
     O,
     L,
     K,
+    /// Programs' own key: the compute glow in ex5a to ex5c.
+    G,
     F1,
     F2,
     F3,
@@ -26,12 +28,13 @@ pub enum Key {
 }
 
 impl Key {
-    pub const ALL: [Key; 20] = [
+    pub const ALL: [Key; 21] = [
         Key::Escape,
         Key::C,
         Key::O,
         Key::L,
         Key::K,
+        Key::G,
         Key::F1,
         Key::F2,
         Key::F3,
@@ -56,6 +59,7 @@ impl Key {
             Key::O => "O",
             Key::L => "L",
             Key::K => "K",
+            Key::G => "G",
             Key::F1 => "F1",
             Key::F2 => "F2",
             Key::F3 => "F3",

@@ -1,5 +1,5 @@
 #version 460
-// Checks of the gpu crate: one triangle that covers the viewport, no vertex buffer.
+// One triangle that covers the viewport, no vertex buffer (full-screen passes).
 layout(location = 0) out vec2 uv;
 
 void main() {

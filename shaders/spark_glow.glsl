@@ -1,0 +1,71 @@
+// The paper's channel and glow of a spark, live: one ray per pixel through the raster
+// frame's camera, summed over the segments binned into the workgroup's 16 x 16 tile,
+// stopped at the raster depth (a segment behind a surface adds nothing), written as
+// linear colour into a storage image that a full-screen pass adds to the frame.
+// Included by spark_glow.comp and, with MULTISAMPLED defined, spark_glow_ms.comp.
+#extension GL_GOOGLE_include_directive : require
+#include "bolt.glsl"
+
+layout(local_size_x = 16, local_size_y = 16) in;
+
+layout(set = 0, binding = 0) uniform Glow {
+    mat4 inverse_view_proj;
+    vec4 eye;
+    vec4 channel_color;
+    vec4 glow_color;
+    uvec4 size; // width, height, tiles_x, segment count
+} g;
+layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
+layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
+#ifdef MULTISAMPLED
+layout(set = 0, binding = 4) uniform sampler2DMS depth_image;
+#else
+layout(set = 0, binding = 4) uniform sampler2D depth_image;
+#endif
+layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D glow_image;
+
+shared Segment staged[256];
+
+vec3 world(vec2 ndc, float depth) {
+    vec4 p = g.inverse_view_proj * vec4(ndc, depth, 1.0);
+    return p.xyz / p.w;
+}
+
+void main() {
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    bool inside = pixel.x < g.size.x && pixel.y < g.size.y;
+    vec2 ndc = (vec2(pixel) + 0.5) / vec2(g.size.xy) * 2.0 - 1.0;
+    vec3 o = g.eye.xyz;
+    vec3 d = normalize(world(ndc, 1.0) - o);
+    float limit = 1.0 / 0.0;
+    if (inside) {
+        // Sample 0 of a multisampled depth, or the texel.
+        float depth = texelFetch(depth_image, ivec2(pixel), 0).r;
+        if (depth < 1.0) {
+            limit = length(world(ndc, depth) - o);
+        }
+    }
+    uint tile = gl_WorkGroupID.y * g.size.z + gl_WorkGroupID.x;
+    uint begin = offsets[tile];
+    uint end = offsets[tile + 1u];
+    vec2 sum = vec2(0.0);
+    for (uint base = begin; base < end; base += 256u) {
+        uint k = base + gl_LocalInvocationIndex;
+        if (k < end) {
+            staged[gl_LocalInvocationIndex] = segments[indices[k]];
+        }
+        barrier();
+        uint n = min(256u, end - base);
+        if (inside) {
+            for (uint m = 0u; m < n; m++) {
+                sum += channel_glow(staged[m], o, d, limit);
+            }
+        }
+        barrier();
+    }
+    if (inside) {
+        vec3 colour = g.channel_color.rgb * sum.x + g.glow_color.rgb * sum.y;
+        imageStore(glow_image, ivec2(pixel), vec4(colour, 1.0));
+    }
+}
