@@ -81,6 +81,9 @@ pub struct BoltArgs {
     pub branch_range: Option<(usize, usize)>,
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub budget: Option<usize>,
+    /// Paper model: turn about random axes, not the fixed +z (the bolt is not flat)
+    #[arg(long)]
+    pub three_d: bool,
     #[arg(
         long,
         value_name = "N",
@@ -252,6 +255,7 @@ impl BoltArgs {
             leader,
             branch_range: self.branch_range,
             budget: self.budget.unwrap_or(d.budget),
+            three_d: self.three_d,
             ..d
         }
     }

@@ -20,8 +20,9 @@ use crate::shell::{png, stdout};
 
 const AFTER_HELP: &str = "\
 Bolt files are the JSON that `bolt` prints. --scene paper builds the paper's figure: two
-strikes of the paper's model (fixed seeds) on a ground plane with two spheres and a box,
-each aimed at the nearest primitive, seen from its own camera unless --camera is given.
+strikes of the paper's model in its 3-D variant (fixed seeds) on a ground plane with two
+spheres and a box, each aimed at the nearest primitive, seen from its own camera unless
+--camera is given.
 
 Exit codes: 0 success, 1 runtime error (no Vulkan, I/O), 2 bad input (arguments, bolt
 files, parameters).";
@@ -159,6 +160,7 @@ pub fn paper_figure(seed: u32) -> anyhow::Result<(Scene, Camera, Vec<lightning::
             start,
             target: Target::Point(target),
             branch_range: Some((2, 40)),
+            three_d: true,
             ..PaperParams::default()
         };
         bolts.push(lightning::paper(

@@ -142,6 +142,10 @@ pub struct PaperParams {
     pub end_radius_share: f32,
     /// Segments turn about this axis (Table 1: +z, so branches lie in the xy plane).
     pub rotation_normal: Vec3,
+    /// The 3-D variant: each turn is about a random axis perpendicular to the branch's
+    /// direction instead of `rotation_normal`, so the bolt is not flat.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub three_d: bool,
     pub branch_range: Option<(usize, usize)>,
     pub budget: usize,
 }
@@ -157,6 +161,7 @@ impl Default for PaperParams {
             min_branch_probability: 0.05,
             end_radius_share: 0.5,
             rotation_normal: Vec3::Z,
+            three_d: false,
             branch_range: None,
             budget: DEFAULT_BUDGET,
         }
@@ -220,7 +225,17 @@ struct Branch {
 fn generate(params: &PaperParams, seed: u64) -> Result<Bolt> {
     let mut rng = Rng::seed_from_u64(seed);
     let mut builder = Builder::new(params.budget);
-    let normal = params.rotation_normal.normalize();
+    let fixed_normal = params.rotation_normal.normalize();
+    // The axis of a turn of `direction`: the fixed normal, or in 3-D a random one
+    // perpendicular to the direction.
+    let axis = |rng: &mut Rng, direction: Vec3| {
+        if params.three_d {
+            let phi: f32 = rng.random_range(0.0..std::f32::consts::TAU);
+            rotate(crate::geometry::perpendicular(direction), direction, phi)
+        } else {
+            fixed_normal
+        }
+    };
     let end = params.target.resolve(params.start)?;
     let leader = params.leader;
     let mut queue = VecDeque::from([Branch {
@@ -243,6 +258,7 @@ fn generate(params: &PaperParams, seed: u64) -> Result<Bolt> {
         while (next - branch.start).length() < branch.distance {
             let turn = uniform_symmetric(&mut rng, branch.max_segment_angle);
             let length: f32 = rng.random_range(0.0..=2.0 * p.mean_segment_length);
+            let normal = axis(&mut rng, branch.direction);
             next = last + rotate(branch.direction, normal, turn).normalize() * length;
             let index = builder.push(Segment {
                 start: last,
@@ -262,6 +278,7 @@ fn generate(params: &PaperParams, seed: u64) -> Result<Bolt> {
                 };
                 let turn = uniform_symmetric(&mut rng, p.max_branch_angle_deg.to_radians());
                 let distance: f32 = rng.random_range(0.0..=2.0 * p.mean_branch_length);
+                let normal = axis(&mut rng, branch.direction);
                 if distance > 0.0 {
                     queue.push_back(Branch {
                         start: next,
@@ -304,6 +321,32 @@ fn uniform_symmetric(rng: &mut Rng, max: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_3d_variant_leaves_the_plane_and_still_strikes() {
+        let flat = paper(&PaperParams::default(), 3).unwrap();
+        assert!(
+            flat.segments
+                .iter()
+                .all(|s| s.start.z == 0.0 && s.end.z == 0.0)
+        );
+        let params = PaperParams {
+            three_d: true,
+            ..PaperParams::default()
+        };
+        let bolt = paper(&params, 3).unwrap();
+        let depth = bolt
+            .segments
+            .iter()
+            .map(|s| s.end.z.abs())
+            .fold(0.0, f32::max);
+        assert!(depth > 0.05, "the bolt leaves the xy plane: {depth}");
+        let end = bolt.main_channel().last().unwrap().end;
+        assert!(
+            (end - Vec3::new(0.0, -2.0, 0.0)).length() < 1e-5,
+            "and reaches the target"
+        );
+    }
 
     #[test]
     fn strikes_the_nearest_sphere_at_its_closest_point() {
