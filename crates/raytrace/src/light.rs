@@ -24,7 +24,7 @@ pub const POOL: usize = 1024;
 /// The cumulative lengths of the segments and the pool of points drawn from them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LightSampler {
-    /// cdf[i] is the length of segments 0..=i divided by the total.
+    /// `cdf[i]` is the length of segments `0..=i` divided by the total.
     pub cdf: Vec<f32>,
     pub total_length: f32,
     /// `POOL` points on the bolt (empty for a bolt of no length).
