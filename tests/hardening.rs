@@ -16,7 +16,7 @@ fn program(name: &str) -> Command {
     };
     let mut command = Command::new(binary);
     command
-        .env("FRANKENLAB_VALIDATION", "0")
+        .env("FRANKENLAB_VALIDATION", "1")
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY");
     command
@@ -31,8 +31,12 @@ fn run(name: &str, args: &[&str]) -> (Output, Duration) {
     (out, started.elapsed())
 }
 
+/// The run's stderr, which must hold no validation message (every run renders with
+/// the layer, synchronization validation included).
 fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    let text = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!text.contains("vulkan validation"), "{text}");
+    text
 }
 
 fn vulkan_missing(out: &Output) -> bool {
@@ -243,7 +247,7 @@ fn a_full_disk_is_an_error_that_leaves_no_partial_file() {
             env!("CARGO_BIN_EXE_ex1"),
             dir.display()
         ))
-        .env("FRANKENLAB_VALIDATION", "0")
+        .env("FRANKENLAB_VALIDATION", "1")
         .output()
         .unwrap();
     if vulkan_missing(&out) {
