@@ -1,0 +1,193 @@
+//! A cloud: metaballs, their field function and threshold, the grid resolution and
+//! the seed of its growth rounds, as the JSON of the issue:
+//! `{"function": "inverse-square" | "wyvill" | "modified-wyvill", "threshold": t,
+//! "grid": n, "seed": s, "balls": [{"center": [x, y, z], "radius": r}, ...]}`.
+
+use std::path::Path;
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::field::FieldFunction;
+
+/// The most balls a cloud may have.
+pub const MAX_BALLS: usize = 100_000;
+/// The most grid cells along the longest side of a cloud's bounds.
+pub const MAX_GRID: u32 = 512;
+/// The most grid points a cloud's field may need (128 MiB of f32).
+pub const MAX_POINTS: u64 = 1 << 25;
+/// The largest coordinate or radius.
+pub const MAX_MAGNITUDE: f32 = 1.0e5;
+/// The grid cells along the longest side unless a cloud says.
+pub const DEFAULT_GRID: u32 = 64;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metaball {
+    pub center: Vec3,
+    pub radius: f32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cloud {
+    pub function: FieldFunction,
+    /// The field's iso-value; the function's default when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threshold: Option<f32>,
+    /// Cells along the longest side of the bounds.
+    #[serde(default = "default_grid")]
+    pub grid: u32,
+    /// Seed of the growth rounds.
+    #[serde(default)]
+    pub seed: u64,
+    pub balls: Vec<Metaball>,
+}
+
+fn default_grid() -> u32 {
+    DEFAULT_GRID
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CloudError {
+    #[error("{file}: {message}")]
+    File { file: String, message: String },
+    #[error("ball {index}: {message}")]
+    Ball { index: usize, message: String },
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl Cloud {
+    pub fn new(function: FieldFunction) -> Self {
+        Self {
+            function,
+            threshold: None,
+            grid: DEFAULT_GRID,
+            seed: 0,
+            balls: Vec::new(),
+        }
+    }
+
+    pub fn threshold(&self) -> f32 {
+        self.threshold
+            .unwrap_or_else(|| self.function.default_threshold())
+    }
+
+    /// Checks every number against the documented limits.
+    pub fn validate(&self) -> Result<(), CloudError> {
+        let invalid = |m: String| Err(CloudError::Invalid(m));
+        if self.balls.len() > MAX_BALLS {
+            return invalid(format!(
+                "{} balls; a cloud may have at most {MAX_BALLS}",
+                self.balls.len()
+            ));
+        }
+        if !(2..=MAX_GRID).contains(&self.grid) {
+            return invalid(format!(
+                "grid {}; it must be 2 to {MAX_GRID} cells along the longest side",
+                self.grid
+            ));
+        }
+        if let Some(t) = self.threshold
+            && !(t.is_finite() && t > 0.0)
+        {
+            return invalid(format!("threshold {t}; it must be a finite number above 0"));
+        }
+        for (index, ball) in self.balls.iter().enumerate() {
+            let fail = |message: &str| {
+                Err(CloudError::Ball {
+                    index,
+                    message: message.to_string(),
+                })
+            };
+            if !ball.center.is_finite() || ball.center.abs().max_element() > MAX_MAGNITUDE {
+                return fail("the centre must be finite, within 100000 of the origin");
+            }
+            if !(ball.radius.is_finite() && ball.radius > 0.0 && ball.radius <= MAX_MAGNITUDE) {
+                return fail("the radius must be above 0 and at most 100000");
+            }
+        }
+        Ok(())
+    }
+
+    /// Parses and validates a cloud's JSON; `file` names it in errors.
+    pub fn from_json(text: &str, file: &str) -> Result<Self, CloudError> {
+        let cloud: Cloud = serde_json::from_str(text).map_err(|e| CloudError::File {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        cloud.validate()?;
+        Ok(cloud)
+    }
+
+    pub fn load(path: &Path) -> Result<Self, CloudError> {
+        let file = path.display().to_string();
+        let meta = std::fs::metadata(path).map_err(|e| CloudError::File {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        // A cloud of MAX_BALLS balls is about 8 MB of JSON.
+        if meta.len() > 64 << 20 {
+            return Err(CloudError::File {
+                file,
+                message: "larger than 64 MiB".into(),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| CloudError::File {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        Self::from_json(&text, &file)
+    }
+
+    /// The cloud as pretty JSON, ending in a newline.
+    pub fn to_json(&self) -> String {
+        let mut text = serde_json::to_string_pretty(self).expect("a cloud always serialises");
+        text.push('\n');
+        text
+    }
+
+    /// The box every ball's support lies in (empty clouds: a unit box).
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for ball in &self.balls {
+            let s = Vec3::splat(self.function.support(ball.radius));
+            lo = lo.min(ball.center - s);
+            hi = hi.max(ball.center + s);
+        }
+        if self.balls.is_empty() {
+            (Vec3::splat(-0.5), Vec3::splat(0.5))
+        } else {
+            (lo, hi)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_fill_in_and_limits_hold() {
+        let cloud = Cloud::from_json(
+            r#"{"function": "modified-wyvill", "balls": [{"center": [0, 0, 0], "radius": 1}]}"#,
+            "x",
+        )
+        .unwrap();
+        assert_eq!((cloud.grid, cloud.seed, cloud.threshold()), (64, 0, 0.5));
+        for bad in [
+            r#"{"function": "cubic", "balls": []}"#,
+            r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": -1}]}"#,
+            r#"{"function": "wyvill", "grid": 1000000000, "balls": []}"#,
+            r#"{"function": "wyvill", "threshold": 0, "balls": []}"#,
+            r#"{"function": "wyvill", "balls": [{"center": [1e30, 0, 0], "radius": 1}]}"#,
+            r#"{"function": "wyvill", "balls": [{"center": [0, 0], "radius": 1}]}"#,
+            r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": 1}"#,
+            r#"{"function": "wyvill", "balls": [], "extra": 1}"#,
+        ] {
+            assert!(Cloud::from_json(bad, "bad.json").is_err(), "{bad}");
+        }
+    }
+}
