@@ -8,8 +8,12 @@ pub enum Key {
     O,
     L,
     K,
-    /// Programs' own key: the compute glow in ex5a to ex5c.
+    /// Programs' own keys: G the compute glow in ex5a to ex5c; J, R and T storm's
+    /// growth round, random balls and threshold.
     G,
+    J,
+    R,
+    T,
     F1,
     F2,
     F3,
@@ -28,13 +32,16 @@ pub enum Key {
 }
 
 impl Key {
-    pub const ALL: [Key; 21] = [
+    pub const ALL: [Key; 24] = [
         Key::Escape,
         Key::C,
         Key::O,
         Key::L,
         Key::K,
         Key::G,
+        Key::J,
+        Key::R,
+        Key::T,
         Key::F1,
         Key::F2,
         Key::F3,
@@ -60,6 +67,9 @@ impl Key {
             Key::L => "L",
             Key::K => "K",
             Key::G => "G",
+            Key::J => "J",
+            Key::R => "R",
+            Key::T => "T",
             Key::F1 => "F1",
             Key::F2 => "F2",
             Key::F3 => "F3",

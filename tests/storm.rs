@@ -1,0 +1,186 @@
+//! storm's cloud mode as a program: headless frames before and after growth rounds,
+//! the keys that edit the cloud, save and export, and hostile cloud files.
+
+mod support;
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use frankenlab::programs::storm::Storm;
+
+fn storm(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_storm"))
+        .args(args)
+        .env("FRANKENLAB_VALIDATION", "1")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("frankenlab-storm-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn white_share(image: &image::RgbaImage) -> f64 {
+    let white = image
+        .pixels()
+        .filter(|p| p[0] > 170 && p[1] > 170 && p[2] > 170)
+        .count();
+    white as f64 / f64::from(image.width() * image.height())
+}
+
+#[test]
+fn a_cloud_before_and_after_growth_and_the_keys_that_edit_it() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let options = support::headless(320, 180);
+    let before = support::render(support::program::<Storm>(0), &options).remove(0);
+    before
+        .save(support::output_dir().join("storm-before.png"))
+        .unwrap();
+    let share = white_share(&before);
+    assert!(share > 0.05, "the cloud shows: {share}");
+
+    let mut options = support::headless(320, 180);
+    options.frames = Some(3);
+    options.fps = 10.0;
+    let script = "0.05 key J\n0.05 key J\n0.15 key T";
+    let frames = support::render_script(support::program::<Storm>(0), &options, script);
+    frames[1]
+        .save(support::output_dir().join("storm-grown.png"))
+        .unwrap();
+    assert!(
+        white_share(&frames[1]) > share,
+        "two growth rounds make the cloud bigger"
+    );
+    assert!(
+        white_share(&frames[2]) < white_share(&frames[1]),
+        "T raises the threshold: the cloud shrinks at once"
+    );
+}
+
+#[test]
+fn save_load_save_and_export() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("files");
+    let first = dir.join("first.json");
+    let second = dir.join("second.json");
+    let obj = dir.join("cloud.obj");
+    let out = storm(&[
+        "--headless",
+        "--size",
+        "64x48",
+        "--grow",
+        "2",
+        "--save",
+        first.to_str().unwrap(),
+        "--export-obj",
+        obj.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = storm(&[
+        "--headless",
+        "--size",
+        "64x48",
+        "--cloud",
+        first.to_str().unwrap(),
+        "--save",
+        second.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&first).unwrap(),
+        std::fs::read_to_string(&second).unwrap()
+    );
+    let text = std::fs::read_to_string(&obj).unwrap();
+    let v = text.lines().filter(|l| l.starts_with("v ")).count();
+    let vn = text.lines().filter(|l| l.starts_with("vn ")).count();
+    let f = text.lines().filter(|l| l.starts_with("f ")).count();
+    assert!(
+        v > 100 && v == vn && f > v,
+        "{v} vertices, {vn} normals, {f} faces"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn hostile_cloud_files_and_modes_are_refused() {
+    let dir = temp("bad");
+    for (name, text) in [
+        (
+            "nan.json",
+            r#"{"function": "wyvill", "balls": [{"center": [NaN, 0, 0], "radius": 1}]}"#,
+        ),
+        (
+            "negative.json",
+            r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": -1}]}"#,
+        ),
+        (
+            "grid.json",
+            r#"{"function": "wyvill", "grid": 1000000000, "balls": []}"#,
+        ),
+        ("function.json", r#"{"function": "cubic", "balls": []}"#),
+        (
+            "truncated.json",
+            r#"{"function": "wyvill", "balls": [{"center": [0, 0"#,
+        ),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = storm(&[
+            "--headless",
+            "--cloud",
+            path.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(name) || err.contains("ball 0") || err.contains("grid"),
+            "{name}: {err}"
+        );
+    }
+    let out = storm(&[
+        "--headless",
+        "--mode",
+        "lightning",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not built yet"));
+    let pngs = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "png")
+        })
+        .count();
+    assert_eq!(pngs, 0, "nothing rendered");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
