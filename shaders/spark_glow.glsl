@@ -1,7 +1,8 @@
 // The paper's channel and glow of a spark, live: one ray per pixel through the raster
 // frame's camera, summed over the segments binned into the workgroup's 16 x 16 tile,
 // stopped at the raster depth (a segment behind a surface adds nothing), written as
-// linear colour into a storage image that a full-screen pass adds to the frame.
+// linear colour into a storage image that a full-screen pass adds to the frame. Only
+// the tiles a segment can reach are dispatched; the image is cleared to black first.
 // Included by spark_glow.comp and, with MULTISAMPLED defined, spark_glow_ms.comp.
 #extension GL_GOOGLE_include_directive : require
 #include "bolt.glsl"
@@ -24,6 +25,8 @@ layout(set = 0, binding = 4) uniform sampler2DMS depth_image;
 layout(set = 0, binding = 4) uniform sampler2D depth_image;
 #endif
 layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D glow_image;
+// The tiles that hold a segment: one workgroup each (the image is cleared elsewhere).
+layout(set = 0, binding = 6) readonly buffer Active { uint active_tiles[]; };
 
 shared Segment staged[256];
 
@@ -33,7 +36,8 @@ vec3 world(vec2 ndc, float depth) {
 }
 
 void main() {
-    uvec2 pixel = gl_GlobalInvocationID.xy;
+    uint tile = active_tiles[gl_WorkGroupID.x];
+    uvec2 pixel = uvec2(tile % g.size.z, tile / g.size.z) * 16u + gl_LocalInvocationID.xy;
     bool inside = pixel.x < g.size.x && pixel.y < g.size.y;
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(g.size.xy) * 2.0 - 1.0;
     vec3 o = g.eye.xyz;
@@ -46,7 +50,6 @@ void main() {
             limit = length(world(ndc, depth) - o);
         }
     }
-    uint tile = gl_WorkGroupID.y * g.size.z + gl_WorkGroupID.x;
     uint begin = offsets[tile];
     uint end = offsets[tile + 1u];
     vec2 sum = vec2(0.0);

@@ -1,7 +1,8 @@
 //! The paper's glow of a spark, live over the raster frame (G in ex5a to ex5c): after
 //! the raster pass, a compute pass reads the frame's depth and writes each pixel's
 //! channel and glow (only the segments binned into its tile, stopped at the depth)
-//! into a storage image; a full-screen pass then adds that image to the output.
+//! into a storage image, cleared first and computed only in the tiles a segment
+//! reaches; a full-screen pass then adds that image to the output.
 
 use std::sync::Arc;
 
@@ -47,6 +48,7 @@ pub struct SparkGlow {
     segments: FrameBuffer<GpuSegment>,
     offsets: FrameBuffer<u32>,
     indices: FrameBuffer<u32>,
+    active: FrameBuffer<u32>,
     sets: Vec<Sets>,
     /// The glow image and whether a frame has used it yet (its last use was then a
     /// fragment-shader read).
@@ -76,6 +78,7 @@ impl SparkGlow {
                 (3, vk::DescriptorType::STORAGE_BUFFER, compute_stage),
                 (4, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, compute_stage),
                 (5, vk::DescriptorType::STORAGE_IMAGE, compute_stage),
+                (6, vk::DescriptorType::STORAGE_BUFFER, compute_stage),
             ],
         )?;
         let composite_sets = DescriptorSetLayout::new(
@@ -92,7 +95,7 @@ impl SparkGlow {
             2 * n,
             &[
                 (vk::DescriptorType::UNIFORM_BUFFER, n),
-                (vk::DescriptorType::STORAGE_BUFFER, 3 * n),
+                (vk::DescriptorType::STORAGE_BUFFER, 4 * n),
                 (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2 * n),
                 (vk::DescriptorType::STORAGE_IMAGE, n),
             ],
@@ -138,6 +141,7 @@ impl SparkGlow {
             segments: FrameBuffer::new(device, "glow segments", storage, 256),
             offsets: FrameBuffer::new(device, "glow tile offsets", storage, 256),
             indices: FrameBuffer::new(device, "glow tile indices", storage, 256),
+            active: FrameBuffer::new(device, "glow active tiles", storage, 256),
             sets,
             image: None,
             sampler: Sampler::new(device, SamplerDesc::NEAREST_CLAMP)?,
@@ -171,7 +175,9 @@ impl SparkGlow {
                 extent.width,
                 extent.height,
                 GLOW_FORMAT,
-                vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED,
+                vk::ImageUsageFlags::STORAGE
+                    | vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_DST,
             );
             let fresh = Image::new(&self.device, "spark glow", desc)?;
             if let Some((old, _)) = self.image.replace((fresh, false)) {
@@ -195,6 +201,9 @@ impl SparkGlow {
         };
         let basis = pinhole.basis()?;
         let tiles = bin(segments, eye, &basis, extent.width, extent.height);
+        let active: Vec<u32> = (0..tiles.offsets.len() as u32 - 1)
+            .filter(|&k| tiles.offsets[k as usize] < tiles.offsets[k as usize + 1])
+            .collect();
         let sets = &self.sets[frame.slot];
         let uniforms = GlowUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
@@ -245,6 +254,7 @@ impl SparkGlow {
             storage,
             self.indices.write(frame.slot, &tiles.indices)?,
         );
+        pool.write_buffer(set, 6, storage, self.active.write(frame.slot, &active)?);
         let depth = frame.targets.depth();
         pool.write_combined_image_sampler(set, 4, depth, &self.sampler, ImageUse::DepthShaderRead);
         pool.write_storage_image(set, 5, glow);
@@ -264,10 +274,15 @@ impl SparkGlow {
         } else {
             ImageUse::Undefined
         };
-        r.transition(glow, before, ImageUse::General);
-        r.bind_compute_pipeline(&self.compute);
-        r.bind_compute_set(&self.compute_layout, 0, set);
-        r.dispatch(tiles.tiles_x, tiles.tiles_y, 1);
+        // Black everywhere, then only the tiles a segment reaches are computed.
+        r.transition(glow, before, ImageUse::CopyDestination);
+        r.clear_color_image(glow, [0.0; 4]);
+        r.transition(glow, ImageUse::CopyDestination, ImageUse::General);
+        if !active.is_empty() {
+            r.bind_compute_pipeline(&self.compute);
+            r.bind_compute_set(&self.compute_layout, 0, set);
+            r.dispatch(active.len() as u32, 1, 1);
+        }
         r.transition(glow, ImageUse::General, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass();

@@ -10,6 +10,7 @@ pub enum ImageUse {
     DepthAttachment,
     Present,
     CopySource,
+    /// Written by a copy or a clear.
     CopyDestination,
     /// Storage image read and written by compute shaders.
     General,
@@ -58,7 +59,7 @@ impl ImageUse {
             ),
             Self::Present => (S::NONE, A::NONE),
             Self::CopySource => (S::COPY, A::TRANSFER_READ),
-            Self::CopyDestination => (S::COPY, A::TRANSFER_WRITE),
+            Self::CopyDestination => (S::COPY | S::CLEAR, A::TRANSFER_WRITE),
             Self::General => (
                 S::COMPUTE_SHADER,
                 A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,

@@ -375,6 +375,22 @@ impl<'a> Recorder<'a> {
         };
     }
 
+    /// Clears the whole of a colour image in `CopyDestination` use to `color`.
+    pub fn clear_color_image(&self, image: ImageHandle, color: [f32; 4]) {
+        let value = vk::ClearColorValue { float32: color };
+        let range = [crate::image::full_range(image.aspect)];
+        // SAFETY: recording state; the image is in TRANSFER_DST_OPTIMAL by its use.
+        unsafe {
+            self.device.raw.cmd_clear_color_image(
+                self.cmd,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &value,
+                &range,
+            )
+        };
+    }
+
     /// Writes timestamp `index` once all earlier commands have finished.
     pub fn write_timestamp(&self, queries: &TimestampQueries, index: u32) {
         // SAFETY: recording state; the index is checked against the pool.
