@@ -132,10 +132,6 @@ impl<P: Program> FrameLoop<P> {
         self.targets.extent()
     }
 
-    pub fn samples(&self) -> vk::SampleCountFlags {
-        self.samples
-    }
-
     /// Whether pass times are measured (the device has timestamps).
     pub fn timed(&self) -> bool {
         self.timer.enabled()

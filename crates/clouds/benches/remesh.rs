@@ -1,6 +1,6 @@
 //! Meshing figures for docs/PERFORMANCE.md, in one run: a grown cloud of about 1,000
 //! balls on a 128-cell grid meshed from scratch, then one ball added (incremental
-//! re-meshing of the chunks it touches), and marching-cubes throughput on one core.
+//! re-meshing of the chunks it touches), and marching-cubes throughput.
 //!
 //! `cargo bench -p clouds --bench remesh`
 
@@ -71,13 +71,13 @@ fn main() {
         triangles
     );
     println!("| measure | ms (median) |\n|---|---|");
-    println!("| full mesh (field, marching cubes, mesh assembly), one core | {full_ms:.1} |");
+    println!("| full mesh (field, marching cubes, mesh assembly), all cores | {full_ms:.1} |");
     println!(
         "| one ball added: {chunks} chunks re-meshed, then the whole mesh assembled | {:.1} |",
         median(one)
     );
     println!(
-        "\nthroughput: {:.1} M cells/s, {:.2} M triangles/s (full mesh, one core)",
+        "\nthroughput: {:.1} M cells/s, {:.2} M triangles/s (full mesh, all cores)",
         cells as f64 / full_ms / 1000.0,
         triangles as f64 / full_ms / 1000.0
     );

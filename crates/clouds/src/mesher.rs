@@ -2,11 +2,13 @@
 //! Each ball adds only to the grid points within its support; an edit recomputes the
 //! field where the changed balls reach and re-meshes only the chunks there, and the
 //! result is the mesh meshing from scratch gives (the same sums in the same order,
-//! the same cells in the same order).
+//! the same cells in the same order). Field planes and chunks are worked on in
+//! parallel with rayon.
 
 use std::collections::HashMap;
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::cloud::{Cloud, CloudError, MAX_POINTS, Metaball};
 use crate::mesh::CloudMesh;
@@ -78,9 +80,7 @@ impl Mesher {
             lo: [0; 3],
             hi: dims,
         });
-        for c in 0..count {
-            mesher.mesh_chunk(c);
-        }
+        mesher.mesh_chunks(&(0..count).collect::<Vec<_>>());
         Ok(mesher)
     }
 
@@ -121,41 +121,64 @@ impl Mesher {
     }
 
     /// Recomputes the field on `region`: zero, then each ball in order adds to the
-    /// points of the region within its support box.
+    /// points of the region within its support box. Planes of constant z are filled
+    /// in parallel; within a point the balls still add in order, so the sums are the
+    /// same however the work is split.
     fn fill(&mut self, region: Region) {
-        for z in region.lo[2]..region.hi[2] {
-            for y in region.lo[1]..region.hi[1] {
-                for x in region.lo[0]..region.hi[0] {
-                    let i = self.index([x, y, z]);
-                    self.values[i] = 0.0;
-                }
-            }
-        }
         let function = self.cloud.function;
-        for b in 0..self.cloud.balls.len() {
-            let ball = self.cloud.balls[b];
-            let Some(reach) = self.reach(&ball) else {
-                continue;
-            };
-            let lo = [0, 1, 2].map(|a| reach.lo[a].max(region.lo[a]));
-            let hi = [0, 1, 2].map(|a| reach.hi[a].min(region.hi[a]));
-            for z in lo[2]..hi[2] {
-                for y in lo[1]..hi[1] {
-                    for x in lo[0]..hi[0] {
-                        let r2 = (self.position([x, y, z]) - ball.center).length_squared();
-                        let i = self.index([x, y, z]);
-                        self.values[i] += function.value(ball.radius, r2);
+        let reaches: Vec<(Metaball, Region)> = self
+            .cloud
+            .balls
+            .iter()
+            .filter_map(|b| self.reach(b).map(|r| (*b, r)))
+            .collect();
+        let plane = (self.dims[0] * self.dims[1]) as usize;
+        let (dims, origin, cell) = (self.dims, self.origin, self.cell);
+        self.values
+            .par_chunks_mut(plane)
+            .enumerate()
+            .filter(|(z, _)| (region.lo[2]..region.hi[2]).contains(&(*z as u32)))
+            .for_each(|(z, values)| {
+                let z = z as u32;
+                let index = |x: u32, y: u32| (x + dims[0] * y) as usize;
+                for y in region.lo[1]..region.hi[1] {
+                    for x in region.lo[0]..region.hi[0] {
+                        values[index(x, y)] = 0.0;
                     }
                 }
-            }
-        }
+                for (ball, reach) in &reaches {
+                    if !(reach.lo[2]..reach.hi[2]).contains(&z) {
+                        continue;
+                    }
+                    let lo = [0, 1].map(|a| reach.lo[a].max(region.lo[a]));
+                    let hi = [0, 1].map(|a| reach.hi[a].min(region.hi[a]));
+                    for y in lo[1]..hi[1] {
+                        for x in lo[0]..hi[0] {
+                            let p = origin + Vec3::new(x as f32, y as f32, z as f32) * cell;
+                            let r2 = (p - ball.center).length_squared();
+                            values[index(x, y)] += function.value(ball.radius, r2);
+                        }
+                    }
+                }
+            });
     }
 
     fn chunk_index(&self, c: [u32; 3]) -> usize {
         (c[0] + self.chunks[0] * (c[1] + self.chunks[1] * c[2])) as usize
     }
 
-    fn mesh_chunk(&mut self, chunk: usize) {
+    /// Re-meshes `chunks`, in parallel.
+    fn mesh_chunks(&mut self, chunks: &[usize]) {
+        let meshed: Vec<Vec<[EdgeKey; 3]>> = chunks
+            .par_iter()
+            .map(|&c| self.chunk_triangles(c))
+            .collect();
+        for (&c, triangles) in chunks.iter().zip(meshed) {
+            self.triangles[c] = triangles;
+        }
+    }
+
+    fn chunk_triangles(&self, chunk: usize) -> Vec<[EdgeKey; 3]> {
         let cx = chunk as u32 % self.chunks[0];
         let cy = chunk as u32 / self.chunks[0] % self.chunks[1];
         let cz = chunk as u32 / (self.chunks[0] * self.chunks[1]);
@@ -189,7 +212,7 @@ impl Mesher {
                 }
             }
         }
-        self.triangles[chunk] = out;
+        out
     }
 
     /// The chunks holding a cell that touches a point of `region`.
@@ -230,9 +253,7 @@ impl Mesher {
         }
         dirty.sort_unstable();
         dirty.dedup();
-        for &c in &dirty {
-            self.mesh_chunk(c);
-        }
+        self.mesh_chunks(&dirty);
         Ok(dirty.len())
     }
 
@@ -272,9 +293,7 @@ impl Mesher {
         next.validate()?;
         self.cloud = next;
         self.threshold = threshold;
-        for c in 0..self.triangles.len() {
-            self.mesh_chunk(c);
-        }
+        self.mesh_chunks(&(0..self.triangles.len()).collect::<Vec<_>>());
         Ok(())
     }
 
