@@ -173,6 +173,12 @@ fn texels(count: usize, salt: u8) -> Vec<u8> {
         .collect()
 }
 
+/// A square RGBA8 image of `size` texels a side.
+fn image_2d(device: &Arc<Device>, name: &str, size: u32, usage: vk::ImageUsageFlags) -> Image {
+    let desc = ImageDesc::new_2d(size, size, vk::Format::R8G8B8A8_UNORM, usage);
+    Image::new(device, name, desc).unwrap()
+}
+
 fn sampled_image(device: &Arc<Device>, desc: ImageDesc, data: &[u8]) -> Image {
     let image = Image::new(device, "sampled", desc).unwrap();
     image.upload(data, ImageUse::ShaderRead).unwrap();
@@ -271,28 +277,18 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
         ),
         &colour.repeat((size * size) as usize),
     );
-    let written = Image::new(
+    let written = image_2d(
         device,
         "written",
-        ImageDesc::new_2d(
-            size,
-            size,
-            format,
-            vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC,
-        ),
-    )
-    .unwrap();
-    let output = Image::new(
+        size,
+        vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC,
+    );
+    let output = image_2d(
         device,
         "output",
-        ImageDesc::new_2d(
-            size,
-            size,
-            format,
-            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-        ),
-    )
-    .unwrap();
+        size,
+        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+    );
     let targets = RenderTargets::new(device, extent, format, vk::SampleCountFlags::TYPE_1).unwrap();
     let sampler = Sampler::new(device, SamplerDesc::LINEAR_CLAMP).unwrap();
     let stage = vk::ShaderStageFlags::FRAGMENT;
@@ -383,17 +379,12 @@ fn a_load_pass_keeps_what_the_clear_pass_drew() {
         width: 16,
         height: 16,
     };
-    let output = Image::new(
+    let output = image_2d(
         device,
         "output",
-        ImageDesc::new_2d(
-            16,
-            16,
-            format,
-            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-        ),
-    )
-    .unwrap();
+        16,
+        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+    );
     let targets = RenderTargets::new(device, extent, format, vk::SampleCountFlags::TYPE_1).unwrap();
     let back = Readback::new(device, extent).unwrap();
     device

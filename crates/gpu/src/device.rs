@@ -418,12 +418,11 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::InstanceDesc;
+    use crate::{InstanceDesc, ValidationLog};
 
-    /// The zero that the tests check at teardown means something: a raw object left
-    /// alive when the device is destroyed is reported by the validation layer.
-    #[test]
-    fn validation_reports_an_object_leaked_at_device_destruction() {
+    /// A device with the validation layer, or `None` (after a note) without Vulkan
+    /// outside CI.
+    fn validated_device() -> Option<(Arc<Device>, Arc<ValidationLog>)> {
         let desc = InstanceDesc {
             validation: true,
             ..InstanceDesc::default()
@@ -433,10 +432,22 @@ mod tests {
             Err(e) if std::env::var("CI").is_ok_and(|v| v == "true") => {
                 panic!("CI=true and no Vulkan: {e}")
             }
-            Err(e) => return eprintln!("skipping: {e}"),
+            Err(e) => {
+                eprintln!("skipping: {e}");
+                return None;
+            }
         };
         let log = instance.validation_log().clone();
-        let device = Device::new(&instance, None).unwrap();
+        Some((Device::new(&instance, None).unwrap(), log))
+    }
+
+    /// The zero that the tests check at teardown means something: a raw object left
+    /// alive when the device is destroyed is reported by the validation layer.
+    #[test]
+    fn validation_reports_an_object_leaked_at_device_destruction() {
+        let Some((device, log)) = validated_device() else {
+            return;
+        };
         // SAFETY: a valid device; the semaphore is deliberately never destroyed.
         unsafe {
             device
@@ -451,19 +462,9 @@ mod tests {
     /// Memory leaked from gpu-allocator (not a Vulkan object) is reported too.
     #[test]
     fn validation_reports_an_allocation_leaked_at_device_destruction() {
-        let desc = InstanceDesc {
-            validation: true,
-            ..InstanceDesc::default()
+        let Some((device, log)) = validated_device() else {
+            return;
         };
-        let instance = match Instance::new(&desc) {
-            Ok(i) => i,
-            Err(e) if std::env::var("CI").is_ok_and(|v| v == "true") => {
-                panic!("CI=true and no Vulkan: {e}")
-            }
-            Err(e) => return eprintln!("skipping: {e}"),
-        };
-        let log = instance.validation_log().clone();
-        let device = Device::new(&instance, None).unwrap();
         let allocation = device
             .allocator()
             .allocate(&gpu_allocator::vulkan::AllocationCreateDesc {
