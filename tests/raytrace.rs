@@ -89,7 +89,7 @@ fn hostile_segments(camera: &Camera, mut segments: Vec<TraceSegment>) -> Vec<Tra
 
 fn save(name: &str, params: &RenderParams, rgb: &[u8]) {
     let path = support::output_dir().join(format!("{name}.png"));
-    frankenlab::shell::png::write_rgb(&path, params.width, params.height, rgb).unwrap();
+    frankenlab::shell::files::write_rgb(&path, params.width, params.height, rgb).unwrap();
 }
 
 #[test]

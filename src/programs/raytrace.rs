@@ -16,7 +16,7 @@ use crate::programs::bolt::BoltDocument;
 use crate::render::bolt_trace::BoltTracer;
 use crate::shell::cli::Size;
 use crate::shell::context::{self, Validation};
-use crate::shell::{png, stdout};
+use crate::shell::{files, stdout};
 
 const AFTER_HELP: &str = "\
 Bolt files are the JSON that `bolt` prints. --scene paper builds the paper's figure: two
@@ -260,7 +260,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         None => {
             check_parent(&args.out)?;
             let (rgb, ms) = renderer.render(&params, &segments, method)?;
-            png::write_rgb(&args.out, params.width, params.height, &rgb)?;
+            files::write_rgb(&args.out, params.width, params.height, &rgb)?;
             stdout::say(format!("render_ms={ms:.3}"))?;
             stdout::say(args.out.display())?;
         }
@@ -362,7 +362,7 @@ fn animate(
         let (rgb, ms) = renderer.render(params, &segments, method)?;
         total_ms += ms;
         let path = dir.join(format!("raytrace-{frame:04}.png"));
-        png::write_rgb(&path, params.width, params.height, &rgb)?;
+        files::write_rgb(&path, params.width, params.height, &rgb)?;
         bar.inc(1);
     }
     bar.finish_and_clear();

@@ -238,19 +238,13 @@ impl Program for Storm {
         }
         if let Some(path) = &flags.export_obj {
             let obj = storm.mesh().to_obj();
-            crate::shell::png::write_atomic(path, |w| {
-                use std::io::Write;
-                Ok(w.write_all(obj.as_bytes())?)
-            })
-            .with_context(|| format!("exporting {}", path.display()))?;
+            crate::shell::files::write_bytes(path, obj.as_bytes())
+                .with_context(|| format!("exporting {}", path.display()))?;
         }
         if let (Some(path), Some(cloud)) = (&flags.save, storm.clouds().next()) {
             let json = cloud.to_json();
-            crate::shell::png::write_atomic(path, |w| {
-                use std::io::Write;
-                Ok(w.write_all(json.as_bytes())?)
-            })
-            .with_context(|| format!("saving {}", path.display()))?;
+            crate::shell::files::write_bytes(path, json.as_bytes())
+                .with_context(|| format!("saving {}", path.display()))?;
         }
         Ok(storm)
     }

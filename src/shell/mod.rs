@@ -5,10 +5,10 @@
 pub mod benchmark;
 pub mod cli;
 pub mod context;
+pub mod files;
 pub mod frame_loop;
 pub mod headless;
 pub mod offscreen;
-pub mod png;
 pub mod program;
 pub mod run;
 pub mod screenshot;

@@ -118,7 +118,7 @@ fn write_headless<P: Program>(program: P, common: &Common, script: Script) -> an
     let log = headless::render(program, common, script, Validation::from_env()?, |frame| {
         let path = screenshot::frame_path(&out, P::NAME, frame.index);
         let image = frame.image;
-        crate::shell::png::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
+        crate::shell::files::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
         stdout::say(path.display())?;
         if frame.screenshot {
             let shot = screenshot::write_next(&common.screenshot_dir(), P::NAME, image)?;

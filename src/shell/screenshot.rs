@@ -21,6 +21,6 @@ pub fn next_path(dir: &Path, program: &str) -> PathBuf {
 pub fn write_next(dir: &Path, program: &str, image: &image::RgbaImage) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = next_path(dir, program);
-    crate::shell::png::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
+    crate::shell::files::write_rgba(&path, image.width(), image.height(), image.as_raw())?;
     Ok(path)
 }

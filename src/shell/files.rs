@@ -62,6 +62,11 @@ fn write_pixels(
     })
 }
 
+/// Writes `bytes` to `path` through `write_atomic` (OBJ, JSON, PPM).
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    write_atomic(path, |w| Ok(w.write_all(bytes)?))
+}
+
 /// Writes a file that appears whole or not at all: `write` fills a temporary file of
 /// a unique name in the same folder, which is renamed onto `path` at the end
 /// (atomically, so two runs writing the same name never see a half file, and the last
