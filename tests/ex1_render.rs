@@ -3,6 +3,7 @@
 mod support;
 
 use frankenlab::logic::camera::Projection;
+use frankenlab::logic::detail::Detail;
 use frankenlab::programs::towers::{self, Ex1};
 use frankenlab::render::{Frame, GpuSetup, RasterPass};
 use frankenlab::shell::{NoFlags, Program, Stage};
@@ -84,6 +85,38 @@ fn ex1_matches_its_reference_and_shows_the_scene() {
     assert_matches_reference("ex1", &image, Tolerance::default());
 }
 
+/// The reference holds at both mesh details: CI's lavapipe draws the reduced one, a
+/// GPU the full one.
+#[test]
+fn ex1_at_full_detail_matches_the_same_reference() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let image = support::render(
+        support::program::<FullDetail>(0),
+        &support::headless(640, 360),
+    )
+    .remove(0);
+    assert_scene_colours(&image);
+    let reference = image::open(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/reference/ex1.png"
+    ))
+    .unwrap()
+    .to_rgba8();
+    let tolerance = Tolerance::default();
+    let diff = support::compare::difference(&image, &reference, tolerance.pixel);
+    image
+        .save(support::output_dir().join("ex1-full-detail.png"))
+        .unwrap();
+    assert!(
+        diff.mean <= tolerance.mean && diff.outliers <= tolerance.outliers,
+        "ex1 at full detail is off its reference: mean {} outliers {}",
+        diff.mean,
+        diff.outliers
+    );
+}
+
 #[test]
 fn plane_is_lit_unevenly_by_point_lights() {
     if !support::vulkan_available() {
@@ -138,6 +171,35 @@ fn same_seed_same_image_and_several_frames() {
         first == second,
         "the same seed and times should give identical frames"
     );
+}
+
+/// ex1 built at full mesh detail whatever the device.
+struct FullDetail(Ex1);
+
+impl Program for FullDetail {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "ex1-full-detail";
+    const ABOUT: &'static str = "ex1 at full detail";
+
+    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        Ok(Self(Ex1::new(flags, seed)?))
+    }
+
+    fn stage(&self) -> Stage {
+        self.0.stage()
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.0.build(&GpuSetup {
+            detail: Detail::Full,
+            ..*setup
+        })
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.0.record(pass, frame)
+    }
 }
 
 /// ex1 seen from a slightly different angle: the reference comparison must notice.

@@ -308,6 +308,7 @@ fn environment_values_outside_the_documented_ones_are_refused() {
     for (name, value, expected) in [
         ("FRANKENLAB_MSAA", "3", "1, 2 or 4"),
         ("FRANKENLAB_MSAA", "8", "1, 2 or 4"),
+        ("FRANKENLAB_DETAIL", "low", "full or reduced"),
         ("FRANKENLAB_VALIDATION", "yes", "FRANKENLAB_VALIDATION"),
     ] {
         let out = program("ex1")

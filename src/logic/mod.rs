@@ -3,6 +3,7 @@
 
 pub mod beam;
 pub mod camera;
+pub mod detail;
 pub mod glow;
 pub mod input;
 pub mod light;

@@ -8,6 +8,7 @@ use glam::{Mat4, Vec3};
 use slotmap::SlotMap;
 
 use crate::logic::camera::SphericalCamera;
+use crate::logic::detail::Detail;
 use crate::logic::light::Lights;
 use crate::logic::material::Material;
 
@@ -32,7 +33,19 @@ pub struct Object {
 #[derive(Clone, Debug)]
 pub struct MeshEntry {
     pub mesh: mesh::Mesh,
+    /// A coarser tessellation of the same surface, drawn at `Detail::Reduced`.
+    pub reduced: Option<mesh::Mesh>,
     pub version: u64,
+}
+
+impl MeshEntry {
+    /// The tessellation to draw at `detail`.
+    pub fn at(&self, detail: Detail) -> &mesh::Mesh {
+        match (detail, &self.reduced) {
+            (Detail::Reduced, Some(reduced)) => reduced,
+            _ => &self.mesh,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -63,15 +76,29 @@ impl Scene {
     }
 
     pub fn add_mesh(&mut self, mesh: mesh::Mesh) -> MeshId {
-        self.meshes.insert(MeshEntry { mesh, version: 0 })
+        self.meshes.insert(MeshEntry {
+            mesh,
+            reduced: None,
+            version: 0,
+        })
     }
 
-    /// Replaces mesh `id`'s geometry; objects drawing it show the new one from the
-    /// next frame. Returns false for a mesh that is not there.
+    /// Adds a mesh with a coarser tessellation for `Detail::Reduced`.
+    pub fn add_mesh_with_reduced(&mut self, mesh: mesh::Mesh, reduced: mesh::Mesh) -> MeshId {
+        self.meshes.insert(MeshEntry {
+            mesh,
+            reduced: Some(reduced),
+            version: 0,
+        })
+    }
+
+    /// Replaces mesh `id`'s geometry (at every detail); objects drawing it show the new
+    /// one from the next frame. Returns false for a mesh that is not there.
     pub fn replace_mesh(&mut self, id: MeshId, mesh: mesh::Mesh) -> bool {
         match self.meshes.get_mut(id) {
             Some(entry) => {
                 entry.mesh = mesh;
+                entry.reduced = None;
                 entry.version += 1;
                 true
             }
@@ -187,6 +214,35 @@ mod tests {
         scene.remove_mesh(m);
         assert!(scene.object(o).is_none());
         assert!(!scene.replace_mesh(m, tiny()));
+    }
+
+    #[test]
+    fn a_reduced_mesh_is_drawn_at_reduced_detail_until_the_mesh_is_replaced() {
+        let mut scene = Scene::new(SphericalCamera::new(0.0, 0.0, 5.0));
+        let coarse = mesh::uv_sphere(1.0, 6, 4).unwrap();
+        let m = scene.add_mesh_with_reduced(mesh::uv_sphere(1.0, 24, 12).unwrap(), coarse.clone());
+        let plain = scene.add_mesh(tiny());
+        let entry = scene.mesh(m).unwrap();
+        assert_eq!(
+            entry.at(Detail::Reduced).vertices.len(),
+            coarse.vertices.len()
+        );
+        assert!(entry.at(Detail::Full).vertices.len() > coarse.vertices.len());
+        let tiny_len = tiny().vertices.len();
+        assert_eq!(
+            scene
+                .mesh(plain)
+                .unwrap()
+                .at(Detail::Reduced)
+                .vertices
+                .len(),
+            tiny_len
+        );
+        scene.replace_mesh(m, tiny());
+        assert_eq!(
+            scene.mesh(m).unwrap().at(Detail::Reduced).vertices.len(),
+            tiny_len
+        );
     }
 
     #[test]

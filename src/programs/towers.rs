@@ -84,12 +84,20 @@ pub struct Towers {
     pub levels: Vec<(ObjectId, u32)>,
 }
 
-/// The plane, 4 x 7 tori and 4 spheres.
+/// The plane, 4 x 7 tori and 4 spheres. At reduced detail the tori and spheres have
+/// about a third of their triangles (a tower's silhouette is a little less round;
+/// shading is per fragment, so its surface looks the same).
 pub fn towers() -> anyhow::Result<Towers> {
     let mut scene = Scene::new(default_camera());
     let plane = scene.add_mesh(mesh::plane(PLANE_SIZE, 28)?);
-    let torus = scene.add_mesh(mesh::torus(MAJOR, MINOR, 48, 20)?);
-    let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
+    let torus = scene.add_mesh_with_reduced(
+        mesh::torus(MAJOR, MINOR, 48, 20)?,
+        mesh::torus(MAJOR, MINOR, 24, 12)?,
+    );
+    let sphere = scene.add_mesh_with_reduced(
+        mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?,
+        mesh::uv_sphere(SPHERE_RADIUS, 24, 12)?,
+    );
     scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
     let mut levels = Vec::new();
     for centre in TOWER_CENTRES {

@@ -7,16 +7,18 @@ use glam::Vec3;
 use gpu::{Device, Frames, ImageHandle, PassTimer, Recorder, RenderTargets, vk};
 
 use crate::logic::camera::{CameraView, SphericalCamera};
+use crate::logic::detail::Detail;
 use crate::logic::scene::ViewOptions;
 
 /// What passes are built for: the device, the output's colour format, the MSAA
-/// samples and the output's size (passes with size-dependent images rebuild them in
-/// `Program::resize`).
+/// samples, the mesh detail and the output's size (passes with size-dependent images
+/// rebuild them in `Program::resize`).
 #[derive(Clone, Copy)]
 pub struct GpuSetup<'a> {
     pub device: &'a Arc<Device>,
     pub color_format: vk::Format,
     pub samples: vk::SampleCountFlags,
+    pub detail: Detail,
     pub extent: vk::Extent2D,
 }
 

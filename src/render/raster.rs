@@ -19,26 +19,65 @@ use super::frame::{Frame, GpuSetup};
 use super::gpu_mesh::GpuMesh;
 use super::shaders;
 use super::uniforms::{DrawPush, FrameUniforms};
+use crate::logic::detail::Detail;
 use crate::logic::material::Material;
 use crate::logic::scene::{MeshId, PolygonMode, Scene};
 
-/// The solid pipelines, one per polygon mode plus the outline edges, all built at
-/// start-up.
-struct LitPipelines {
+/// One fragment shader's pipelines, one per polygon mode.
+struct Shaded {
     fill: GraphicsPipeline,
     line: GraphicsPipeline,
     point: GraphicsPipeline,
-    /// Line mode pulled towards the camera, so edges win over their own faces.
-    edges: GraphicsPipeline,
 }
 
-impl LitPipelines {
+impl Shaded {
+    fn new(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        fill: &GraphicsPipelineDesc<'_>,
+    ) -> gpu::Result<Self> {
+        let wire = fill
+            .polygon_mode(vk::PolygonMode::LINE)
+            .cull_mode(vk::CullModeFlags::NONE);
+        Ok(Self {
+            fill: GraphicsPipeline::new(device, layout, fill)?,
+            line: GraphicsPipeline::new(device, layout, &wire)?,
+            point: GraphicsPipeline::new(
+                device,
+                layout,
+                &wire.polygon_mode(vk::PolygonMode::POINT),
+            )?,
+        })
+    }
+
     fn get(&self, mode: PolygonMode) -> &GraphicsPipeline {
         match mode {
             PolygonMode::Fill => &self.fill,
             PolygonMode::Line => &self.line,
             PolygonMode::Point => &self.point,
         }
+    }
+}
+
+/// The solid pipelines, all built at start-up: lit by the three lights, lit by the
+/// spark's lights too (a separate shader, so that scenes without them do not pay for
+/// their loop), and the outline edges.
+struct LitPipelines {
+    plain: Shaded,
+    sparks: Shaded,
+    /// Line mode pulled towards the camera, so edges win over their own faces.
+    edges: GraphicsPipeline,
+}
+
+impl LitPipelines {
+    /// The pipeline for `mode`, with the spark's lights when the scene has some.
+    fn get(&self, mode: PolygonMode, spark_lights: bool) -> &GraphicsPipeline {
+        if spark_lights {
+            &self.sparks
+        } else {
+            &self.plain
+        }
+        .get(mode)
     }
 }
 
@@ -52,6 +91,8 @@ const AXES_LIFT: Mat4 = Mat4::from_cols_array(&[
 
 pub struct RasterPass {
     device: Arc<Device>,
+    /// The tessellation uploaded for meshes that have a reduced one.
+    detail: Detail,
     /// The scene's meshes on the GPU, with the version each was uploaded at.
     meshes: SecondaryMap<MeshId, (u64, GpuMesh)>,
     marker: GpuMesh,
@@ -73,7 +114,13 @@ impl RasterPass {
         let device = setup.device;
         let mut meshes = SecondaryMap::new();
         for (id, entry) in scene.meshes() {
-            meshes.insert(id, (entry.version, GpuMesh::upload(device, &entry.mesh)?));
+            meshes.insert(
+                id,
+                (
+                    entry.version,
+                    GpuMesh::upload(device, entry.at(setup.detail))?,
+                ),
+            );
         }
         let marker_mesh = mesh::uv_sphere(MARKER_RADIUS, 16, 8)
             .map_err(|e| gpu::GpuError::Invalid(e.to_string()))?;
@@ -123,6 +170,7 @@ impl RasterPass {
         let (lit, line_pipeline) = pipelines(setup, &layout)?;
         Ok(Self {
             device: device.clone(),
+            detail: setup.detail,
             meshes,
             marker,
             axes,
@@ -164,7 +212,7 @@ impl RasterPass {
             {
                 continue;
             }
-            let fresh = GpuMesh::mapped(&self.device, &entry.mesh)?;
+            let fresh = GpuMesh::mapped(&self.device, entry.at(self.detail))?;
             if let Some((_, old)) = self.meshes.insert(id, (entry.version, fresh)) {
                 frame.retire(old);
             }
@@ -228,16 +276,19 @@ impl RasterPass {
 
         if view.outline {
             // A flat fill in each object's own colour, its edges drawn over it.
-            recorder.bind_graphics_pipeline(&self.lit.fill);
+            recorder.bind_graphics_pipeline(&self.lit.plain.fill);
             self.draw_objects(recorder, scene, |m| Material::emissive(outline_fill(m)));
             recorder.bind_graphics_pipeline(&self.lit.edges);
             self.draw_objects(recorder, scene, |m| Material::emissive(outline_edge(m)));
         } else {
-            recorder.bind_graphics_pipeline(self.lit.get(view.polygon_mode));
+            recorder.bind_graphics_pipeline(
+                self.lit
+                    .get(view.polygon_mode, !scene.spark_lights.is_empty()),
+            );
             self.draw_objects(recorder, scene, |m| *m);
         }
         if view.light_markers {
-            recorder.bind_graphics_pipeline(&self.lit.fill);
+            recorder.bind_graphics_pipeline(&self.lit.plain.fill);
             for light in lights {
                 let marker = Material::emissive(light.color / light.color.max_element().max(1e-3));
                 recorder.push_constants(
@@ -289,7 +340,7 @@ impl RasterPass {
     }
 }
 
-/// The lit pipelines (fill, line, point, outline edges) and the line pipeline.
+/// The lit pipelines and the line pipeline.
 fn pipelines(
     setup: &GpuSetup<'_>,
     layout: &PipelineLayout,
@@ -297,6 +348,7 @@ fn pipelines(
     let device = setup.device;
     let lit_vert = ShaderModule::new(device, shaders::LIT_VERT)?;
     let lit_frag = ShaderModule::new(device, shaders::LIT_FRAG)?;
+    let sparks_frag = ShaderModule::new(device, shaders::LIT_SPARKS_FRAG)?;
     let lines_vert = ShaderModule::new(device, shaders::LINES_VERT)?;
     let lines_frag = ShaderModule::new(device, shaders::LINES_FRAG)?;
     let attributes = [
@@ -318,14 +370,23 @@ fn pipelines(
         &attributes,
     )
     .targets(setup.color_format, Some(gpu::DEPTH_FORMAT), setup.samples);
-    let wire = lit
-        .polygon_mode(vk::PolygonMode::LINE)
-        .cull_mode(vk::CullModeFlags::NONE);
     let lit = LitPipelines {
-        fill: GraphicsPipeline::new(device, layout, &lit)?,
-        line: GraphicsPipeline::new(device, layout, &wire)?,
-        point: GraphicsPipeline::new(device, layout, &wire.polygon_mode(vk::PolygonMode::POINT))?,
-        edges: GraphicsPipeline::new(device, layout, &wire.depth_bias(true))?,
+        plain: Shaded::new(device, layout, &lit)?,
+        sparks: Shaded::new(
+            device,
+            layout,
+            &GraphicsPipelineDesc {
+                fragment: &sparks_frag,
+                ..lit
+            },
+        )?,
+        edges: GraphicsPipeline::new(
+            device,
+            layout,
+            &lit.polygon_mode(vk::PolygonMode::LINE)
+                .cull_mode(vk::CullModeFlags::NONE)
+                .depth_bias(true),
+        )?,
     };
     // Line vertices share the lit layout: position at 0, colour at 12.
     let lines_desc = GraphicsPipelineDesc::new(

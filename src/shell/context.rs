@@ -5,6 +5,8 @@ use std::sync::Arc;
 
 use gpu::{Device, GpuError, Instance, InstanceDesc, vk};
 
+use crate::logic::detail::Detail;
+
 /// `FRANKENLAB_VALIDATION=1` requires the validation layer, `0` turns it off; unset,
 /// debug builds use it when it is installed.
 pub const VALIDATION_ENV: &str = "FRANKENLAB_VALIDATION";
@@ -32,6 +34,61 @@ pub fn msaa_samples(
             .find(|&n| n <= wanted && n <= max)
             .unwrap_or(1),
     ))
+}
+
+/// `FRANKENLAB_DETAIL=full|reduced` sets the mesh detail.
+pub const DETAIL_ENV: &str = "FRANKENLAB_DETAIL";
+
+/// What a device renders with, chosen by its type unless the environment says
+/// otherwise, and printed once at start-up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Settings {
+    pub samples: vk::SampleCountFlags,
+    pub detail: Detail,
+}
+
+impl Settings {
+    /// `msaa_samples(device, wanted)` and the detail from `FRANKENLAB_DETAIL`, else
+    /// reduced on CPU implementations and full on GPUs.
+    pub fn choose(device: &Device, wanted_samples: Option<u32>) -> Result<Self, EnvError> {
+        let cpu = device.info().kind == vk::PhysicalDeviceType::CPU;
+        Ok(Self {
+            samples: msaa_samples(device, wanted_samples)?,
+            detail: detail_from_env()?.unwrap_or(Detail::for_device(cpu)),
+        })
+    }
+
+    /// The start-up line: the device and what was chosen for it.
+    pub fn describe(&self, device: &Device) -> String {
+        let info = device.info();
+        let kind = if info.kind == vk::PhysicalDeviceType::CPU {
+            "a CPU implementation"
+        } else {
+            "a GPU"
+        };
+        format!(
+            "{} ({kind}): {}x MSAA, {} mesh detail ({MSAA_ENV}=1|2|4 and {DETAIL_ENV}=full|reduced override)",
+            info.name,
+            self.samples.as_raw(),
+            self.detail,
+        )
+    }
+}
+
+/// `FRANKENLAB_DETAIL`: full or reduced, or unset.
+pub fn detail_from_env() -> Result<Option<Detail>, EnvError> {
+    parse_detail(std::env::var(DETAIL_ENV).ok().as_deref())
+}
+
+fn parse_detail(value: Option<&str>) -> Result<Option<Detail>, EnvError> {
+    match value.map(str::trim) {
+        None | Some("") => Ok(None),
+        Some(other) => Detail::parse(other).map(Some).ok_or_else(|| EnvError {
+            name: DETAIL_ENV,
+            value: other.to_string(),
+            expected: "full or reduced",
+        }),
+    }
 }
 
 /// An environment variable with a value outside the documented ones: exit code 2.
@@ -66,6 +123,7 @@ fn parse_msaa(value: Option<&str>) -> Result<Option<u32>, EnvError> {
 pub fn check_environment() -> Result<(), EnvError> {
     Validation::from_env()?;
     msaa_from_env()?;
+    detail_from_env()?;
     Ok(())
 }
 
@@ -135,6 +193,9 @@ mod tests {
 
     #[test]
     fn only_documented_values_are_accepted() {
+        assert_eq!(parse_detail(None), Ok(None));
+        assert_eq!(parse_detail(Some("reduced")), Ok(Some(Detail::Reduced)));
+        assert_eq!(parse_detail(Some("low")).unwrap_err().name, DETAIL_ENV);
         assert_eq!(parse_msaa(None), Ok(None));
         assert_eq!(parse_msaa(Some("4")), Ok(Some(4)));
         for bad in ["3", "8", "0", "four", "-1"] {

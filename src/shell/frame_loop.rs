@@ -16,6 +16,7 @@ use gpu::{
 use crate::logic::camera::{CameraView, SphericalCamera};
 use crate::logic::scene::ViewOptions;
 use crate::render::{Frame, GpuSetup};
+use crate::shell::context::Settings;
 use crate::shell::program::Program;
 
 /// The most passes a frame can time.
@@ -91,7 +92,7 @@ pub struct FrameLoop<P: Program> {
     frames: Frames,
     device: Arc<Device>,
     format: vk::Format,
-    samples: vk::SampleCountFlags,
+    settings: Settings,
 }
 
 impl<P: Program> FrameLoop<P> {
@@ -101,18 +102,19 @@ impl<P: Program> FrameLoop<P> {
         program: &P,
         format: vk::Format,
         extent: vk::Extent2D,
-        samples: vk::SampleCountFlags,
+        settings: Settings,
     ) -> anyhow::Result<Self> {
         let setup = GpuSetup {
             device,
             color_format: format,
-            samples,
+            samples: settings.samples,
+            detail: settings.detail,
             extent,
         };
         let gpu = program.build(&setup)?;
         Ok(Self {
             gpu,
-            targets: RenderTargets::new(device, extent, format, samples)?,
+            targets: RenderTargets::new(device, extent, format, settings.samples)?,
             timer: PassTimer::new(device, MAX_TIMED_PASSES)?,
             slots: (0..FRAMES_IN_FLIGHT)
                 .map(|_| SlotState::default())
@@ -120,7 +122,7 @@ impl<P: Program> FrameLoop<P> {
             frames: Frames::new(device)?,
             device: device.clone(),
             format,
-            samples,
+            settings,
         })
     }
 
@@ -225,11 +227,13 @@ impl<P: Program> FrameLoop<P> {
     /// targets and lets the program rebuild what depends on the size.
     pub fn resize(&mut self, program: &P, extent: vk::Extent2D) -> anyhow::Result<Vec<Finished>> {
         let done = self.finish()?;
-        self.targets = RenderTargets::new(&self.device, extent, self.format, self.samples)?;
+        self.targets =
+            RenderTargets::new(&self.device, extent, self.format, self.settings.samples)?;
         let setup = GpuSetup {
             device: &self.device,
             color_format: self.format,
-            samples: self.samples,
+            samples: self.settings.samples,
+            detail: self.settings.detail,
             extent,
         };
         program.resize(&mut self.gpu, &setup)?;

@@ -8,7 +8,7 @@ use gpu::{Device, ValidationLog, vk};
 
 use crate::logic::input::{AppCommand, Script};
 use crate::shell::cli::Common;
-use crate::shell::context::{self, Validation};
+use crate::shell::context::{self, Settings, Validation};
 use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Step};
 use crate::shell::offscreen::{OFFSCREEN_FORMAT, Offscreen};
 use crate::shell::program::Program;
@@ -39,12 +39,13 @@ impl<P: Program> Headless<P> {
         let instance = context::create_instance(Vec::new(), validation)?;
         let log = instance.validation_log().clone();
         let device = Device::new(&instance, None)?;
-        let samples = context::msaa_samples(&device, samples)?;
+        let settings = Settings::choose(&device, samples)?;
+        eprintln!("{}: {}", P::NAME, settings.describe(&device));
         let extent = vk::Extent2D {
             width: common.width(),
             height: common.height(),
         };
-        let frame_loop = FrameLoop::new(&device, &program, OFFSCREEN_FORMAT, extent, samples)?;
+        let frame_loop = FrameLoop::new(&device, &program, OFFSCREEN_FORMAT, extent, settings)?;
         Ok(Self {
             frame_loop,
             output: Offscreen::new(&device, extent)?,

@@ -442,13 +442,14 @@ impl<P: Program> WindowState<P> {
             format: WINDOW_FORMAT,
         };
         output.recreate()?;
-        let samples = context::msaa_samples(&device, None)?;
+        let settings = context::Settings::choose(&device, None)?;
+        eprintln!("{}: {}", P::NAME, settings.describe(&device));
         let extent = Output::extent(&output);
         let extent = vk::Extent2D {
             width: extent.width.max(1),
             height: extent.height.max(1),
         };
-        let frame_loop = FrameLoop::new(&device, program, output.format, extent, samples)?;
+        let frame_loop = FrameLoop::new(&device, program, output.format, extent, settings)?;
         Ok(Self {
             frame_loop,
             output,
