@@ -124,6 +124,125 @@ fn save_load_save_and_export() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+fn balls(path: &std::path::Path) -> Vec<f32> {
+    let cloud = clouds::Cloud::load(path).unwrap();
+    cloud.balls.iter().map(|b| b.radius).collect()
+}
+
+/// The mean position of the white pixels right of column `from`.
+fn white_centroid(image: &image::RgbaImage, from: u32) -> (u32, u32) {
+    let (mut sx, mut sy, mut n) = (0u64, 0u64, 0u64);
+    for (x, y, p) in image.enumerate_pixels() {
+        if x >= from && p[0] > 170 && p[1] > 170 && p[2] > 170 {
+            (sx, sy, n) = (sx + u64::from(x), sy + u64::from(y), n + 1);
+        }
+    }
+    assert!(n > 0, "no white right of column {from}");
+    ((sx / n) as u32, (sy / n) as u32)
+}
+
+fn frame(dir: &std::path::Path, k: u32) -> image::RgbaImage {
+    image::open(dir.join(format!("storm-{k:04}.png")))
+        .unwrap()
+        .to_rgba8()
+}
+
+/// Scripted mouse and keys, headless: a click in the sky beside the cloud places a
+/// ball there, + grows it, F5 saves; then a right click on it selects it, Delete
+/// removes it, U undoes and F9 loads.
+#[test]
+fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("edit");
+    let saved = dir.join("edited.json");
+    let script = dir.join("place.txt");
+    std::fs::write(
+        &script,
+        "0.05 move 250 40\n0.05 button left down\n0.05 button left up\n0.15 key Plus\n0.25 key F5\n",
+    )
+    .unwrap();
+    let out = storm(&[
+        "--headless",
+        "--size",
+        "320x180",
+        "--frames",
+        "4",
+        "--fps",
+        "10",
+        "--script",
+        script.to_str().unwrap(),
+        "--save",
+        saved.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("storm: saved"), "{stderr}");
+    let radii = balls(&saved);
+    assert_eq!(
+        radii.len(),
+        8,
+        "the default cloud's 7 balls and the placed one"
+    );
+    let first: Vec<f32> = balls(&saved)[..7].to_vec();
+    let mean = first.iter().sum::<f32>() / 7.0;
+    assert!((radii[7] - 0.6 * mean * frankenlab::programs::storm::RESIZE_STEP).abs() < 1e-4);
+    assert!(frame(&dir, 0) != frame(&dir, 1), "the placed ball shows");
+
+    // Reloaded, the cloud is framed anew: find the placed ball, the white right of
+    // the main cloud.
+    let look = storm(&[
+        "--headless",
+        "--size",
+        "320x180",
+        "--cloud",
+        saved.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(look.status.code(), Some(0));
+    let (x, y) = white_centroid(&frame(&dir, 0), 200);
+    std::fs::write(
+        &script,
+        format!(
+            "0.05 move {x} {y}\n0.05 button right down\n0.05 button right up\n0.15 key Delete\n\
+         0.25 key F5\n0.35 key U\n0.45 key F9\n"
+        ),
+    )
+    .unwrap();
+    let out = storm(&[
+        "--headless",
+        "--size",
+        "320x180",
+        "--frames",
+        "6",
+        "--fps",
+        "10",
+        "--script",
+        script.to_str().unwrap(),
+        "--cloud",
+        saved.to_str().unwrap(),
+        "--save",
+        saved.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert_eq!(
+        balls(&saved).len(),
+        7,
+        "the selected ball was deleted before F5"
+    );
+    let (deleted, undone, loaded) = (frame(&dir, 2), frame(&dir, 4), frame(&dir, 5));
+    assert!(deleted != undone, "U brings the ball back");
+    assert!(deleted == loaded, "F9 loads what F5 saved");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn hostile_cloud_files_and_modes_are_refused() {
     let dir = temp("bad");

@@ -344,7 +344,23 @@ fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
                 x.xdotool(&["key", key]).unwrap();
             }
             let edited = app.screenshot(&x);
-            assert!(content_share(name, &edited) > 0.05, "storm after J and T");
+            let share = content_share(name, &edited);
+            assert!(share > 0.05, "storm after J and T");
+            // A click in the sky places a ball, + grows it, U twice takes both back.
+            x.xdotool(&["mousemove", "--window", &w, "440", "40"])
+                .unwrap();
+            x.xdotool(&["click", "1"]).unwrap();
+            x.xdotool(&["key", "equal"]).unwrap();
+            let placed = app.screenshot(&x);
+            assert!(
+                content_share(name, &placed) > share,
+                "storm: the clicked ball shows"
+            );
+            for key in ["Next", "Prior", "Tab", "u", "u"] {
+                x.xdotool(&["key", key]).unwrap();
+            }
+            let undone = content_share(name, &app.screenshot(&x));
+            assert!((undone - share).abs() < 1e-3, "storm: U undid the ball");
         }
         app.quit(&x);
     }

@@ -38,6 +38,15 @@ pub fn key(physical: PhysicalKey) -> Option<Key> {
         KeyCode::KeyZ => Key::Z,
         KeyCode::KeyS => Key::S,
         KeyCode::KeyX => Key::X,
+        KeyCode::Equal | KeyCode::NumpadAdd => Key::Plus,
+        KeyCode::Minus | KeyCode::NumpadSubtract => Key::Minus,
+        KeyCode::PageUp => Key::PageUp,
+        KeyCode::PageDown => Key::PageDown,
+        KeyCode::Delete | KeyCode::Backspace => Key::Delete,
+        KeyCode::Tab => Key::Tab,
+        KeyCode::KeyU => Key::U,
+        KeyCode::F5 => Key::F5,
+        KeyCode::F9 => Key::F9,
         _ => return None,
     })
 }

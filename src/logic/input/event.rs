@@ -29,10 +29,19 @@ pub enum Key {
     Z,
     S,
     X,
+    Plus,
+    Minus,
+    PageUp,
+    PageDown,
+    Delete,
+    Tab,
+    U,
+    F5,
+    F9,
 }
 
 impl Key {
-    pub const ALL: [Key; 24] = [
+    pub const ALL: [Key; 33] = [
         Key::Escape,
         Key::C,
         Key::O,
@@ -57,6 +66,15 @@ impl Key {
         Key::Z,
         Key::S,
         Key::X,
+        Key::Plus,
+        Key::Minus,
+        Key::PageUp,
+        Key::PageDown,
+        Key::Delete,
+        Key::Tab,
+        Key::U,
+        Key::F5,
+        Key::F9,
     ];
 
     pub fn name(self) -> &'static str {
@@ -85,6 +103,15 @@ impl Key {
             Key::Z => "Z",
             Key::S => "S",
             Key::X => "X",
+            Key::Plus => "Plus",
+            Key::Minus => "Minus",
+            Key::PageUp => "PageUp",
+            Key::PageDown => "PageDown",
+            Key::Delete => "Delete",
+            Key::Tab => "Tab",
+            Key::U => "U",
+            Key::F5 => "F5",
+            Key::F9 => "F9",
         }
     }
 

@@ -1,0 +1,470 @@
+//! The cloud editor behind storm's cloud mode, with no GPU: the clouds being edited,
+//! the selected cloud and ball, the depth of the placement plane, and undo. Every
+//! edit re-meshes only the chunks it touches (`clouds::Mesher`); undo restores the
+//! cloud as it was before the edit.
+
+use clouds::{Cloud, CloudError, GrowthParams, Mesher, Metaball, grow};
+use glam::Vec3;
+
+use crate::logic::random::SplitMix64;
+
+/// Edits that can be undone, oldest first dropped past this.
+pub const UNDO_DEPTH: usize = 64;
+/// How much + and - (or a wheel notch) scale the selected ball.
+pub const RESIZE_STEP: f32 = 1.1;
+/// How much PageUp and PageDown move the placement plane.
+pub const DEPTH_STEP: f32 = 1.15;
+/// A placed ball's radius, as a share of the cloud's mean ball radius.
+const PLACED_RADIUS: f32 = 0.6;
+
+/// The ball that is selected: its cloud and index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Selection {
+    pub cloud: usize,
+    pub ball: usize,
+}
+
+pub struct Editor {
+    meshers: Vec<Mesher>,
+    selected_cloud: usize,
+    selected_ball: Option<usize>,
+    /// The placement plane's distance from the eye along the view direction; `None`
+    /// puts it through the selected cloud's centre.
+    depth: Option<f32>,
+    /// Each edit's clouds as they were before it.
+    undo: Vec<Vec<(usize, Cloud)>>,
+    /// Growth rounds and random additions so far (each seeds the next).
+    edits: u64,
+    seed: u64,
+}
+
+impl Editor {
+    pub fn new(clouds: &[Cloud], seed: u64) -> Result<Self, CloudError> {
+        Ok(Self {
+            meshers: clouds.iter().map(Mesher::new).collect::<Result<_, _>>()?,
+            selected_cloud: 0,
+            selected_ball: None,
+            depth: None,
+            undo: Vec::new(),
+            edits: 0,
+            seed,
+        })
+    }
+
+    pub fn meshers(&self) -> &[Mesher] {
+        &self.meshers
+    }
+
+    pub fn clouds(&self) -> impl Iterator<Item = &Cloud> {
+        self.meshers.iter().map(Mesher::cloud)
+    }
+
+    pub fn selected_cloud(&self) -> usize {
+        self.selected_cloud
+    }
+
+    pub fn selection(&self) -> Option<Selection> {
+        self.selected_ball.map(|ball| Selection {
+            cloud: self.selected_cloud,
+            ball,
+        })
+    }
+
+    /// Edits that undo can take back.
+    pub fn undo_len(&self) -> usize {
+        self.undo.len()
+    }
+
+    /// Selects the next cloud (wrapping), with no ball selected.
+    pub fn next_cloud(&mut self) {
+        self.selected_cloud = (self.selected_cloud + 1) % self.meshers.len().max(1);
+        self.selected_ball = None;
+    }
+
+    /// Selects the ball nearest the eye that the ray hits, in any cloud; none when it
+    /// hits nothing. Returns the selection.
+    pub fn pick(&mut self, origin: Vec3, direction: Vec3) -> Option<Selection> {
+        let mut best: Option<(f32, Selection)> = None;
+        for (c, mesher) in self.meshers.iter().enumerate() {
+            for (b, ball) in mesher.cloud().balls.iter().enumerate() {
+                let Some(t) = ray_sphere(origin, direction, ball.center, ball.radius) else {
+                    continue;
+                };
+                if best.is_none_or(|(nearest, _)| t < nearest) {
+                    best = Some((t, Selection { cloud: c, ball: b }));
+                }
+            }
+        }
+        self.selected_ball = best.map(|(_, s)| s.ball);
+        if let Some((_, s)) = best {
+            self.selected_cloud = s.cloud;
+        }
+        best.map(|(_, s)| s)
+    }
+
+    /// The placement plane's distance from `eye` along `forward`.
+    pub fn placement_depth(&self, eye: Vec3, forward: Vec3) -> f32 {
+        self.depth.unwrap_or_else(|| {
+            let centre = self
+                .meshers
+                .get(self.selected_cloud)
+                .map_or(Vec3::ZERO, |m| {
+                    let (lo, hi) = m.cloud().bounds();
+                    (lo + hi) * 0.5
+                });
+            (centre - eye).dot(forward).max(0.1)
+        })
+    }
+
+    /// Moves the placement plane away from the eye (`steps` > 0) or towards it.
+    pub fn move_depth(&mut self, eye: Vec3, forward: Vec3, steps: i32) {
+        let depth = self.placement_depth(eye, forward) * DEPTH_STEP.powi(steps);
+        self.depth = Some(depth.clamp(0.1, 1.0e4));
+    }
+
+    /// Adds a ball to the selected cloud where the ray from the eye meets the
+    /// placement plane (facing the camera), and selects it.
+    pub fn place(
+        &mut self,
+        origin: Vec3,
+        direction: Vec3,
+        forward: Vec3,
+    ) -> Result<Selection, CloudError> {
+        let depth = self.placement_depth(origin, forward);
+        let along = direction.dot(forward).max(1e-3);
+        let center = origin + direction * (depth / along);
+        let c = self.selected_cloud;
+        let cloud = self.cloud(c)?;
+        let mean =
+            cloud.balls.iter().map(|b| b.radius).sum::<f32>() / cloud.balls.len().max(1) as f32;
+        let radius = if cloud.balls.is_empty() {
+            1.0
+        } else {
+            mean * PLACED_RADIUS
+        };
+        self.record(c)?;
+        self.meshers[c].add(&[Metaball { center, radius }])?;
+        let ball = self.meshers[c].cloud().balls.len() - 1;
+        self.selected_ball = Some(ball);
+        Ok(Selection { cloud: c, ball })
+    }
+
+    /// Scales the selected ball's radius by `factor`; false when none is selected.
+    pub fn resize_selected(&mut self, factor: f32) -> Result<bool, CloudError> {
+        let Some(Selection { cloud, ball }) = self.selection() else {
+            return Ok(false);
+        };
+        let old = self.cloud(cloud)?.balls[ball];
+        self.record(cloud)?;
+        let result = self.meshers[cloud].replace(
+            ball,
+            Metaball {
+                radius: old.radius * factor,
+                ..old
+            },
+        );
+        self.keep_or_drop_record(result.map(|_| true))
+    }
+
+    /// Deletes the selected ball; false when none is selected.
+    pub fn delete_selected(&mut self) -> Result<bool, CloudError> {
+        let Some(Selection { cloud, ball }) = self.selection() else {
+            return Ok(false);
+        };
+        if self.cloud(cloud)?.balls.len() == 1 {
+            return Err(CloudError::Invalid(
+                "a cloud keeps at least one ball".into(),
+            ));
+        }
+        self.record(cloud)?;
+        let result = self.meshers[cloud].remove(ball);
+        self.selected_ball = None;
+        self.keep_or_drop_record(result.map(|_| true))
+    }
+
+    /// A growth round on every cloud (one undo step).
+    pub fn grow_round(&mut self, params: GrowthParams) -> Result<(), CloudError> {
+        self.edits += 1;
+        self.record_all();
+        for c in 0..self.meshers.len() {
+            let mesher = &self.meshers[c];
+            let balls = grow(mesher.cloud(), &mesher.mesh(), params, self.edits);
+            if let Err(e) = self.meshers[c].add(&balls) {
+                self.undo_quietly();
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// Three balls at random places near the selected cloud's balls.
+    pub fn add_random(&mut self) -> Result<(), CloudError> {
+        self.edits += 1;
+        let mut rng = SplitMix64::new(self.seed ^ self.edits.wrapping_mul(0xA24B_AED4_963E_E407));
+        let mut unit = || (rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32;
+        let c = self.selected_cloud;
+        let existing = self.cloud(c)?.balls.clone();
+        let mut added = Vec::new();
+        for _ in 0..3 {
+            let Some(base) =
+                existing.get((unit() * existing.len() as f32) as usize % existing.len().max(1))
+            else {
+                break;
+            };
+            let offset = Vec3::new(unit() - 0.5, unit() - 0.3, unit() - 0.5) * base.radius * 2.0;
+            added.push(Metaball {
+                center: base.center + offset,
+                radius: base.radius * (0.4 + 0.4 * unit()),
+            });
+        }
+        self.record(c)?;
+        let result = self.meshers[c].add(&added);
+        self.keep_or_drop_record(result.map(|_| ()))
+    }
+
+    /// Scales every cloud's threshold by `factor` (one undo step); the meshes update
+    /// at once.
+    pub fn scale_threshold(&mut self, factor: f32) -> Result<(), CloudError> {
+        self.record_all();
+        for c in 0..self.meshers.len() {
+            let threshold = self.meshers[c].cloud().threshold() * factor;
+            if let Err(e) = self.meshers[c].set_threshold(threshold) {
+                self.undo_quietly();
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// Replaces every cloud (a load), dropping the selection and the undo history.
+    pub fn replace_all(&mut self, clouds: &[Cloud]) -> Result<(), CloudError> {
+        *self = Self {
+            edits: self.edits,
+            ..Self::new(clouds, self.seed)?
+        };
+        Ok(())
+    }
+
+    /// Takes back the last edit; false when there is none.
+    pub fn undo(&mut self) -> Result<bool, CloudError> {
+        let Some(before) = self.undo.pop() else {
+            return Ok(false);
+        };
+        for (c, cloud) in before {
+            self.meshers[c] = Mesher::new(&cloud)?;
+            self.selected_cloud = c;
+        }
+        self.selected_ball = None;
+        Ok(true)
+    }
+
+    /// Undoes a half-made edit that failed part-way.
+    fn undo_quietly(&mut self) {
+        // The clouds restored were valid before the edit, so meshing them succeeds.
+        let _ = self.undo();
+    }
+
+    fn cloud(&self, c: usize) -> Result<&Cloud, CloudError> {
+        self.meshers
+            .get(c)
+            .map(Mesher::cloud)
+            .ok_or_else(|| CloudError::Invalid(format!("no cloud {c}")))
+    }
+
+    fn record(&mut self, c: usize) -> Result<(), CloudError> {
+        let cloud = self.cloud(c)?.clone();
+        self.push_undo(vec![(c, cloud)]);
+        Ok(())
+    }
+
+    fn record_all(&mut self) {
+        let all = self.clouds().cloned().enumerate().collect();
+        self.push_undo(all);
+    }
+
+    fn push_undo(&mut self, before: Vec<(usize, Cloud)>) {
+        if self.undo.len() == UNDO_DEPTH {
+            self.undo.remove(0);
+        }
+        self.undo.push(before);
+    }
+
+    /// After an edit recorded for undo: a failed edit changed nothing, so its record
+    /// goes.
+    fn keep_or_drop_record<T>(&mut self, result: Result<T, CloudError>) -> Result<T, CloudError> {
+        if result.is_err() {
+            self.undo.pop();
+        }
+        result
+    }
+}
+
+/// The nearest t >= 0 where the ray meets the sphere, if it does.
+fn ray_sphere(origin: Vec3, direction: Vec3, center: Vec3, radius: f32) -> Option<f32> {
+    let to_center = center - origin;
+    let along = to_center.dot(direction);
+    let d2 = to_center.length_squared() - along * along;
+    let r2 = radius * radius;
+    if d2 > r2 {
+        return None;
+    }
+    let half = (r2 - d2).sqrt();
+    let t = if along - half >= 0.0 {
+        along - half
+    } else {
+        along + half
+    };
+    (t >= 0.0).then_some(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clouds::FieldFunction;
+
+    fn cloud_at(x: f32) -> Cloud {
+        let mut cloud = Cloud::new(FieldFunction::Wyvill);
+        cloud.grid = 24;
+        cloud.balls.push(Metaball {
+            center: Vec3::new(x, 0.0, 0.0),
+            radius: 1.0,
+        });
+        cloud
+    }
+
+    fn editor() -> Editor {
+        Editor::new(&[cloud_at(0.0), cloud_at(5.0)], 7).unwrap()
+    }
+
+    const EYE: Vec3 = Vec3::new(0.0, 0.0, 10.0);
+    const FORWARD: Vec3 = Vec3::NEG_Z;
+
+    #[test]
+    fn a_click_places_a_ball_on_the_plane_through_the_cloud_and_undo_takes_it_back() {
+        let mut e = editor();
+        let before = e.meshers()[0].mesh();
+        let direction = Vec3::new(0.1, 0.0, -1.0).normalize();
+        let s = e.place(EYE, direction, FORWARD).unwrap();
+        assert_eq!(s, Selection { cloud: 0, ball: 1 });
+        let ball = e.clouds().next().unwrap().balls[1];
+        assert!(
+            ball.center.z.abs() < 1e-4,
+            "on the plane through the cloud's centre"
+        );
+        assert!((ball.center.x - 1.0).abs() < 1e-3, "where the ray meets it");
+        assert!((ball.radius - PLACED_RADIUS).abs() < 1e-6);
+        assert!(e.undo().unwrap());
+        assert_eq!(e.meshers()[0].mesh(), before);
+        assert_eq!(e.selection(), None);
+        assert!(!e.undo().unwrap(), "nothing left to undo");
+    }
+
+    #[test]
+    fn page_up_moves_the_placement_plane_away() {
+        let mut e = editor();
+        assert!((e.placement_depth(EYE, FORWARD) - 10.0).abs() < 1e-4);
+        e.move_depth(EYE, FORWARD, 1);
+        let s = e.place(EYE, FORWARD, FORWARD).unwrap();
+        let ball = e.clouds().next().unwrap().balls[s.ball];
+        assert!((ball.center.z - (10.0 - 10.0 * DEPTH_STEP)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_right_click_selects_the_nearest_ball_it_hits_in_any_cloud() {
+        let mut e = editor();
+        let toward_second = (Vec3::new(5.0, 0.0, 0.0) - EYE).normalize();
+        assert_eq!(
+            e.pick(EYE, toward_second),
+            Some(Selection { cloud: 1, ball: 0 })
+        );
+        assert_eq!(e.selected_cloud(), 1);
+        assert_eq!(e.pick(EYE, Vec3::Y), None);
+        assert_eq!(e.selection(), None);
+        assert_eq!(e.selected_cloud(), 1, "a miss keeps the cloud");
+        e.next_cloud();
+        assert_eq!(e.selected_cloud(), 0, "Tab wraps");
+    }
+
+    #[test]
+    fn resizing_and_deleting_act_on_the_selection_only() {
+        let mut e = editor();
+        assert!(!e.resize_selected(2.0).unwrap(), "nothing selected");
+        assert!(!e.delete_selected().unwrap());
+        e.place(EYE, FORWARD, FORWARD).unwrap();
+        assert!(e.resize_selected(RESIZE_STEP).unwrap());
+        let radius = e.clouds().next().unwrap().balls[1].radius;
+        assert!((radius - PLACED_RADIUS * RESIZE_STEP).abs() < 1e-5);
+        assert!(e.delete_selected().unwrap());
+        assert_eq!(e.clouds().next().unwrap().balls.len(), 1);
+        e.pick(EYE, FORWARD);
+        assert!(e.delete_selected().is_err(), "a cloud keeps one ball");
+        assert_eq!(
+            e.undo_len(),
+            3,
+            "place, resize and delete; the refusal is not an edit"
+        );
+        e.undo().unwrap();
+        e.undo().unwrap();
+        let radius = e.clouds().next().unwrap().balls[1].radius;
+        assert!(
+            (radius - PLACED_RADIUS).abs() < 1e-5,
+            "undo goes back one edit at a time"
+        );
+    }
+
+    #[test]
+    fn a_threshold_change_across_clouds_is_one_undo_step() {
+        let mut e = editor();
+        let before: Vec<f32> = e.clouds().map(Cloud::threshold).collect();
+        e.scale_threshold(1.5).unwrap();
+        assert!(e.clouds().zip(&before).all(|(c, b)| c.threshold() > *b));
+        e.undo().unwrap();
+        let after: Vec<f32> = e.clouds().map(Cloud::threshold).collect();
+        assert_eq!(after, before);
+    }
+
+    #[test]
+    fn growth_and_random_balls_are_undone_whole() {
+        let mut e = editor();
+        let sizes = |e: &Editor| e.clouds().map(|c| c.balls.len()).collect::<Vec<_>>();
+        let start = sizes(&e);
+        e.grow_round(GrowthParams {
+            share: 0.2,
+            factor: 0.5,
+        })
+        .unwrap();
+        e.add_random().unwrap();
+        assert!(sizes(&e).iter().zip(&start).any(|(a, b)| a > b));
+        e.undo().unwrap();
+        e.undo().unwrap();
+        assert_eq!(sizes(&e), start);
+    }
+
+    #[test]
+    fn undo_keeps_a_bounded_history() {
+        let mut e = editor();
+        for _ in 0..UNDO_DEPTH + 5 {
+            e.scale_threshold(1.01).unwrap();
+        }
+        assert_eq!(e.undo_len(), UNDO_DEPTH);
+    }
+
+    #[test]
+    fn rays_meet_spheres_in_front_only() {
+        let hit = ray_sphere(Vec3::ZERO, Vec3::X, Vec3::new(5.0, 0.0, 0.0), 1.0);
+        assert_eq!(hit, Some(4.0));
+        assert_eq!(
+            ray_sphere(Vec3::ZERO, Vec3::NEG_X, Vec3::new(5.0, 0.0, 0.0), 1.0),
+            None
+        );
+        assert_eq!(
+            ray_sphere(Vec3::ZERO, Vec3::X, Vec3::ZERO, 1.0),
+            Some(1.0),
+            "from inside"
+        );
+        assert_eq!(
+            ray_sphere(Vec3::ZERO, Vec3::Y, Vec3::new(5.0, 0.0, 0.0), 1.0),
+            None
+        );
+    }
+}
