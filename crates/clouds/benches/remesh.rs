@@ -1,12 +1,15 @@
 //! Meshing figures for docs/PERFORMANCE.md, in one run: a grown cloud of about 1,000
 //! balls on a 128-cell grid meshed from scratch, then one ball added (incremental
-//! re-meshing of the chunks it touches), and marching-cubes throughput.
+//! re-meshing of the chunks it touches), and marching-cubes throughput on one core
+//! beside the `fast-surface-nets` crate on the same field.
 //!
 //! `cargo bench -p clouds --bench remesh`
 
 use std::time::Instant;
 
-use clouds::{Cloud, FieldFunction, GrowthParams, Mesher, Metaball, grow};
+use clouds::{Changes, Cloud, FieldFunction, GrowthParams, Mesher, Metaball, grow};
+use fast_surface_nets::ndshape::{RuntimeShape, Shape};
+use fast_surface_nets::{SurfaceNetsBuffer, surface_nets};
 use glam::Vec3;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -14,7 +17,11 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn main() {
+fn ms(started: Instant) -> f64 {
+    started.elapsed().as_secs_f64() * 1000.0
+}
+
+fn grown_cloud() -> Cloud {
     let mut cloud = Cloud::new(FieldFunction::Wyvill);
     cloud.grid = 128;
     cloud.seed = 3;
@@ -37,48 +44,107 @@ fn main() {
             .extend(grow(&cloud, &mesher.mesh(), params, round));
         round += 1;
     }
+    cloud
+}
+
+fn main() {
+    let cloud = grown_cloud();
     let mut full = Vec::new();
-    let mut cells = 0u64;
-    let mut triangles = 0usize;
-    for _ in 0..5 {
+    let mut triangles = 0;
+    for _ in 0..9 {
         let started = Instant::now();
         let mesher = Mesher::new(&cloud).unwrap();
         let mesh = mesher.mesh();
-        full.push(started.elapsed().as_secs_f64() * 1000.0);
+        full.push(ms(started));
         triangles = mesh.triangle_count();
-        let (lo, hi) = cloud.bounds();
-        let extent = (hi - lo) / mesher.cell();
-        cells = (extent.x as u64 + 2) * (extent.y as u64 + 2) * (extent.z as u64 + 2);
     }
+
+    // One ball added: the field where it reaches, marching cubes on the chunks it
+    // touches, and those chunks' parts of the mesh (what storm uploads); then, for
+    // comparison, the whole mesh assembled as one.
     let mut mesher = Mesher::new(&cloud).unwrap();
-    let mut one = Vec::new();
-    let mut chunks = 0;
-    for k in 0..9 {
+    mesher.take_changes();
+    let (mut parts, mut whole, mut chunks) = (Vec::new(), Vec::new(), 0);
+    for k in 0..15 {
         let ball = Metaball {
             center: cloud.balls[k * 37].center,
             radius: 0.3,
         };
         let started = Instant::now();
-        chunks = mesher.add(&[ball]).unwrap();
+        mesher.add(&[ball]).unwrap();
+        let Changes::Chunks(changed) = mesher.take_changes() else {
+            panic!("one ball inside the grid keeps the grid");
+        };
+        let meshes: Vec<_> = changed.iter().map(|&c| mesher.chunk_mesh(c)).collect();
+        parts.push(ms(started));
+        chunks = meshes.len();
+        let started = Instant::now();
         let _mesh = mesher.mesh();
-        one.push(started.elapsed().as_secs_f64() * 1000.0);
+        whole.push(ms(started));
     }
+
+    // Throughput on one core, on the same sampled field: our marching cubes (every
+    // chunk re-meshed, then the mesh assembled) against fast-surface-nets.
+    let one_core = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut mesher = Mesher::new(&cloud).unwrap();
+    let (ours, theirs, their_triangles) = one_core.install(|| {
+        let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+        let threshold = mesher.threshold();
+        let (values, dims) = mesher.field();
+        let sdf: Vec<f32> = values.iter().map(|v| threshold - v).collect();
+        let shape = RuntimeShape::<u32, 3>::new(dims);
+        assert_eq!(shape.linearize([1, 0, 0]), 1, "x fastest, as ours");
+        let mut buffer = SurfaceNetsBuffer::default();
+        for _ in 0..7 {
+            let started = Instant::now();
+            surface_nets(&sdf, &shape, [0; 3], dims.map(|d| d - 1), &mut buffer);
+            theirs.push(ms(started));
+        }
+        for _ in 0..7 {
+            let started = Instant::now();
+            mesher.set_threshold(threshold).unwrap();
+            let _mesh = mesher.mesh();
+            ours.push(ms(started));
+        }
+        (median(ours), median(theirs), buffer.indices.len() / 3)
+    });
+    let (_, dims) = mesher.field();
+    let cells: u64 = dims.iter().map(|&d| u64::from(d - 1)).product();
+
     let full_ms = median(full);
     println!(
-        "cloud: {} balls, grid {} cells along the longest side, {} triangles",
+        "cloud: {} balls, grid {} cells along the longest side ({dims:?} points), {triangles} triangles",
         cloud.balls.len(),
         cloud.grid,
-        triangles
     );
     println!("| measure | ms (median) |\n|---|---|");
     println!("| full mesh (field, marching cubes, mesh assembly), all cores | {full_ms:.1} |");
     println!(
-        "| one ball added: {chunks} chunks re-meshed, then the whole mesh assembled | {:.1} |",
-        median(one)
+        "| one ball added: field, marching cubes and the parts of the {chunks} chunks it touches | {:.2} |",
+        median(parts)
     );
     println!(
-        "\nthroughput: {:.1} M cells/s, {:.2} M triangles/s (full mesh, all cores)",
-        cells as f64 / full_ms / 1000.0,
-        triangles as f64 / full_ms / 1000.0
+        "| then the whole mesh assembled as one (OBJ export, growth) | {:.1} |",
+        median(whole)
     );
+    println!(
+        "\nOne core, the same field of {cells} cells:\n\n| mesher | ms (median) | M cells/s | M triangles/s | triangles |\n|---|---|---|---|---|"
+    );
+    for (name, t, tris) in [
+        ("marching cubes (clouds)", ours, triangles),
+        (
+            "surface nets (fast-surface-nets 0.2)",
+            theirs,
+            their_triangles,
+        ),
+    ] {
+        println!(
+            "| {name} | {t:.1} | {:.1} | {:.2} | {tris} |",
+            cells as f64 / t / 1000.0,
+            tris as f64 / t / 1000.0
+        );
+    }
 }

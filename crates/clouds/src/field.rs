@@ -25,7 +25,8 @@ impl FieldFunction {
         }
     }
 
-    fn profile(self, a2: f32) -> f32 {
+    /// The profile at a^2 = `a2` (0 from a = 1 on).
+    pub fn profile(self, a2: f32) -> f32 {
         match self {
             Self::InverseSquare => {
                 if a2 >= 1.0 {

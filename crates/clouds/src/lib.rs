@@ -27,4 +27,4 @@ pub use cloud::{Cloud, CloudError, MAX_BALLS, MAX_GRID, MAX_POINTS, Metaball};
 pub use field::FieldFunction;
 pub use growth::{GrowthParams, grow};
 pub use mesh::CloudMesh;
-pub use mesher::{CHUNK, Mesher};
+pub use mesher::{CHUNK, Changes, Mesher};

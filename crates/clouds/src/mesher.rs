@@ -5,12 +5,12 @@
 //! the same cells in the same order). Field planes and chunks are worked on in
 //! parallel with rayon.
 
-use std::collections::HashMap;
-
 use glam::Vec3;
 use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 
 use crate::cloud::{Cloud, CloudError, MAX_POINTS, Metaball};
+use crate::field::FieldFunction;
 use crate::mesh::CloudMesh;
 use crate::tables::{EDGES, edge_axis, table};
 
@@ -31,6 +31,15 @@ pub struct Mesher {
     values: Vec<f32>,
     chunks: [u32; 3],
     triangles: Vec<Vec<[EdgeKey; 3]>>,
+    changes: Changes,
+}
+
+/// What was re-meshed since the last `Mesher::take_changes`: every chunk (a new grid,
+/// whose chunk count may differ), or these.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Changes {
+    All,
+    Chunks(Vec<usize>),
 }
 
 /// Grid points `lo..hi` along each axis.
@@ -75,6 +84,7 @@ impl Mesher {
             values: vec![0.0; points as usize],
             chunks,
             triangles: vec![Vec::new(); count],
+            changes: Changes::All,
         };
         mesher.fill(Region {
             lo: [0; 3],
@@ -86,6 +96,35 @@ impl Mesher {
 
     pub fn cloud(&self) -> &Cloud {
         &self.cloud
+    }
+
+    /// The sampled field, x fastest then y then z, and the grid points along each
+    /// axis (cells are one fewer).
+    pub fn field(&self) -> (&[f32], [u32; 3]) {
+        (&self.values, self.dims)
+    }
+
+    /// The threshold the mesh is at.
+    pub fn threshold(&self) -> f32 {
+        self.threshold
+    }
+
+    /// The chunks of `CHUNK`^3 cells the grid is cut into.
+    pub fn chunk_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// What was re-meshed since the last call (or since `new`: everything).
+    pub fn take_changes(&mut self) -> Changes {
+        std::mem::replace(&mut self.changes, Changes::Chunks(Vec::new()))
+    }
+
+    fn changed(&mut self, chunks: &[usize]) {
+        if let Changes::Chunks(list) = &mut self.changes {
+            list.extend_from_slice(chunks);
+            list.sort_unstable();
+            list.dedup();
+        }
     }
 
     /// The grid's cell size.
@@ -121,42 +160,74 @@ impl Mesher {
     }
 
     /// Recomputes the field on `region`: zero, then each ball in order adds to the
-    /// points of the region within its support box. Planes of constant z are filled
+    /// points of the region inside its support sphere. Planes of constant z are filled
     /// in parallel; within a point the balls still add in order, so the sums are the
     /// same however the work is split.
     fn fill(&mut self, region: Region) {
+        match self.cloud.function {
+            FieldFunction::InverseSquare => {
+                self.fill_with(region, |a2| FieldFunction::InverseSquare.profile(a2))
+            }
+            FieldFunction::Wyvill => self.fill_with(region, |a2| FieldFunction::Wyvill.profile(a2)),
+            FieldFunction::ModifiedWyvill => {
+                self.fill_with(region, |a2| FieldFunction::ModifiedWyvill.profile(a2))
+            }
+        }
+    }
+
+    /// `fill` with the profile known at compile time, so the inner loop is one
+    /// straight run of arithmetic along x.
+    fn fill_with(&mut self, region: Region, profile: impl Fn(f32) -> f32 + Sync) {
         let function = self.cloud.function;
-        let reaches: Vec<(Metaball, Region)> = self
+        let reaches: Vec<(Metaball, f32, Region)> = self
             .cloud
             .balls
             .iter()
-            .filter_map(|b| self.reach(b).map(|r| (*b, r)))
+            .filter_map(|b| {
+                let support = function.support(b.radius);
+                self.reach(b).map(|r| (*b, support * support, r))
+            })
             .collect();
         let plane = (self.dims[0] * self.dims[1]) as usize;
         let (dims, origin, cell) = (self.dims, self.origin, self.cell);
+        let inverse_cell = 1.0 / cell;
         self.values
             .par_chunks_mut(plane)
             .enumerate()
             .filter(|(z, _)| (region.lo[2]..region.hi[2]).contains(&(*z as u32)))
             .for_each(|(z, values)| {
                 let z = z as u32;
-                let index = |x: u32, y: u32| (x + dims[0] * y) as usize;
+                let width = dims[0] as usize;
                 for y in region.lo[1]..region.hi[1] {
-                    for x in region.lo[0]..region.hi[0] {
-                        values[index(x, y)] = 0.0;
-                    }
+                    let row = y as usize * width;
+                    values[row + region.lo[0] as usize..row + region.hi[0] as usize].fill(0.0);
                 }
-                for (ball, reach) in &reaches {
+                for (ball, s2, reach) in &reaches {
+                    let inverse_s2 = 1.0 / s2;
+                    let centre = (ball.center.x - origin.x) * inverse_cell;
+                    let x_offset = origin.x - ball.center.x;
                     if !(reach.lo[2]..reach.hi[2]).contains(&z) {
                         continue;
                     }
+                    let dz = origin.z + z as f32 * cell - ball.center.z;
                     let lo = [0, 1].map(|a| reach.lo[a].max(region.lo[a]));
                     let hi = [0, 1].map(|a| reach.hi[a].min(region.hi[a]));
                     for y in lo[1]..hi[1] {
-                        for x in lo[0]..hi[0] {
-                            let p = origin + Vec3::new(x as f32, y as f32, z as f32) * cell;
-                            let r2 = (p - ball.center).length_squared();
-                            values[index(x, y)] += function.value(ball.radius, r2);
+                        let dy = origin.y + y as f32 * cell - ball.center.y;
+                        let rest = dy * dy + dz * dz;
+                        if rest >= *s2 {
+                            continue;
+                        }
+                        // The points of the row inside the support sphere, one more
+                        // each side for rounding (the profile is 0 past it anyway).
+                        let half = (*s2 - rest).sqrt() * inverse_cell + 1.0;
+                        // Truncating a non-negative float floors it (and `as` saturates).
+                        let x0 = (centre - half).max(lo[0] as f32) as u32;
+                        let x1 = ((centre + half).max(0.0) as u32 + 1).min(hi[0]);
+                        let row = y as usize * width;
+                        for x in x0..x1 {
+                            let dx = x_offset + x as f32 * cell;
+                            values[row + x as usize] += profile((dx * dx + rest) * inverse_s2);
                         }
                     }
                 }
@@ -187,26 +258,35 @@ impl Mesher {
         let hi = [0, 1, 2].map(|a| (lo[a] + CHUNK).min(cells[a]));
         let table = table();
         let mut out = Vec::new();
+        let inside = |i: usize| u8::from(self.values[i] >= self.threshold);
         for z in lo[2]..hi[2] {
             for y in lo[1]..hi[1] {
+                // The four rows of points along x that this row of cells spans, in the
+                // order of corner bits 1 (y) and 2 (z): corner c of the cell at x is
+                // point `rows[c >> 1] + x + (c & 1)`.
+                let rows = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                    .map(|(dy, dz)| self.index([0, y + dy, z + dz]));
+                // The corner bits of the cell's low-x face (corners 0, 2, 4, 6), carried
+                // over from the previous cell's high-x face.
+                let face = |x: u32| {
+                    rows.iter().enumerate().fold(0u8, |bits, (r, &row)| {
+                        bits | inside(row + x as usize) << (2 * r)
+                    })
+                };
+                let mut low = face(lo[0]);
                 for x in lo[0]..hi[0] {
-                    let at = |c: usize| {
-                        [
-                            x + (c as u32 & 1),
-                            y + (c as u32 >> 1 & 1),
-                            z + (c as u32 >> 2 & 1),
-                        ]
-                    };
-                    let mut case = 0usize;
-                    for c in 0..8 {
-                        if self.values[self.index(at(c))] >= self.threshold {
-                            case |= 1 << c;
-                        }
+                    let high = face(x + 1);
+                    let case = (low | high << 1) as usize;
+                    low = high;
+                    if case == 0 || case == 255 {
+                        continue;
                     }
                     for tri in &table[case] {
                         out.push(tri.map(|e| {
                             let e = e as usize;
-                            self.index(at(EDGES[e].0)) as u64 * 3 + edge_axis(e) as u64
+                            let c = EDGES[e].0;
+                            let point = rows[c >> 1] + x as usize + (c & 1);
+                            point as u64 * 3 + edge_axis(e) as u64
                         }));
                     }
                 }
@@ -254,6 +334,7 @@ impl Mesher {
         dirty.sort_unstable();
         dirty.dedup();
         self.mesh_chunks(&dirty);
+        self.changed(&dirty);
         Ok(dirty.len())
     }
 
@@ -294,6 +375,7 @@ impl Mesher {
         self.cloud = next;
         self.threshold = threshold;
         self.mesh_chunks(&(0..self.triangles.len()).collect::<Vec<_>>());
+        self.changes = Changes::All;
         Ok(())
     }
 
@@ -318,32 +400,55 @@ impl Mesher {
     /// The mesh: one vertex per crossed grid edge, placed where the field crosses the
     /// threshold along it, its normal against the interpolated gradient.
     pub fn mesh(&self) -> CloudMesh {
-        let mut mesh = CloudMesh::default();
-        let mut vertices: HashMap<EdgeKey, u32> = HashMap::new();
-        let [dx, dy, _] = self.dims;
-        let point = |i: u64| {
-            let i = i as u32;
-            [i % dx, i / dx % dy, i / (dx * dy)]
-        };
-        for chunk in &self.triangles {
-            for tri in chunk {
-                for &key in tri {
-                    let index = *vertices.entry(key).or_insert_with(|| {
-                        let a = point(key / 3);
-                        let mut b = a;
-                        b[(key % 3) as usize] += 1;
-                        let (va, vb) = (self.values[self.index(a)], self.values[self.index(b)]);
-                        let t = ((self.threshold - va) / (vb - va)).clamp(0.0, 1.0);
-                        let position = self.position(a).lerp(self.position(b), t);
-                        let gradient = self.gradient(a).lerp(self.gradient(b), t);
-                        mesh.positions.push(position);
-                        mesh.normals.push(-gradient.normalize_or(Vec3::Y));
-                        mesh.positions.len() as u32 - 1
-                    });
-                    mesh.indices.push(index);
-                }
+        self.assemble(&self.triangles)
+    }
+
+    /// Chunk `c`'s part of the mesh on its own: its vertices on the chunk's faces are
+    /// also in the neighbours' parts, at the same positions with the same normals, so
+    /// the parts drawn together show no seam. An edit changes only the parts of the
+    /// chunks it re-meshed (`take_changes`).
+    pub fn chunk_mesh(&self, c: usize) -> CloudMesh {
+        self.assemble(std::slice::from_ref(&self.triangles[c]))
+    }
+
+    fn assemble(&self, chunks: &[Vec<[EdgeKey; 3]>]) -> CloudMesh {
+        let corners: usize = chunks.iter().map(|t| t.len() * 3).sum();
+        // Number the crossed edges in the order the triangles first use them. Each is
+        // shared by about six triangles; FxHash, as edge keys are plain integers and
+        // nothing hostile chooses them.
+        let mut numbers: FxHashMap<EdgeKey, u32> = FxHashMap::default();
+        numbers.reserve(corners / 5);
+        let mut keys = Vec::with_capacity(corners / 5);
+        let mut indices = Vec::with_capacity(corners);
+        for &key in chunks.iter().flatten().flatten() {
+            let next = keys.len() as u32;
+            let number = *numbers.entry(key).or_insert(next);
+            if number == next {
+                keys.push(key);
             }
+            indices.push(number);
         }
-        mesh
+        // Then place each vertex, in parallel.
+        let (positions, normals) = keys.par_iter().map(|&key| self.vertex(key)).unzip();
+        CloudMesh {
+            positions,
+            normals,
+            indices,
+        }
+    }
+
+    /// The vertex on grid edge `key`: where the field crosses the threshold along it,
+    /// and the normal against the gradient interpolated there.
+    fn vertex(&self, key: EdgeKey) -> (Vec3, Vec3) {
+        let [dx, dy, _] = self.dims;
+        let i = (key / 3) as u32;
+        let a = [i % dx, i / dx % dy, i / (dx * dy)];
+        let mut b = a;
+        b[(key % 3) as usize] += 1;
+        let (va, vb) = (self.values[self.index(a)], self.values[self.index(b)]);
+        let t = ((self.threshold - va) / (vb - va)).clamp(0.0, 1.0);
+        let position = self.position(a).lerp(self.position(b), t);
+        let gradient = self.gradient(a).lerp(self.gradient(b), t);
+        (position, -gradient.normalize_or(Vec3::Y))
     }
 }

@@ -2,7 +2,7 @@
 //! function, merging balls, incremental edits equal to meshing from scratch,
 //! deterministic growth on the surface, and files that round-trip.
 
-use clouds::{Cloud, FieldFunction, GrowthParams, Mesher, Metaball, grow};
+use clouds::{Changes, Cloud, FieldFunction, GrowthParams, Mesher, Metaball, grow};
 use glam::Vec3;
 
 const FUNCTIONS: [FieldFunction; 3] = [
@@ -90,6 +90,42 @@ fn bumpy(function: FieldFunction) -> Cloud {
     let mut c = cloud(function, &balls);
     c.grid = 96;
     c
+}
+
+/// The chunk parts cover the whole mesh, and after an edit the parts of the chunks it
+/// reports are those of a fresh mesher while the others did not change.
+#[test]
+fn an_edit_reports_the_chunks_whose_parts_changed() {
+    for function in FUNCTIONS {
+        let mut mesher = Mesher::new(&bumpy(function)).unwrap();
+        assert_eq!(mesher.take_changes(), Changes::All);
+        assert_eq!(mesher.take_changes(), Changes::Chunks(Vec::new()));
+        let parts: usize = (0..mesher.chunk_count())
+            .map(|c| mesher.chunk_mesh(c).triangle_count())
+            .sum();
+        assert_eq!(parts, mesher.mesh().triangle_count(), "{function:?}");
+        let before: Vec<_> = (0..mesher.chunk_count())
+            .map(|c| mesher.chunk_mesh(c))
+            .collect();
+        mesher
+            .add(&[Metaball {
+                center: Vec3::new(0.5, 0.3, 1.9),
+                radius: 0.4,
+            }])
+            .unwrap();
+        let Changes::Chunks(changed) = mesher.take_changes() else {
+            panic!("{function:?}: one ball inside the grid keeps the grid");
+        };
+        assert!(!changed.is_empty() && changed.len() < mesher.chunk_count());
+        let fresh = Mesher::new(mesher.cloud()).unwrap();
+        for (c, old) in before.iter().enumerate() {
+            let now = mesher.chunk_mesh(c);
+            assert_eq!(now, fresh.chunk_mesh(c), "{function:?}: chunk {c}");
+            if !changed.contains(&c) {
+                assert_eq!(&now, old, "{function:?}: chunk {c} changed unreported");
+            }
+        }
+    }
 }
 
 #[test]
