@@ -128,6 +128,59 @@ fn meshes_added_replaced_and_removed_while_running_are_drawn_as_they_are() {
     assert_eq!(*retired.last().unwrap(), 0, "and are gone at the end");
 }
 
+/// Each frame removes its mesh and adds a new one, which takes the removed one's slot
+/// in the scene: the old buffers must still wait for their frame (a regression: the
+/// raster pass once dropped them at once, in flight).
+struct Swapping {
+    scene: Scene,
+    mesh: Option<frankenlab::logic::scene::MeshId>,
+}
+
+impl Program for Swapping {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "swapping";
+    const ABOUT: &'static str = "a mesh removed and another added every frame";
+
+    fn new(_flags: NoFlags, _seed: u64) -> anyhow::Result<Self> {
+        Ok(Self {
+            scene: Scene::new(SphericalCamera::new(0.0, 0.0, 5.0)),
+            mesh: None,
+        })
+    }
+
+    fn stage(&self) -> Stage {
+        Stage::of(&self.scene)
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        Ok(RasterPass::new(setup, &self.scene)?)
+    }
+
+    fn update(&mut self, time: f64) {
+        if let Some(old) = self.mesh.take() {
+            self.scene.remove_mesh(old);
+        }
+        let radius = 0.5 + (time as f32).fract();
+        let mesh = self.scene.add_mesh(mesh::uv_sphere(radius, 12, 6).unwrap());
+        self.scene
+            .add(mesh, Mat4::IDENTITY, Material::emissive(ORANGE));
+        self.mesh = Some(mesh);
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        Ok(pass.record(frame, &self.scene)?)
+    }
+}
+
+#[test]
+fn a_mesh_removed_while_another_takes_its_slot_waits_for_its_frame() {
+    if !support::vulkan_available() {
+        return;
+    }
+    support::animate(support::program::<Swapping>(0), SIZE, SIZE, 6, 10.0, |_| {});
+}
+
 #[test]
 fn the_program_sees_input_before_the_camera_and_can_keep_it() {
     let run = |keeps_left: bool| {

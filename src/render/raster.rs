@@ -204,6 +204,18 @@ impl RasterPass {
     /// Brings the GPU meshes in line with `scene`: uploads new and replaced meshes,
     /// and retires the buffers of replaced and removed ones to the frame.
     fn sync_meshes(&mut self, frame: &Frame<'_>, scene: &Scene) -> gpu::Result<()> {
+        // Removed meshes first: a new mesh may reuse a removed one's slot, and
+        // `SecondaryMap::insert` would drop the old buffers, still in flight, at once.
+        let gone: Vec<MeshId> = self
+            .meshes
+            .keys()
+            .filter(|id| scene.mesh(*id).is_none())
+            .collect();
+        for id in gone {
+            if let Some((_, old)) = self.meshes.remove(id) {
+                frame.retire(old);
+            }
+        }
         for (id, entry) in scene.meshes() {
             if self
                 .meshes
@@ -214,16 +226,6 @@ impl RasterPass {
             }
             let fresh = GpuMesh::mapped(&self.device, entry.at(self.detail))?;
             if let Some((_, old)) = self.meshes.insert(id, (entry.version, fresh)) {
-                frame.retire(old);
-            }
-        }
-        let gone: Vec<MeshId> = self
-            .meshes
-            .keys()
-            .filter(|id| scene.mesh(*id).is_none())
-            .collect();
-        for id in gone {
-            if let Some((_, old)) = self.meshes.remove(id) {
                 frame.retire(old);
             }
         }

@@ -3,7 +3,7 @@
 //! edit re-meshes only the chunks it touches (`clouds::Mesher`); undo restores the
 //! cloud as it was before the edit.
 
-use clouds::{Cloud, CloudError, GrowthParams, Mesher, Metaball, grow};
+use clouds::{Changes, Cloud, CloudError, GrowthParams, Mesher, Metaball, grow};
 use glam::Vec3;
 
 use crate::logic::random::SplitMix64;
@@ -53,6 +53,12 @@ impl Editor {
 
     pub fn meshers(&self) -> &[Mesher] {
         &self.meshers
+    }
+
+    /// Each cloud's chunks re-meshed since the last call (all of a cloud that was
+    /// undone, loaded or is new).
+    pub fn take_changes(&mut self) -> Vec<Changes> {
+        self.meshers.iter_mut().map(Mesher::take_changes).collect()
     }
 
     pub fn clouds(&self) -> impl Iterator<Item = &Cloud> {

@@ -16,7 +16,7 @@ mod editor;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use clouds::{Cloud, CloudMesh, FieldFunction, GrowthParams, Metaball};
+use clouds::{Changes, Cloud, CloudMesh, FieldFunction, GrowthParams, Metaball};
 use glam::{Mat4, Vec2, Vec3};
 
 pub use editor::{Editor, RESIZE_STEP, Selection};
@@ -108,8 +108,9 @@ const CLICK_SLOP: f32 = 4.0;
 pub struct Storm {
     scene: Scene,
     editor: Editor,
-    /// The scene mesh of each of the editor's clouds.
-    meshes: Vec<MeshId>,
+    /// Each cloud's mesh as one scene mesh per non-empty chunk, so that an edit
+    /// uploads only the chunks it re-meshed.
+    parts: Vec<Vec<Option<MeshId>>>,
     /// Where F5 saves and F9 loads: the first cloud's file (the others number on).
     save_path: PathBuf,
     shift: bool,
@@ -165,23 +166,47 @@ impl Storm {
         Ok(clouds.len())
     }
 
-    /// Brings the scene in line with the editor: a mesh per cloud, and the selected
-    /// ball outlined by three circles.
+    /// Brings the scene in line with the editor: the parts of the chunks each edit
+    /// re-meshed, and the selected ball outlined by three circles.
     fn refresh(&mut self) {
-        let meshers = self.editor.meshers();
-        for gone in self.meshes.drain(meshers.len().min(self.meshes.len())..) {
-            self.scene.remove_mesh(gone);
+        let changes = self.editor.take_changes();
+        while self.parts.len() > changes.len() {
+            for id in self.parts.pop().into_iter().flatten().flatten() {
+                self.scene.remove_mesh(id);
+            }
         }
-        for (k, mesher) in meshers.iter().enumerate() {
-            let mesh = to_mesh(&mesher.mesh());
-            match self.meshes.get(k) {
-                Some(&id) => {
-                    self.scene.replace_mesh(id, mesh);
+        let meshers = self.editor.meshers();
+        for (k, change) in changes.into_iter().enumerate() {
+            if k == self.parts.len() {
+                self.parts.push(Vec::new());
+            }
+            let parts = &mut self.parts[k];
+            let chunks = match change {
+                Changes::All => {
+                    for id in parts.drain(..).flatten() {
+                        self.scene.remove_mesh(id);
+                    }
+                    parts.resize(meshers[k].chunk_count(), None);
+                    (0..parts.len()).collect()
                 }
-                None => {
-                    let id = self.scene.add_mesh(mesh);
-                    self.scene.add(id, Mat4::IDENTITY, CLOUD_WHITE);
-                    self.meshes.push(id);
+                Changes::Chunks(chunks) => chunks,
+            };
+            for c in chunks {
+                let part = meshers[k].chunk_mesh(c);
+                match (parts[c], part.indices.is_empty()) {
+                    (Some(id), true) => {
+                        self.scene.remove_mesh(id);
+                        parts[c] = None;
+                    }
+                    (Some(id), false) => {
+                        self.scene.replace_mesh(id, to_mesh(&part));
+                    }
+                    (None, false) => {
+                        let id = self.scene.add_mesh(to_mesh(&part));
+                        self.scene.add(id, Mat4::IDENTITY, CLOUD_WHITE);
+                        parts[c] = Some(id);
+                    }
+                    (None, true) => {}
                 }
             }
         }
@@ -393,7 +418,7 @@ impl Program for Storm {
         let mut storm = Self {
             scene,
             editor: Editor::new(&clouds, seed)?,
-            meshes: Vec::new(),
+            parts: Vec::new(),
             save_path: flags
                 .save
                 .clone()
