@@ -39,6 +39,15 @@ void main() {
     uint tile = active_tiles[gl_WorkGroupID.x];
     uvec2 pixel = uvec2(tile % g.size.z, tile / g.size.z) * 16u + gl_LocalInvocationID.xy;
     bool inside = pixel.x < g.size.x && pixel.y < g.size.y;
+    uint begin = offsets[tile];
+    uint end = offsets[tile + 1u];
+    if (begin == end) {
+        // A tile of the span that no segment reaches (the whole workgroup agrees).
+        if (inside) {
+            imageStore(glow_image, ivec2(pixel), vec4(0.0));
+        }
+        return;
+    }
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(g.size.xy) * 2.0 - 1.0;
     vec3 o = g.eye.xyz;
     vec3 d = normalize(world(ndc, 1.0) - o);
@@ -50,8 +59,6 @@ void main() {
             limit = length(world(ndc, depth) - o);
         }
     }
-    uint begin = offsets[tile];
-    uint end = offsets[tile + 1u];
     vec2 sum = vec2(0.0);
     for (uint base = begin; base < end; base += 256u) {
         uint k = base + gl_LocalInvocationIndex;

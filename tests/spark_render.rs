@@ -4,7 +4,10 @@
 mod support;
 
 use frankenlab::logic::camera::Projection;
+use frankenlab::logic::detail::Detail;
 use frankenlab::programs::sparks::{self, Ex5a, Ex5b, Ex5c, OnOff, SparkKind, SparkShow};
+use frankenlab::render::{Frame, GpuSetup};
+use frankenlab::shell::{Program, Stage};
 use glam::{Vec3, Vec4Swizzles};
 use image::RgbaImage;
 
@@ -189,4 +192,60 @@ fn g_adds_the_compute_glow_and_the_spark_lights_the_scene() {
     let mut animated = support::program::<Ex5c>(0);
     animated.glow = true;
     support::animate(animated, 96, 64, 12, 10.0, |_| {});
+}
+
+/// ex5b with the glow on, built at one mesh detail whatever the device.
+struct GlowAt<const FULL: bool>(Ex5b);
+
+impl<const FULL: bool> Program for GlowAt<FULL> {
+    type Flags = <Ex5b as Program>::Flags;
+    type Gpu = <Ex5b as Program>::Gpu;
+    const NAME: &'static str = "ex5b-glow-at";
+    const ABOUT: &'static str = "ex5b with the glow, at a chosen detail";
+
+    fn new(flags: Self::Flags, seed: u64) -> anyhow::Result<Self> {
+        let mut ex5b = Ex5b::new(flags, seed)?;
+        ex5b.glow = true;
+        Ok(Self(ex5b))
+    }
+
+    fn stage(&self) -> Stage {
+        self.0.stage()
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<Self::Gpu> {
+        let detail = if FULL { Detail::Full } else { Detail::Reduced };
+        self.0.build(&GpuSetup { detail, ..*setup })
+    }
+
+    fn update(&mut self, time: f64) {
+        self.0.update(time);
+    }
+
+    fn record(&mut self, gpu: &mut Self::Gpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.0.record(gpu, frame)
+    }
+}
+
+/// At reduced detail the spark's lights are summed per vertex, at full detail per
+/// fragment: the frames agree but for a few pixels.
+#[test]
+fn the_spark_lights_per_vertex_and_per_fragment_agree() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let mut options = support::headless(W, H);
+    options.at = 0.3;
+    let full = support::render(support::program::<GlowAt<true>>(0), &options).remove(0);
+    let reduced = support::render(support::program::<GlowAt<false>>(0), &options).remove(0);
+    reduced
+        .save(support::output_dir().join("ex5b-glow-reduced.png"))
+        .unwrap();
+    let diff = support::compare::difference(&reduced, &full, 40);
+    assert!(
+        diff.mean < 1.0 && diff.outliers < 0.005,
+        "mean {} outliers {}",
+        diff.mean,
+        diff.outliers
+    );
 }

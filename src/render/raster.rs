@@ -350,7 +350,17 @@ fn pipelines(
     let device = setup.device;
     let lit_vert = ShaderModule::new(device, shaders::LIT_VERT)?;
     let lit_frag = ShaderModule::new(device, shaders::LIT_FRAG)?;
-    let sparks_frag = ShaderModule::new(device, shaders::LIT_SPARKS_FRAG)?;
+    // The spark's lights per fragment at full detail, per vertex at reduced detail.
+    let (sparks_vert, sparks_frag) = match setup.detail {
+        Detail::Full => (
+            ShaderModule::new(device, shaders::LIT_VERT)?,
+            ShaderModule::new(device, shaders::LIT_SPARKS_FRAG)?,
+        ),
+        Detail::Reduced => (
+            ShaderModule::new(device, shaders::LIT_SPARKS_VERTEX_VERT)?,
+            ShaderModule::new(device, shaders::LIT_SPARKS_VERTEX_FRAG)?,
+        ),
+    };
     let lines_vert = ShaderModule::new(device, shaders::LINES_VERT)?;
     let lines_frag = ShaderModule::new(device, shaders::LINES_FRAG)?;
     let attributes = [
@@ -378,6 +388,7 @@ fn pipelines(
             device,
             layout,
             &GraphicsPipelineDesc {
+                vertex: &sparks_vert,
                 fragment: &sparks_frag,
                 ..lit
             },

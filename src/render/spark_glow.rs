@@ -201,9 +201,10 @@ impl SparkGlow {
         };
         let basis = pinhole.basis()?;
         let tiles = bin(segments, eye, &basis, extent.width, extent.height);
-        let active: Vec<u32> = (0..tiles.offsets.len() as u32 - 1)
-            .filter(|&k| tiles.offsets[k as usize] < tiles.offsets[k as usize + 1])
-            .collect();
+        // Every tile of the span the bolt reaches is computed (those with no segment
+        // write black), so nothing else needs clearing: the composite reads only the
+        // span.
+        let active = tiles.span_tiles();
         let sets = &self.sets[frame.slot];
         let uniforms = GlowUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
@@ -274,10 +275,7 @@ impl SparkGlow {
         } else {
             ImageUse::Undefined
         };
-        // Black everywhere, then only the tiles a segment reaches are computed.
-        r.transition(glow, before, ImageUse::CopyDestination);
-        r.clear_color_image(glow, [0.0; 4]);
-        r.transition(glow, ImageUse::CopyDestination, ImageUse::General);
+        r.transition(glow, before, ImageUse::General);
         if !active.is_empty() {
             r.bind_compute_pipeline(&self.compute);
             r.bind_compute_set(&self.compute_layout, 0, set);
@@ -288,18 +286,29 @@ impl SparkGlow {
         frame.end_pass();
         *used = true;
 
+        // Only the span is composited (on lavapipe a full-screen pass costs several
+        // milliseconds).
         frame.begin_pass("composite");
-        r.begin_rendering(
-            frame.targets,
-            frame.output,
-            LoadOp::Load {
-                output_from: ImageUse::ColorAttachment,
-            },
-        );
-        r.bind_graphics_pipeline(&self.composite);
-        r.bind_graphics_set(&self.composite_layout, 0, sets.composite);
-        r.draw(3, 0);
-        r.end_rendering();
+        if let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) {
+            r.begin_rendering(
+                frame.targets,
+                frame.output,
+                LoadOp::Load {
+                    output_from: ImageUse::ColorAttachment,
+                },
+            );
+            r.set_scissor(vk::Rect2D {
+                offset: vk::Offset2D {
+                    x: x as i32,
+                    y: y as i32,
+                },
+                extent: vk::Extent2D { width, height },
+            });
+            r.bind_graphics_pipeline(&self.composite);
+            r.bind_graphics_set(&self.composite_layout, 0, sets.composite);
+            r.draw(3, 0);
+            r.end_rendering();
+        }
         frame.end_pass();
         Ok(())
     }

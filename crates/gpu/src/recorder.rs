@@ -184,6 +184,13 @@ impl<'a> Recorder<'a> {
         }
     }
 
+    /// Limits the draws that follow, until the next `begin_rendering`, to `area` (which
+    /// must lie inside the render area).
+    pub fn set_scissor(&self, area: vk::Rect2D) {
+        // SAFETY: recording state; every pipeline has a dynamic scissor.
+        unsafe { self.device.raw.cmd_set_scissor(self.cmd, 0, &[area]) };
+    }
+
     /// Ends dynamic rendering and moves `output` on to its next use.
     pub fn end_render(&self, output: ImageHandle, next: ImageUse) {
         self.end_rendering();

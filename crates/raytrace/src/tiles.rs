@@ -31,6 +31,44 @@ impl TileLists {
     pub fn pairs(&self) -> u64 {
         self.indices.len() as u64 * u64::from(TILE * TILE)
     }
+
+    /// The tiles some segment may touch, in order.
+    pub fn active(&self) -> Vec<u32> {
+        (0..self.offsets.len().saturating_sub(1) as u32)
+            .filter(|&k| self.offsets[k as usize] < self.offsets[k as usize + 1])
+            .collect()
+    }
+
+    /// The tile span `(x0, y0, x1, y1)`, inclusive, that holds every active tile, or
+    /// `None` when none is: outside it nothing of the bolt shows.
+    pub fn active_span(&self) -> Option<(u32, u32, u32, u32)> {
+        let active = self.active();
+        let columns = self.tiles_x.max(1);
+        let x0 = active.iter().map(|k| k % columns).min()?;
+        let x1 = active.iter().map(|k| k % columns).max()?;
+        let (y0, y1) = (active.first()? / columns, active.last()? / columns);
+        Some((x0, y0, x1, y1))
+    }
+
+    /// Every tile of the active span, row by row (some may have no segment).
+    pub fn span_tiles(&self) -> Vec<u32> {
+        let Some((x0, y0, x1, y1)) = self.active_span() else {
+            return Vec::new();
+        };
+        (y0..=y1)
+            .flat_map(|y| (x0..=x1).map(move |x| y * self.tiles_x + x))
+            .collect()
+    }
+
+    /// The active span in pixels of a `width` x `height` image: `(x, y, width,
+    /// height)`.
+    pub fn active_rect(&self, width: u32, height: u32) -> Option<(u32, u32, u32, u32)> {
+        let (x0, y0, x1, y1) = self.active_span()?;
+        let (x, y) = (x0 * TILE, y0 * TILE);
+        let right = ((x1 + 1) * TILE).min(width);
+        let bottom = ((y1 + 1) * TILE).min(height);
+        Some((x, y, right - x, bottom - y))
+    }
 }
 
 /// The tile range `(x0, y0, x1, y1)` inclusive that segment `s` may touch, or `None`.
@@ -140,5 +178,40 @@ pub fn bin(
         tiles_y: tiles.1,
         offsets: counts,
         indices,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 3 x 2 tiles over a 40 x 20 image (the last column and row are partial).
+    fn lists(counts: [u32; 6]) -> TileLists {
+        let mut offsets = vec![0];
+        for c in counts {
+            offsets.push(offsets.last().unwrap() + c);
+        }
+        TileLists {
+            tiles_x: 3,
+            tiles_y: 2,
+            indices: vec![0; *offsets.last().unwrap() as usize],
+            offsets,
+        }
+    }
+
+    #[test]
+    fn the_active_rectangle_bounds_the_tiles_with_segments_and_stays_in_the_image() {
+        assert_eq!(lists([0; 6]).active_rect(40, 20), None);
+        let one = lists([0, 2, 0, 0, 0, 0]);
+        assert_eq!(one.active(), vec![1]);
+        assert_eq!(one.active_rect(40, 20), Some((16, 0, 16, 16)));
+        let corners = lists([1, 0, 0, 0, 0, 3]);
+        assert_eq!(corners.active(), vec![0, 5]);
+        assert_eq!(corners.active_rect(40, 20), Some((0, 0, 40, 20)));
+        assert_eq!(corners.span_tiles(), vec![0, 1, 2, 3, 4, 5]);
+        let column = lists([0, 1, 0, 0, 1, 0]);
+        assert_eq!(column.span_tiles(), vec![1, 4]);
+        assert_eq!(column.active_rect(40, 20), Some((16, 0, 16, 20)));
+        assert!(lists([0; 6]).span_tiles().is_empty());
     }
 }
