@@ -259,8 +259,30 @@ impl Mesher {
         let table = table();
         let mut out = Vec::new();
         let inside = |i: usize| u8::from(self.values[i] >= self.threshold);
+        // For each of the chunk's rows of points along x (x from lo to hi inclusive):
+        // bit 0 if a point is inside, bit 1 if one is outside. A row of cells whose
+        // four point rows are all outside (or all inside) has no surface: most rows of
+        // a cloud's grid are empty sky.
+        let (ny, nz) = ((hi[1] - lo[1] + 1) as usize, (hi[2] - lo[2] + 1) as usize);
+        let mut kinds = vec![0u8; ny * nz];
+        for (r, kind) in kinds.iter_mut().enumerate() {
+            let (y, z) = (lo[1] + (r % ny) as u32, lo[2] + (r / ny) as u32);
+            let start = self.index([lo[0], y, z]);
+            let row = &self.values[start..=start + (hi[0] - lo[0]) as usize];
+            *kind = row
+                .iter()
+                .fold(0, |k, &v| k | if v >= self.threshold { 1 } else { 2 });
+        }
         for z in lo[2]..hi[2] {
             for y in lo[1]..hi[1] {
+                let (ry, rz) = ((y - lo[1]) as usize, (z - lo[2]) as usize);
+                let spanned = kinds[ry + ny * rz]
+                    | kinds[ry + 1 + ny * rz]
+                    | kinds[ry + ny * (rz + 1)]
+                    | kinds[ry + 1 + ny * (rz + 1)];
+                if spanned != 3 {
+                    continue;
+                }
                 // The four rows of points along x that this row of cells spans, in the
                 // order of corner bits 1 (y) and 2 (z): corner c of the cell at x is
                 // point `rows[c >> 1] + x + (c & 1)`.
@@ -379,20 +401,19 @@ impl Mesher {
         Ok(())
     }
 
-    fn value(&self, p: [i64; 3]) -> f32 {
-        let clamped = [0, 1, 2].map(|a| p[a].clamp(0, i64::from(self.dims[a]) - 1) as u32);
-        self.values[self.index(clamped)]
-    }
-
-    /// The field's gradient at grid point `p` by central differences.
+    /// The field's gradient at grid point `p` by central differences (one-sided at
+    /// the grid's border, where the neighbour is the point itself).
     fn gradient(&self, p: [u32; 3]) -> Vec3 {
-        let p = p.map(i64::from);
+        let i = self.index(p);
+        let strides = [1, self.dims[0], self.dims[0] * self.dims[1]].map(|s| s as usize);
         let diff = |a: usize| {
-            let mut lo = p;
-            let mut hi = p;
-            lo[a] -= 1;
-            hi[a] += 1;
-            (self.value(hi) - self.value(lo)) / (2.0 * self.cell)
+            let lo = if p[a] > 0 { i - strides[a] } else { i };
+            let hi = if p[a] + 1 < self.dims[a] {
+                i + strides[a]
+            } else {
+                i
+            };
+            (self.values[hi] - self.values[lo]) / (2.0 * self.cell)
         };
         Vec3::new(diff(0), diff(1), diff(2))
     }
