@@ -98,12 +98,11 @@ fn main() {
         let shape = RuntimeShape::<u32, 3>::new(dims);
         assert_eq!(shape.linearize([1, 0, 0]), 1, "x fastest, as ours");
         let mut buffer = SurfaceNetsBuffer::default();
-        for _ in 0..7 {
+        // Interleaved, so that the machine's slow spells hit both alike.
+        for _ in 0..15 {
             let started = Instant::now();
             surface_nets(&sdf, &shape, [0; 3], dims.map(|d| d - 1), &mut buffer);
             theirs.push(ms(started));
-        }
-        for _ in 0..7 {
             let started = Instant::now();
             mesher.set_threshold(threshold).unwrap();
             let _mesh = mesher.mesh();
