@@ -27,6 +27,7 @@ layout(set = 0, binding = 0) uniform Params {
     uvec4 size;          // width, height, tiles_x, segment count
     uvec4 counts;        // primitives, light samples, seed, flags
     vec4 tone;           // x: exposure
+    uvec4 kinds;         // primitives are sorted by kind: spheres, planes, boxes
 } p;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
@@ -55,35 +56,27 @@ float unit_float(uint h) {
     return float(h >> 8u) * (1.0 / 16777216.0);
 }
 
-// Nearest t > EPSILON on primitive k, and the outward normal there; t < 0 for none.
-vec4 intersect(uint k, vec3 o, vec3 d) {
-    Primitive q = primitives[k];
-    uint kind = uint(q.albedo.w);
-    if (kind == 0u) {
-        vec3 oc = o - q.a.xyz;
-        float b = dot(oc, d);
-        float c = dot(oc, oc) - q.a.w * q.a.w;
-        float disc = b * b - c;
-        if (disc < 0.0) {
-            return vec4(-1.0);
-        }
-        float root = sqrt(disc);
-        float t = -b - root > EPSILON ? -b - root : -b + root;
-        if (t <= EPSILON) {
-            return vec4(-1.0);
-        }
-        return vec4((o + d * t - q.a.xyz) / q.a.w, t);
-    } else if (kind == 1u) {
-        float denom = dot(q.a.xyz, d);
-        if (abs(denom) < 1e-9) {
-            return vec4(-1.0);
-        }
-        float t = (q.a.w - dot(q.a.xyz, o)) / denom;
-        return t > EPSILON ? vec4(q.a.xyz, t) : vec4(-1.0);
-    }
+// Nearest t > EPSILON on a primitive, and the outward normal there; t < 0 for none.
+vec4 intersect_sphere(vec4 s, vec3 o, vec3 d) {
+    vec3 oc = o - s.xyz;
+    float b = dot(oc, d);
+    float c = dot(oc, oc) - s.w * s.w;
+    float disc = b * b - c;
+    float root = sqrt(max(disc, 0.0));
+    float t = -b - root > EPSILON ? -b - root : -b + root;
+    return disc < 0.0 || t <= EPSILON ? vec4(-1.0) : vec4((o + d * t - s.xyz) / s.w, t);
+}
+
+vec4 intersect_plane(vec4 q, vec3 o, vec3 d) {
+    float denom = dot(q.xyz, d);
+    float t = (q.w - dot(q.xyz, o)) / denom;
+    return abs(denom) < 1e-9 || !(t > EPSILON) ? vec4(-1.0) : vec4(q.xyz, t);
+}
+
+vec4 intersect_box(vec3 lo, vec3 hi, vec3 o, vec3 d) {
     vec3 inv = 1.0 / d;
-    vec3 t0 = (q.a.xyz - o) * inv;
-    vec3 t1 = (q.b.xyz - o) * inv;
+    vec3 t0 = (lo - o) * inv;
+    vec3 t1 = (hi - o) * inv;
     vec3 near = min(t0, t1);
     vec3 far = max(t0, t1);
     float t_near = max(max(near.x, near.y), near.z);
@@ -92,8 +85,8 @@ vec4 intersect(uint k, vec3 o, vec3 d) {
         return vec4(-1.0);
     }
     float t = t_near > EPSILON ? t_near : t_far;
-    vec3 centre = (q.a.xyz + q.b.xyz) * 0.5;
-    vec3 half_size = max((q.b.xyz - q.a.xyz) * 0.5, vec3(1e-9));
+    vec3 centre = (lo + hi) * 0.5;
+    vec3 half_size = max((hi - lo) * 0.5, vec3(1e-9));
     vec3 local = (o + d * t - centre) / half_size;
     vec3 m = abs(local);
     vec3 n;
@@ -107,6 +100,10 @@ vec4 intersect(uint k, vec3 o, vec3 d) {
     return vec4(n, t);
 }
 
+// Whether a primitive lies between the two points. One loop per kind, each test
+// folded into the result without branching: on a CPU device the lanes of a SIMD
+// group then run one straight line of code per primitive (a branch on the kind, or an
+// early return, made lavapipe run every kind's test for every primitive).
 bool occluded(vec3 from, vec3 to) {
     vec3 delta = to - from;
     float distance = length(delta);
@@ -114,31 +111,37 @@ bool occluded(vec3 from, vec3 to) {
         return false;
     }
     vec3 d = delta / distance;
-    for (uint k = 0u; k < p.counts.x; k++) {
-        Primitive q = primitives[k];
-        if (uint(q.albedo.w) == 1u) {
-            // A plane is in the way only when the two points are on its two sides.
-            if ((dot(q.a.xyz, from) - q.a.w) * (dot(q.a.xyz, to) - q.a.w) < 0.0) {
-                return true;
-            }
-            continue;
-        }
-        if (uint(q.albedo.w) == 0u) {
-            // A sphere is in the way when the closest point of the shadow ray to its
-            // centre lies inside it (no square root).
-            float along = clamp(dot(q.a.xyz - from, d), 0.0, distance);
-            vec3 off = from + d * along - q.a.xyz;
-            if (dot(off, off) < q.a.w * q.a.w) {
-                return true;
-            }
-            continue;
-        }
-        float t = intersect(k, from, d).w;
-        if (t > 0.0 && t < distance - EPSILON) {
-            return true;
-        }
+    uint spheres = p.kinds.x;
+    uint planes = spheres + p.kinds.y;
+    uint boxes = planes + p.kinds.z;
+    bool blocked = false;
+    for (uint k = 0u; k < spheres; k++) {
+        // In the way when the closest point of the shadow ray to the centre lies
+        // inside (no square root).
+        vec4 s = primitives[k].a;
+        float along = clamp(dot(s.xyz - from, d), 0.0, distance);
+        vec3 off = from + d * along - s.xyz;
+        blocked = blocked || dot(off, off) < s.w * s.w;
     }
-    return false;
+    for (uint k = spheres; k < planes; k++) {
+        // In the way only when the two points are on its two sides.
+        vec4 q = primitives[k].a;
+        blocked = blocked || (dot(q.xyz, from) - q.w) * (dot(q.xyz, to) - q.w) < 0.0;
+    }
+    vec3 inv = 1.0 / d;
+    for (uint k = planes; k < boxes; k++) {
+        // The slab test of `intersect`, distance only.
+        vec3 t0 = (primitives[k].a.xyz - from) * inv;
+        vec3 t1 = (primitives[k].b.xyz - from) * inv;
+        vec3 near = min(t0, t1);
+        vec3 far = max(t0, t1);
+        float t_near = max(max(near.x, near.y), near.z);
+        float t_far = min(min(far.x, far.y), far.z);
+        float t = t_near > EPSILON ? t_near : t_far;
+        bool hit = !(t_near > t_far || t_far <= EPSILON);
+        blocked = blocked || (hit && t > 0.0 && t < distance - EPSILON);
+    }
+    return blocked;
 }
 
 vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
@@ -151,10 +154,10 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);
-            if (c <= 0.0 || occluded(from, q)) {
-                continue;
-            }
-            sum += c / (1.0 + d2);
+            // The shadow test runs for every lane, lit or not: cheaper than a branch
+            // on a CPU device, and the same sum.
+            bool blocked = occluded(from, q);
+            sum += c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
         }
     }
     float energy = sum * p.light_color.w * total / float(p.counts.y);
@@ -184,8 +187,20 @@ void main() {
     vec3 hit_albedo = vec3(0.0);
     bool hit = false;
     if (inside && (flags & SCENE) != 0u) {
-        for (uint k = 0u; k < p.counts.x; k++) {
-            vec4 h = intersect(k, o, d);
+        // One loop per kind (see `occluded`); the nearest hit wins, the first of
+        // equally near ones.
+        uint spheres = p.kinds.x;
+        uint planes = spheres + p.kinds.y;
+        uint boxes = planes + p.kinds.z;
+        for (uint k = 0u; k < boxes; k++) {
+            vec4 h;
+            if (k < spheres) {
+                h = intersect_sphere(primitives[k].a, o, d);
+            } else if (k < planes) {
+                h = intersect_plane(primitives[k].a, o, d);
+            } else {
+                h = intersect_box(primitives[k].a.xyz, primitives[k].b.xyz, o, d);
+            }
             if (h.w > 0.0 && (!hit || h.w < limit)) {
                 hit = true;
                 limit = h.w;

@@ -28,6 +28,8 @@ struct Params {
     size: [u32; 4],
     counts: [u32; 4],
     tone: [f32; 4],
+    /// Spheres, planes and boxes: the primitives come in that order.
+    kinds: [u32; 4],
 }
 
 #[repr(C)]
@@ -152,9 +154,18 @@ impl BoltTracer {
         let tiles = bin(segments, params.camera.eye, &basis, width, height);
         let sampler = LightSampler::new(segments, params.seed);
         let scene = params.scene.as_ref();
-        let primitives: Vec<GpuPrimitive> = scene
+        // Sorted by kind for the shader's shadow loops (a stable sort: the nearest hit
+        // among equally near ones may differ from the CPU's only on exact ties).
+        let mut primitives: Vec<GpuPrimitive> = scene
             .map(|s| s.primitives.iter().map(primitive).collect())
             .unwrap_or_default();
+        primitives.sort_by_key(|q| q.albedo[3] as u32);
+        let kinds = [0, 1, 2].map(|kind| {
+            primitives
+                .iter()
+                .filter(|q| q.albedo[3] as u32 == kind)
+                .count() as u32
+        });
         let mut flags = 0;
         if method == Method::BruteForce {
             flags |= BRUTE_FORCE;
@@ -189,6 +200,7 @@ impl BoltTracer {
                 flags,
             ],
             tone: [params.exposure.unwrap_or(1.0), 0.0, 0.0, 0.0],
+            kinds: [kinds[0], kinds[1], kinds[2], 0],
         };
         let mut uniform = Buffer::new(
             &self.device,
