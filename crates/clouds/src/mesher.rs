@@ -401,8 +401,9 @@ impl Mesher {
         Ok(())
     }
 
-    /// The field's gradient at grid point `p` by central differences (one-sided at
-    /// the grid's border, where the neighbour is the point itself).
+    /// The field's gradient at grid point `p` by central differences, times twice the
+    /// cell size (only its direction is used): one-sided at the grid's border, where
+    /// the neighbour is the point itself.
     fn gradient(&self, p: [u32; 3]) -> Vec3 {
         let i = self.index(p);
         let strides = [1, self.dims[0], self.dims[0] * self.dims[1]].map(|s| s as usize);
@@ -413,7 +414,7 @@ impl Mesher {
             } else {
                 i
             };
-            (self.values[hi] - self.values[lo]) / (2.0 * self.cell)
+            self.values[hi] - self.values[lo]
         };
         Vec3::new(diff(0), diff(1), diff(2))
     }
