@@ -9,7 +9,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
-use crate::cloud::{Cloud, CloudError, MAX_POINTS, Metaball};
+use crate::cloud::{Cloud, CloudError, MAX_GRID, MAX_POINTS, Metaball};
 use crate::field::FieldFunction;
 use crate::mesh::CloudMesh;
 use crate::tables::{EDGES, edge_axis, table};
@@ -17,8 +17,24 @@ use crate::tables::{EDGES, edge_axis, table};
 /// Cells along each side of a chunk.
 pub const CHUNK: u32 = 16;
 
-/// A grid edge: its lower point's index times 3 plus its axis.
+/// A grid edge: its lower point's x, y and z (16 bits each) and its axis, packed, so
+/// that the point comes back without dividing.
 type EdgeKey = u64;
+
+// A grid has at most MAX_GRID + 3 points along an axis.
+const _: () = assert!(MAX_GRID + 3 < 1 << 16);
+
+fn edge_key(p: [u32; 3], axis: usize) -> EdgeKey {
+    u64::from(p[0]) | u64::from(p[1]) << 16 | u64::from(p[2]) << 32 | (axis as u64) << 48
+}
+
+fn edge_of(key: EdgeKey) -> ([u32; 3], usize) {
+    let coordinate = |shift: u32| (key >> shift & 0xFFFF) as u32;
+    (
+        [coordinate(0), coordinate(16), coordinate(32)],
+        (key >> 48) as usize,
+    )
+}
 
 /// The grid, the field on it, and each chunk's triangles as grid-edge triples.
 pub struct Mesher {
@@ -306,9 +322,9 @@ impl Mesher {
                     for tri in &table[case] {
                         out.push(tri.map(|e| {
                             let e = e as usize;
-                            let c = EDGES[e].0;
-                            let point = rows[c >> 1] + x as usize + (c & 1);
-                            point as u64 * 3 + edge_axis(e) as u64
+                            let c = EDGES[e].0 as u32;
+                            let point = [x + (c & 1), y + (c >> 1 & 1), z + (c >> 2 & 1)];
+                            edge_key(point, edge_axis(e))
                         }));
                     }
                 }
@@ -462,11 +478,9 @@ impl Mesher {
     /// The vertex on grid edge `key`: where the field crosses the threshold along it,
     /// and the normal against the gradient interpolated there.
     fn vertex(&self, key: EdgeKey) -> (Vec3, Vec3) {
-        let [dx, dy, _] = self.dims;
-        let i = (key / 3) as u32;
-        let a = [i % dx, i / dx % dy, i / (dx * dy)];
+        let (a, axis) = edge_of(key);
         let mut b = a;
-        b[(key % 3) as usize] += 1;
+        b[axis] += 1;
         let (va, vb) = (self.values[self.index(a)], self.values[self.index(b)]);
         let t = ((self.threshold - va) / (vb - va)).clamp(0.0, 1.0);
         let position = self.position(a).lerp(self.position(b), t);
