@@ -467,7 +467,11 @@ impl Mesher {
             indices.push(number);
         }
         // Then place each vertex, in parallel.
-        let (positions, normals) = keys.par_iter().map(|&key| self.vertex(key)).unzip();
+        let (positions, normals) = keys
+            .par_iter()
+            .with_min_len(4096)
+            .map(|&key| self.vertex(key))
+            .unzip();
         CloudMesh {
             positions,
             normals,
@@ -481,10 +485,27 @@ impl Mesher {
         let (a, axis) = edge_of(key);
         let mut b = a;
         b[axis] += 1;
-        let (va, vb) = (self.values[self.index(a)], self.values[self.index(b)]);
+        let (ia, ib) = (self.index(a), self.index(b));
+        let (va, vb) = (self.values[ia], self.values[ib]);
         let t = ((self.threshold - va) / (vb - va)).clamp(0.0, 1.0);
         let position = self.position(a).lerp(self.position(b), t);
-        let gradient = self.gradient(a).lerp(self.gradient(b), t);
+        // Away from the border (always, with the grid's margin) the six neighbours of
+        // both ends are in the grid: no checks.
+        let interior = (0..3).all(|k| a[k] >= 1 && b[k] + 1 < self.dims[k]);
+        let gradient = if interior {
+            let strides = [1, self.dims[0], self.dims[0] * self.dims[1]].map(|s| s as usize);
+            let at = |i: usize| {
+                let v = &self.values;
+                Vec3::new(
+                    v[i + strides[0]] - v[i - strides[0]],
+                    v[i + strides[1]] - v[i - strides[1]],
+                    v[i + strides[2]] - v[i - strides[2]],
+                )
+            };
+            at(ia).lerp(at(ib), t)
+        } else {
+            self.gradient(a).lerp(self.gradient(b), t)
+        };
         (position, -gradient.normalize_or(Vec3::Y))
     }
 }
