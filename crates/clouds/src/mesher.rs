@@ -36,7 +36,20 @@ fn edge_of(key: EdgeKey) -> ([u32; 3], usize) {
     )
 }
 
-/// The grid, the field on it, and each chunk's triangles as grid-edge triples.
+/// One chunk's share of the mesh: the crossed edges its triangles use, in order of
+/// first use, and the triangles as indices into them.
+#[derive(Clone, Debug, Default)]
+struct ChunkPart {
+    keys: Vec<EdgeKey>,
+    triangles: Vec<[u32; 3]>,
+}
+
+/// Entries of a chunk's table of edge numbers: 3 edges for each of its (CHUNK + 1)^3
+/// points.
+const PART_TABLE: usize = 3 * ((CHUNK + 1) * (CHUNK + 1) * (CHUNK + 1)) as usize;
+const NO_NUMBER: u32 = u32::MAX;
+
+/// The grid, the field on it, and each chunk's part of the mesh.
 pub struct Mesher {
     cloud: Cloud,
     threshold: f32,
@@ -46,7 +59,7 @@ pub struct Mesher {
     dims: [u32; 3],
     values: Vec<f32>,
     chunks: [u32; 3],
-    triangles: Vec<Vec<[EdgeKey; 3]>>,
+    parts: Vec<ChunkPart>,
     changes: Changes,
 }
 
@@ -99,7 +112,7 @@ impl Mesher {
             dims,
             values: vec![0.0; points as usize],
             chunks,
-            triangles: vec![Vec::new(); count],
+            parts: vec![ChunkPart::default(); count],
             changes: Changes::All,
         };
         mesher.fill(Region {
@@ -127,7 +140,7 @@ impl Mesher {
 
     /// The chunks of `CHUNK`^3 cells the grid is cut into.
     pub fn chunk_count(&self) -> usize {
-        self.triangles.len()
+        self.parts.len()
     }
 
     /// What was re-meshed since the last call (or since `new`: everything).
@@ -256,24 +269,39 @@ impl Mesher {
 
     /// Re-meshes `chunks`, in parallel.
     fn mesh_chunks(&mut self, chunks: &[usize]) {
-        let meshed: Vec<Vec<[EdgeKey; 3]>> = chunks
+        let meshed: Vec<ChunkPart> = chunks
             .par_iter()
-            .map(|&c| self.chunk_triangles(c))
+            .map_init(
+                || vec![NO_NUMBER; PART_TABLE],
+                |table, &c| self.chunk_part(c, table),
+            )
             .collect();
-        for (&c, triangles) in chunks.iter().zip(meshed) {
-            self.triangles[c] = triangles;
+        for (&c, part) in chunks.iter().zip(meshed) {
+            self.parts[c] = part;
         }
     }
 
-    fn chunk_triangles(&self, chunk: usize) -> Vec<[EdgeKey; 3]> {
+    /// Marches chunk `chunk`'s cells, numbering its crossed edges in `numbers` (all
+    /// `NO_NUMBER` on entry, and again on return).
+    fn chunk_part(&self, chunk: usize, numbers: &mut [u32]) -> ChunkPart {
         let cx = chunk as u32 % self.chunks[0];
         let cy = chunk as u32 / self.chunks[0] % self.chunks[1];
         let cz = chunk as u32 / (self.chunks[0] * self.chunks[1]);
         let cells = self.dims.map(|d| d - 1);
         let lo = [cx * CHUNK, cy * CHUNK, cz * CHUNK];
         let hi = [0, 1, 2].map(|a| (lo[a] + CHUNK).min(cells[a]));
-        let table = table();
-        let mut out = Vec::new();
+        let cases = table();
+        let mut part = ChunkPart::default();
+        let side = (CHUNK + 1) as usize;
+        let slot = |p: [u32; 3], axis: usize| {
+            let local = [0, 1, 2].map(|a| (p[a] - lo[a]) as usize);
+            3 * (local[0] + side * (local[1] + side * local[2])) + axis
+        };
+        // Each edge's slot from the slot of its cell's corner 0.
+        let edge_slots: [usize; 12] = std::array::from_fn(|e| {
+            let c = EDGES[e].0;
+            3 * ((c & 1) + side * ((c >> 1 & 1) + side * (c >> 2 & 1))) + edge_axis(e)
+        });
         let inside = |i: usize| u8::from(self.values[i] >= self.threshold);
         // For each of the chunk's rows of points along x (x from lo to hi inclusive):
         // bit 0 if a point is inside, bit 1 if one is outside. A row of cells whose
@@ -312,25 +340,36 @@ impl Mesher {
                     })
                 };
                 let mut low = face(lo[0]);
+                let row_slot = slot([lo[0], y, z], 0);
                 for x in lo[0]..hi[0] {
+                    let cell_slot = row_slot + 3 * (x - lo[0]) as usize;
                     let high = face(x + 1);
                     let case = (low | high << 1) as usize;
                     low = high;
                     if case == 0 || case == 255 {
                         continue;
                     }
-                    for tri in &table[case] {
-                        out.push(tri.map(|e| {
+                    for tri in &cases[case] {
+                        part.triangles.push(tri.map(|e| {
                             let e = e as usize;
-                            let c = EDGES[e].0 as u32;
-                            let point = [x + (c & 1), y + (c >> 1 & 1), z + (c >> 2 & 1)];
-                            edge_key(point, edge_axis(e))
+                            let number = &mut numbers[cell_slot + edge_slots[e]];
+                            if *number == NO_NUMBER {
+                                *number = part.keys.len() as u32;
+                                let c = EDGES[e].0 as u32;
+                                let point = [x + (c & 1), y + (c >> 1 & 1), z + (c >> 2 & 1)];
+                                part.keys.push(edge_key(point, edge_axis(e)));
+                            }
+                            *number
                         }));
                     }
                 }
             }
         }
-        out
+        for &key in &part.keys {
+            let (point, axis) = edge_of(key);
+            numbers[slot(point, axis)] = NO_NUMBER;
+        }
+        part
     }
 
     /// The chunks holding a cell that touches a point of `region`.
@@ -361,7 +400,7 @@ impl Mesher {
         let same_grid = grid_of(&next) == (self.origin, self.cell, self.dims);
         let (Some(reaches), true) = (reaches, same_grid) else {
             *self = Self::new(&next)?;
-            return Ok(self.triangles.len());
+            return Ok(self.parts.len());
         };
         self.cloud = next;
         let mut dirty: Vec<usize> = Vec::new();
@@ -412,7 +451,7 @@ impl Mesher {
         next.validate()?;
         self.cloud = next;
         self.threshold = threshold;
-        self.mesh_chunks(&(0..self.triangles.len()).collect::<Vec<_>>());
+        self.mesh_chunks(&(0..self.parts.len()).collect::<Vec<_>>());
         self.changes = Changes::All;
         Ok(())
     }
@@ -438,7 +477,43 @@ impl Mesher {
     /// The mesh: one vertex per crossed grid edge, placed where the field crosses the
     /// threshold along it, its normal against the interpolated gradient.
     pub fn mesh(&self) -> CloudMesh {
-        self.assemble(&self.triangles)
+        // The chunks' parts one after the other. An edge inside a chunk is in that
+        // chunk's part only; one on a face between chunks is in both parts, and is
+        // numbered once, through a map (FxHash: plain integer keys nobody hostile
+        // chooses).
+        let on_face = |key: EdgeKey| {
+            let (p, axis) = edge_of(key);
+            (0..3).any(|b| b != axis && p[b] % CHUNK == 0)
+        };
+        let vertices: usize = self.parts.iter().map(|p| p.keys.len()).sum();
+        let mut shared: FxHashMap<EdgeKey, u32> = FxHashMap::default();
+        shared.reserve(vertices / 4);
+        let mut keys = Vec::with_capacity(vertices);
+        let mut indices =
+            Vec::with_capacity(self.parts.iter().map(|p| 3 * p.triangles.len()).sum());
+        let mut numbers = Vec::new();
+        for part in &self.parts {
+            numbers.clear();
+            for &key in &part.keys {
+                let next = keys.len() as u32;
+                let number = if on_face(key) {
+                    *shared.entry(key).or_insert(next)
+                } else {
+                    next
+                };
+                if number == next {
+                    keys.push(key);
+                }
+                numbers.push(number);
+            }
+            indices.extend(
+                part.triangles
+                    .iter()
+                    .flatten()
+                    .map(|&i| numbers[i as usize]),
+            );
+        }
+        self.place(&keys, indices)
     }
 
     /// Chunk `c`'s part of the mesh on its own: its vertices on the chunk's faces are
@@ -446,27 +521,15 @@ impl Mesher {
     /// the parts drawn together show no seam. An edit changes only the parts of the
     /// chunks it re-meshed (`take_changes`).
     pub fn chunk_mesh(&self, c: usize) -> CloudMesh {
-        self.assemble(std::slice::from_ref(&self.triangles[c]))
+        let part = &self.parts[c];
+        self.place(
+            &part.keys,
+            part.triangles.iter().flatten().copied().collect(),
+        )
     }
 
-    fn assemble(&self, chunks: &[Vec<[EdgeKey; 3]>]) -> CloudMesh {
-        let corners: usize = chunks.iter().map(|t| t.len() * 3).sum();
-        // Number the crossed edges in the order the triangles first use them. Each is
-        // shared by about six triangles; FxHash, as edge keys are plain integers and
-        // nothing hostile chooses them.
-        let mut numbers: FxHashMap<EdgeKey, u32> = FxHashMap::default();
-        numbers.reserve(corners / 5);
-        let mut keys = Vec::with_capacity(corners / 5);
-        let mut indices = Vec::with_capacity(corners);
-        for &key in chunks.iter().flatten().flatten() {
-            let next = keys.len() as u32;
-            let number = *numbers.entry(key).or_insert(next);
-            if number == next {
-                keys.push(key);
-            }
-            indices.push(number);
-        }
-        // Then place each vertex, in parallel.
+    /// The mesh of these vertices (placed in parallel) and triangles.
+    fn place(&self, keys: &[EdgeKey], indices: Vec<u32>) -> CloudMesh {
         let (positions, normals) = keys
             .par_iter()
             .with_min_len(4096)
