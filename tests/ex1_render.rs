@@ -85,7 +85,7 @@ fn ex1_matches_its_reference_and_shows_the_scene() {
     assert_matches_reference("ex1", &image, Tolerance::default());
 }
 
-/// The reference holds at both mesh details: CI's lavapipe draws the reduced one, a
+/// The reference holds at both details: CI's lavapipe draws the reduced one, a
 /// GPU the full one.
 #[test]
 fn ex1_at_full_detail_matches_the_same_reference() {
@@ -173,7 +173,7 @@ fn same_seed_same_image_and_several_frames() {
     );
 }
 
-/// ex1 built at full mesh detail whatever the device.
+/// ex1 built at full detail whatever the device.
 struct FullDetail(Ex1);
 
 impl Program for FullDetail {

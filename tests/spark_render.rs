@@ -194,7 +194,7 @@ fn g_adds_the_compute_glow_and_the_spark_lights_the_scene() {
     support::animate(animated, 96, 64, 12, 10.0, |_| {});
 }
 
-/// ex5b with the glow on, built at one mesh detail whatever the device.
+/// ex5b with the glow on, built at one detail whatever the device.
 struct GlowAt<const FULL: bool>(Ex5b);
 
 impl<const FULL: bool> Program for GlowAt<FULL> {
@@ -227,8 +227,8 @@ impl<const FULL: bool> Program for GlowAt<FULL> {
     }
 }
 
-/// At reduced detail the spark's lights are summed per vertex, at full detail per
-/// fragment: the frames agree but for a few pixels.
+/// At reduced detail the lights, the spark's included, are summed per vertex, at full
+/// detail per fragment: the frames agree but for a few pixels.
 #[test]
 fn the_spark_lights_per_vertex_and_per_fragment_agree() {
     if !support::vulkan_available() {

@@ -1,8 +1,8 @@
-//! How finely meshes are tessellated: full on GPUs, reduced on CPU implementations
-//! such as lavapipe, where every small triangle costs a partly covered 4x4 block of
-//! fragment shading (docs/PERFORMANCE.md). A scene mesh may carry a reduced
-//! tessellation beside its full one; the raster pass uploads the one the device
-//! runs at.
+//! How much detail a frame is drawn with: full on GPUs; reduced on CPU
+//! implementations such as lavapipe, where fragment shading is most of a frame
+//! (docs/PERFORMANCE.md). At reduced detail the raster pass lights per vertex instead
+//! of per fragment, and uploads a mesh's coarser tessellation where the scene gives
+//! one (every small triangle costs a partly covered 4x4 block of fragments there).
 
 use std::fmt;
 

@@ -154,10 +154,7 @@ impl SparkShow {
         let post = scene.add_mesh(
             mesh::PartialCylinder::full(POST_RADIUS, POST_HEIGHT, 32, 4, mesh::Axis::Y).build()?,
         );
-        let sphere = scene.add_mesh_with_reduced(
-            mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?,
-            mesh::uv_sphere(SPHERE_RADIUS, 24, 12)?,
-        );
+        let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
         scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
         let mut posts = Vec::new();
         for centre in sphere_centres() {

@@ -84,9 +84,9 @@ pub struct Towers {
     pub levels: Vec<(ObjectId, u32)>,
 }
 
-/// The plane, 4 x 7 tori and 4 spheres. At reduced detail the tori and spheres have
-/// about a third of their triangles (a tower's silhouette is a little less round;
-/// shading is per fragment, so its surface looks the same).
+/// The plane, 4 x 7 tori and 4 spheres. At reduced detail (lit per vertex) the tori
+/// have about a third of their triangles (a tower's silhouette is a little less
+/// round); the spheres keep theirs, which their highlights need when lit per vertex.
 pub fn towers() -> anyhow::Result<Towers> {
     let mut scene = Scene::new(default_camera());
     let plane = scene.add_mesh(mesh::plane(PLANE_SIZE, 28)?);
@@ -94,10 +94,7 @@ pub fn towers() -> anyhow::Result<Towers> {
         mesh::torus(MAJOR, MINOR, 48, 20)?,
         mesh::torus(MAJOR, MINOR, 24, 12)?,
     );
-    let sphere = scene.add_mesh_with_reduced(
-        mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?,
-        mesh::uv_sphere(SPHERE_RADIUS, 24, 12)?,
-    );
+    let sphere = scene.add_mesh(mesh::uv_sphere(SPHERE_RADIUS, 40, 20)?);
     scene.add(plane, Mat4::IDENTITY, palette::DULL_GREEN);
     let mut levels = Vec::new();
     for centre in TOWER_CENTRES {

@@ -11,7 +11,7 @@ use crate::logic::detail::Detail;
 use crate::logic::scene::ViewOptions;
 
 /// What passes are built for: the device, the output's colour format, the MSAA
-/// samples, the mesh detail and the output's size (passes with size-dependent images
+/// samples, the detail (lighting per fragment or vertex, meshes) and the output's size (passes with size-dependent images
 /// rebuild them in `Program::resize`).
 #[derive(Clone, Copy)]
 pub struct GpuSetup<'a> {

@@ -348,19 +348,25 @@ fn pipelines(
     layout: &PipelineLayout,
 ) -> gpu::Result<(LitPipelines, GraphicsPipeline)> {
     let device = setup.device;
-    let lit_vert = ShaderModule::new(device, shaders::LIT_VERT)?;
-    let lit_frag = ShaderModule::new(device, shaders::LIT_FRAG)?;
-    // The spark's lights per fragment at full detail, per vertex at reduced detail.
-    let (sparks_vert, sparks_frag) = match setup.detail {
-        Detail::Full => (
-            ShaderModule::new(device, shaders::LIT_VERT)?,
-            ShaderModule::new(device, shaders::LIT_SPARKS_FRAG)?,
-        ),
-        Detail::Reduced => (
-            ShaderModule::new(device, shaders::LIT_SPARKS_VERTEX_VERT)?,
-            ShaderModule::new(device, shaders::LIT_SPARKS_VERTEX_FRAG)?,
-        ),
-    };
+    // Lighting per fragment at full detail, per vertex at reduced detail; each with and
+    // without the spark's lights.
+    let [lit_vert, lit_frag, sparks_vert, sparks_frag] = match setup.detail {
+        Detail::Full => [
+            shaders::LIT_VERT,
+            shaders::LIT_FRAG,
+            shaders::LIT_VERT,
+            shaders::LIT_SPARKS_FRAG,
+        ],
+        Detail::Reduced => [
+            shaders::LIT_VERTEX_VERT,
+            shaders::LIT_VERTEX_FRAG,
+            shaders::LIT_SPARKS_VERTEX_VERT,
+            shaders::LIT_VERTEX_FRAG,
+        ],
+    }
+    .map(|code| ShaderModule::new(device, code));
+    let (lit_vert, lit_frag, sparks_vert, sparks_frag) =
+        (lit_vert?, lit_frag?, sparks_vert?, sparks_frag?);
     let lines_vert = ShaderModule::new(device, shaders::LINES_VERT)?;
     let lines_frag = ShaderModule::new(device, shaders::LINES_FRAG)?;
     let attributes = [

@@ -165,9 +165,9 @@ motions), Alt or X + arrows move the light; see docs/CONTROLS.md.
 
 Environment: FRANKENLAB_VALIDATION=1|0 forces the Vulkan validation layer on or off
 (default: on in debug builds); FRANKENLAB_DEVICE=NAME|INDEX picks the Vulkan device;
-FRANKENLAB_MSAA=1|2|4 sets the MSAA samples; FRANKENLAB_DETAIL=full|reduced the mesh
-detail (default: 4x and full on GPUs, 1x and reduced on CPU devices such as lavapipe;
-the choice is printed at start-up).
+FRANKENLAB_MSAA=1|2|4 sets the MSAA samples; FRANKENLAB_DETAIL=full|reduced the detail
+(reduced: lighting per vertex, coarser tori; default: 4x and full on GPUs, 1x and
+reduced on CPU devices such as lavapipe; the choice is printed at start-up).
 
 Exit codes: 0 success, 1 runtime error (no Vulkan, no display, I/O), 2 bad input
 (arguments, script files, parameters), 3 the validation layer reported something.";

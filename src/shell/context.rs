@@ -36,7 +36,8 @@ pub fn msaa_samples(
     ))
 }
 
-/// `FRANKENLAB_DETAIL=full|reduced` sets the mesh detail.
+/// `FRANKENLAB_DETAIL=full|reduced` sets the detail (`Detail`: per-fragment or
+/// per-vertex lighting, full or reduced meshes).
 pub const DETAIL_ENV: &str = "FRANKENLAB_DETAIL";
 
 /// What a device renders with, chosen by its type unless the environment says
@@ -67,7 +68,7 @@ impl Settings {
             "a GPU"
         };
         format!(
-            "{} ({kind}): {}x MSAA, {} mesh detail ({MSAA_ENV}=1|2|4 and {DETAIL_ENV}=full|reduced override)",
+            "{} ({kind}): {}x MSAA, {} detail ({MSAA_ENV}=1|2|4 and {DETAIL_ENV}=full|reduced override)",
             info.name,
             self.samples.as_raw(),
             self.detail,
