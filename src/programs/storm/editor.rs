@@ -149,7 +149,8 @@ impl Editor {
             mean * PLACED_RADIUS
         };
         self.record(c)?;
-        self.meshers[c].add(&[Metaball { center, radius }])?;
+        let result = self.meshers[c].add(&[Metaball { center, radius }]);
+        self.keep_or_drop_record(result)?;
         let ball = self.meshers[c].cloud().balls.len() - 1;
         self.selected_ball = Some(ball);
         Ok(Selection { cloud: c, ball })
@@ -444,6 +445,18 @@ mod tests {
         e.undo().unwrap();
         e.undo().unwrap();
         assert_eq!(sizes(&e), start);
+    }
+
+    #[test]
+    fn a_refused_placement_changes_nothing_and_leaves_no_undo_step() {
+        let mut e = editor();
+        // A ray almost along the placement plane meets it past the limits on
+        // coordinates: the cloud refuses the ball.
+        let far = Vec3::new(1.0, 0.0, -1e-4).normalize();
+        e.move_depth(EYE, FORWARD, 40);
+        assert!(e.place(EYE, far, FORWARD).is_err());
+        assert_eq!(e.undo_len(), 0);
+        assert_eq!(e.clouds().next().unwrap().balls.len(), 1);
     }
 
     #[test]
