@@ -27,8 +27,13 @@ layout(set = 0, binding = 0) uniform Params {
     uvec4 size;          // width, height, tiles_x, segment count
     uvec4 counts;        // primitives, light samples, seed, flags
     vec4 tone;           // x: exposure
-    uvec4 kinds;         // primitives are sorted by kind: spheres, planes, boxes
 } p;
+
+// The scene's primitives, sorted by kind: this many spheres, then planes, then boxes.
+// Specialization constants, so that the loops over them unroll (a pipeline per count).
+layout(constant_id = 0) const uint SPHERES = 0u;
+layout(constant_id = 1) const uint PLANES = 0u;
+layout(constant_id = 2) const uint BOXES = 0u;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
@@ -111,9 +116,9 @@ bool occluded(vec3 from, vec3 to) {
         return false;
     }
     vec3 d = delta / distance;
-    uint spheres = p.kinds.x;
-    uint planes = spheres + p.kinds.y;
-    uint boxes = planes + p.kinds.z;
+    const uint spheres = SPHERES;
+    const uint planes = SPHERES + PLANES;
+    const uint boxes = SPHERES + PLANES + BOXES;
     bool blocked = false;
     for (uint k = 0u; k < spheres; k++) {
         // In the way when the closest point of the shadow ray to the centre lies
@@ -189,9 +194,9 @@ void main() {
     if (inside && (flags & SCENE) != 0u) {
         // One loop per kind (see `occluded`); the nearest hit wins, the first of
         // equally near ones.
-        uint spheres = p.kinds.x;
-        uint planes = spheres + p.kinds.y;
-        uint boxes = planes + p.kinds.z;
+        const uint spheres = SPHERES;
+        const uint planes = SPHERES + PLANES;
+        const uint boxes = SPHERES + PLANES + BOXES;
         for (uint k = 0u; k < boxes; k++) {
             vec4 h;
             if (k < spheres) {

@@ -4,6 +4,9 @@
 //! shared memory), and the packed pixels come back to the host. `raytrace::render`
 //! on the CPU is its reference.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
 use std::sync::Arc;
 
 use gpu::{
@@ -28,8 +31,6 @@ struct Params {
     size: [u32; 4],
     counts: [u32; 4],
     tone: [f32; 4],
-    /// Spheres, planes and boxes: the primitives come in that order.
-    kinds: [u32; 4],
 }
 
 #[repr(C)]
@@ -65,7 +66,10 @@ pub struct Traced {
 
 pub struct BoltTracer {
     device: Arc<Device>,
-    pipeline: ComputePipeline,
+    shader: ShaderModule,
+    /// A pipeline for each count of spheres, planes and boxes met so far (the shader
+    /// takes them as specialization constants), each warmed up when made.
+    pipelines: RefCell<HashMap<[u32; 3], Rc<ComputePipeline>>>,
     layout: PipelineLayout,
     set_layout: DescriptorSetLayout,
 }
@@ -100,18 +104,19 @@ fn primitive(p: &Primitive) -> GpuPrimitive {
 }
 
 impl BoltTracer {
-    /// Builds the pipeline and runs it once on a tiny image: lavapipe compiles a
-    /// shader on its first dispatch, and that is kept out of the timed renders.
+    /// Builds the pipeline for the paper's scene and runs it once on a tiny image:
+    /// lavapipe compiles a shader on its first dispatch, and that is kept out of the
+    /// timed renders (other scenes' pipelines are made and warmed on first use).
     pub fn new(device: &Arc<Device>) -> anyhow::Result<Self> {
         let stage = vk::ShaderStageFlags::COMPUTE;
         let mut bindings = vec![(0, vk::DescriptorType::UNIFORM_BUFFER, stage)];
         bindings.extend((1..BINDINGS).map(|b| (b, vk::DescriptorType::STORAGE_BUFFER, stage)));
         let set_layout = DescriptorSetLayout::new(device, &bindings)?;
         let layout = PipelineLayout::new(device, &[&set_layout], 0, stage)?;
-        let shader = ShaderModule::new(device, shaders::RAYTRACE_COMP)?;
         let tracer = Self {
             device: device.clone(),
-            pipeline: ComputePipeline::new(device, &layout, &shader)?,
+            shader: ShaderModule::new(device, shaders::RAYTRACE_COMP)?,
+            pipelines: RefCell::default(),
             layout,
             set_layout,
         };
@@ -126,6 +131,34 @@ impl BoltTracer {
         let point = TraceSegment::new(glam::Vec3::ZERO, glam::Vec3::Y, 0.01);
         tracer.render(&warm, &[point], Method::Tiled)?;
         Ok(tracer)
+    }
+
+    /// The pipeline for `kinds` (spheres, planes, boxes), made the first time and then
+    /// warmed up on a 16 x 16 render of the same scene, so that lavapipe's compile on
+    /// first use stays out of the timed render.
+    fn pipeline(
+        &self,
+        kinds: [u32; 3],
+        params: &RenderParams,
+        segments: &[TraceSegment],
+    ) -> anyhow::Result<Rc<ComputePipeline>> {
+        if let Some(pipeline) = self.pipelines.borrow().get(&kinds) {
+            return Ok(pipeline.clone());
+        }
+        let pipeline = Rc::new(ComputePipeline::specialized(
+            &self.device,
+            &self.layout,
+            &self.shader,
+            &kinds,
+        )?);
+        self.pipelines.borrow_mut().insert(kinds, pipeline.clone());
+        let tiny = RenderParams {
+            width: 16,
+            height: 16,
+            ..params.clone()
+        };
+        self.render(&tiny, segments, Method::Tiled)?;
+        Ok(pipeline)
     }
 
     fn storage<T: bytemuck::Pod>(&self, name: &str, items: &[T]) -> gpu::Result<Buffer> {
@@ -166,6 +199,7 @@ impl BoltTracer {
                 .filter(|q| q.albedo[3] as u32 == kind)
                 .count() as u32
         });
+        let pipeline = self.pipeline(kinds, params, segments)?;
         let mut flags = 0;
         if method == Method::BruteForce {
             flags |= BRUTE_FORCE;
@@ -200,7 +234,6 @@ impl BoltTracer {
                 flags,
             ],
             tone: [params.exposure.unwrap_or(1.0), 0.0, 0.0, 0.0],
-            kinds: [kinds[0], kinds[1], kinds[2], 0],
         };
         let mut uniform = Buffer::new(
             &self.device,
@@ -259,7 +292,7 @@ impl BoltTracer {
             if let Some(q) = &timestamps {
                 r.write_timestamp(q, 0);
             }
-            r.bind_compute_pipeline(&self.pipeline);
+            r.bind_compute_pipeline(&pipeline);
             r.bind_compute_set(&self.layout, 0, set);
             r.dispatch(tiles.tiles_x, tiles.tiles_y, 1);
             if let Some(q) = &timestamps {

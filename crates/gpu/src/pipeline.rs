@@ -285,10 +285,35 @@ impl ComputePipeline {
         layout: &PipelineLayout,
         shader: &ShaderModule,
     ) -> Result<Self> {
+        Self::specialized(device, layout, shader, &[])
+    }
+
+    /// The pipeline with `constants[i]` as the shader's specialization constant `i`
+    /// (`layout(constant_id = i) const uint ...`): the driver compiles the shader with
+    /// them as literals, so loops over them can be unrolled.
+    pub fn specialized(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        shader: &ShaderModule,
+        constants: &[u32],
+    ) -> Result<Self> {
+        let entries: Vec<vk::SpecializationMapEntry> = (0..constants.len() as u32)
+            .map(|i| {
+                vk::SpecializationMapEntry::default()
+                    .constant_id(i)
+                    .offset(4 * i)
+                    .size(4)
+            })
+            .collect();
+        let data: &[u8] = bytemuck::cast_slice(constants);
+        let specialization = vk::SpecializationInfo::default()
+            .map_entries(&entries)
+            .data(data);
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(shader.raw)
-            .name(c"main");
+            .name(c"main")
+            .specialization_info(&specialization);
         let info = vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(layout.raw);
