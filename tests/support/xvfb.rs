@@ -24,6 +24,10 @@ impl Xvfb {
                 "1600x1000x24",
                 "-nolisten",
                 "tcp",
+                // An X server resets when its last client leaves; a program started
+                // during the reset cannot connect ("Failed to open connection to X
+                // server", seen once in CI between two programs of one test).
+                "-noreset",
             ])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
