@@ -552,23 +552,7 @@ impl Mesher {
         let (va, vb) = (self.values[ia], self.values[ib]);
         let t = ((self.threshold - va) / (vb - va)).clamp(0.0, 1.0);
         let position = self.position(a).lerp(self.position(b), t);
-        // Away from the border (always, with the grid's margin) the six neighbours of
-        // both ends are in the grid: no checks.
-        let interior = (0..3).all(|k| a[k] >= 1 && b[k] + 1 < self.dims[k]);
-        let gradient = if interior {
-            let strides = [1, self.dims[0], self.dims[0] * self.dims[1]].map(|s| s as usize);
-            let at = |i: usize| {
-                let v = &self.values;
-                Vec3::new(
-                    v[i + strides[0]] - v[i - strides[0]],
-                    v[i + strides[1]] - v[i - strides[1]],
-                    v[i + strides[2]] - v[i - strides[2]],
-                )
-            };
-            at(ia).lerp(at(ib), t)
-        } else {
-            self.gradient(a).lerp(self.gradient(b), t)
-        };
+        let gradient = self.gradient(a).lerp(self.gradient(b), t);
         (position, -gradient.normalize_or(Vec3::Y))
     }
 }

@@ -148,9 +148,7 @@ impl Editor {
         } else {
             mean * PLACED_RADIUS
         };
-        self.record(c)?;
-        let result = self.meshers[c].add(&[Metaball { center, radius }]);
-        self.keep_or_drop_record(result)?;
+        self.step(&[c], |e| e.meshers[c].add(&[Metaball { center, radius }]))?;
         let ball = self.meshers[c].cloud().balls.len() - 1;
         self.selected_ball = Some(ball);
         Ok(Selection { cloud: c, ball })
@@ -162,15 +160,12 @@ impl Editor {
             return Ok(false);
         };
         let old = self.cloud(cloud)?.balls[ball];
-        self.record(cloud)?;
-        let result = self.meshers[cloud].replace(
-            ball,
-            Metaball {
-                radius: old.radius * factor,
-                ..old
-            },
-        );
-        self.keep_or_drop_record(result.map(|_| true))
+        let resized = Metaball {
+            radius: old.radius * factor,
+            ..old
+        };
+        self.step(&[cloud], |e| e.meshers[cloud].replace(ball, resized))?;
+        Ok(true)
     }
 
     /// Deletes the selected ball; false when none is selected.
@@ -183,25 +178,22 @@ impl Editor {
                 "a cloud keeps at least one ball".into(),
             ));
         }
-        self.record(cloud)?;
-        let result = self.meshers[cloud].remove(ball);
+        self.step(&[cloud], |e| e.meshers[cloud].remove(ball))?;
         self.selected_ball = None;
-        self.keep_or_drop_record(result.map(|_| true))
+        Ok(true)
     }
 
     /// A growth round on every cloud (one undo step).
     pub fn grow_round(&mut self, params: GrowthParams) -> Result<(), CloudError> {
         self.edits += 1;
-        self.record_all();
-        for c in 0..self.meshers.len() {
-            let mesher = &self.meshers[c];
-            let balls = grow(mesher.cloud(), &mesher.mesh(), params, self.edits);
-            if let Err(e) = self.meshers[c].add(&balls) {
-                self.undo_quietly();
-                return Err(e);
+        let round = self.edits;
+        self.step(&self.all(), |e| {
+            for mesher in &mut e.meshers {
+                let balls = grow(mesher.cloud(), &mesher.mesh(), params, round);
+                mesher.add(&balls)?;
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     /// Three balls at random places near the selected cloud's balls.
@@ -224,23 +216,20 @@ impl Editor {
                 radius: base.radius * (0.4 + 0.4 * unit()),
             });
         }
-        self.record(c)?;
-        let result = self.meshers[c].add(&added);
-        self.keep_or_drop_record(result.map(|_| ()))
+        self.step(&[c], |e| e.meshers[c].add(&added))?;
+        Ok(())
     }
 
     /// Scales every cloud's threshold by `factor` (one undo step); the meshes update
     /// at once.
     pub fn scale_threshold(&mut self, factor: f32) -> Result<(), CloudError> {
-        self.record_all();
-        for c in 0..self.meshers.len() {
-            let threshold = self.meshers[c].cloud().threshold() * factor;
-            if let Err(e) = self.meshers[c].set_threshold(threshold) {
-                self.undo_quietly();
-                return Err(e);
+        self.step(&self.all(), |e| {
+            for mesher in &mut e.meshers {
+                let threshold = mesher.cloud().threshold() * factor;
+                mesher.set_threshold(threshold)?;
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     /// Replaces every cloud (a load), dropping the selection and the undo history.
@@ -265,12 +254,6 @@ impl Editor {
         Ok(true)
     }
 
-    /// Undoes a half-made edit that failed part-way.
-    fn undo_quietly(&mut self) {
-        // The clouds restored were valid before the edit, so meshing them succeeds.
-        let _ = self.undo();
-    }
-
     fn cloud(&self, c: usize) -> Result<&Cloud, CloudError> {
         self.meshers
             .get(c)
@@ -278,31 +261,38 @@ impl Editor {
             .ok_or_else(|| CloudError::Invalid(format!("no cloud {c}")))
     }
 
-    fn record(&mut self, c: usize) -> Result<(), CloudError> {
-        let cloud = self.cloud(c)?.clone();
-        self.push_undo(vec![(c, cloud)]);
-        Ok(())
+    fn all(&self) -> Vec<usize> {
+        (0..self.meshers.len()).collect()
     }
 
-    fn record_all(&mut self) {
-        let all = self.clouds().cloned().enumerate().collect();
-        self.push_undo(all);
-    }
-
-    fn push_undo(&mut self, before: Vec<(usize, Cloud)>) {
-        if self.undo.len() == UNDO_DEPTH {
-            self.undo.remove(0);
+    /// Runs `edit`, which changes `clouds`, as one undo step. An edit that fails
+    /// leaves nothing changed (the clouds it had changed are restored) and no step.
+    fn step<T>(
+        &mut self,
+        clouds: &[usize],
+        edit: impl FnOnce(&mut Self) -> Result<T, CloudError>,
+    ) -> Result<T, CloudError> {
+        let before = clouds
+            .iter()
+            .map(|&c| Ok((c, self.cloud(c)?.clone())))
+            .collect::<Result<Vec<_>, CloudError>>()?;
+        match edit(self) {
+            Ok(done) => {
+                if self.undo.len() == UNDO_DEPTH {
+                    self.undo.remove(0);
+                }
+                self.undo.push(before);
+                Ok(done)
+            }
+            Err(e) => {
+                for (c, cloud) in before {
+                    if self.meshers[c].cloud() != &cloud {
+                        self.meshers[c] = Mesher::new(&cloud)?;
+                    }
+                }
+                Err(e)
+            }
         }
-        self.undo.push(before);
-    }
-
-    /// After an edit recorded for undo: a failed edit changed nothing, so its record
-    /// goes.
-    fn keep_or_drop_record<T>(&mut self, result: Result<T, CloudError>) -> Result<T, CloudError> {
-        if result.is_err() {
-            self.undo.pop();
-        }
-        result
     }
 }
 

@@ -231,32 +231,23 @@ impl Storm {
     fn edit(&mut self, event: &InputEvent, context: &InputContext) -> Option<anyhow::Result<()>> {
         let editor = &mut self.editor;
         let result: anyhow::Result<()> = match *event {
-            InputEvent::KeyDown(Key::J) => editor.grow_round(GROWTH).map_err(Into::into),
-            InputEvent::KeyDown(Key::R) => editor.add_random().map_err(Into::into),
+            InputEvent::KeyDown(Key::J) => done(editor.grow_round(GROWTH)),
+            InputEvent::KeyDown(Key::R) => done(editor.add_random()),
             InputEvent::KeyDown(Key::T) => {
                 let step = if self.shift {
                     1.0 / THRESHOLD_STEP
                 } else {
                     THRESHOLD_STEP
                 };
-                editor.scale_threshold(step).map_err(Into::into)
+                done(editor.scale_threshold(step))
             }
-            InputEvent::KeyDown(Key::Plus) => editor
-                .resize_selected(RESIZE_STEP)
-                .map(drop)
-                .map_err(Into::into),
-            InputEvent::KeyDown(Key::Minus) => editor
-                .resize_selected(1.0 / RESIZE_STEP)
-                .map(drop)
-                .map_err(Into::into),
-            InputEvent::Wheel { dy } if editor.selection().is_some() => editor
-                .resize_selected(RESIZE_STEP.powf(dy))
-                .map(drop)
-                .map_err(Into::into),
-            InputEvent::KeyDown(Key::Delete) => {
-                editor.delete_selected().map(drop).map_err(Into::into)
+            InputEvent::KeyDown(Key::Plus) => done(editor.resize_selected(RESIZE_STEP)),
+            InputEvent::KeyDown(Key::Minus) => done(editor.resize_selected(1.0 / RESIZE_STEP)),
+            InputEvent::Wheel { dy } if editor.selection().is_some() => {
+                done(editor.resize_selected(RESIZE_STEP.powf(dy)))
             }
-            InputEvent::KeyDown(Key::U) => editor.undo().map(drop).map_err(Into::into),
+            InputEvent::KeyDown(Key::Delete) => done(editor.delete_selected()),
+            InputEvent::KeyDown(Key::U) => done(editor.undo()),
             InputEvent::KeyDown(Key::Tab) => {
                 editor.next_cloud();
                 Ok(())
@@ -336,6 +327,12 @@ impl Storm {
             _ => {}
         }
     }
+}
+
+/// An editor call's outcome as an edit's: done or why not (whether anything was
+/// selected or left to undo does not matter here).
+fn done<T>(result: Result<T, clouds::CloudError>) -> anyhow::Result<()> {
+    result.map(drop).map_err(Into::into)
 }
 
 /// `path` for cloud 0; `stem-(k+1).ext` beside it for cloud k.
