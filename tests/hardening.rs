@@ -204,6 +204,26 @@ fn a_full_stdout_is_an_error_not_a_panic() {
     }
 }
 
+/// The start-up line and other notes go to stderr; a stderr that cannot be written
+/// loses them and the run goes on (exit 0 with its frame written), where
+/// `eprintln!` panicked (exit 101).
+#[test]
+fn a_full_stderr_loses_the_notes_and_the_run_goes_on() {
+    let dir = temp_dir("full-stderr");
+    let out = program("ex1")
+        .args(["--headless", "--size", "32x32", "--out"])
+        .arg(&dir)
+        .stderr(std::fs::File::create("/dev/full").unwrap())
+        .output()
+        .unwrap();
+    if !std::env::var("CI").is_ok_and(|v| v == "true") && out.status.code() == Some(1) {
+        return; // no Vulkan driver here (the note saying so was lost)
+    }
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(only_whole_pngs(&dir), 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn four_runs_into_one_folder_all_succeed() {
     let dir = temp_dir("concurrent");

@@ -15,7 +15,7 @@ fn main() -> ExitCode {
     let text = match args.text() {
         Ok(text) => text,
         Err(e) => {
-            eprintln!("bolt: {e}");
+            frankenlab::shell::stdout::note(format_args!("bolt: {e}"));
             return ExitCode::from(2);
         }
     };
@@ -23,7 +23,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("bolt: writing the bolt: {e}");
+            frankenlab::shell::stdout::note(format_args!("bolt: writing the bolt: {e}"));
             ExitCode::from(1)
         }
     }

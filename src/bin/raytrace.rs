@@ -16,7 +16,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("raytrace: error: {e:#}");
+            frankenlab::shell::stdout::note(format_args!("raytrace: error: {e:#}"));
             let bad = e.is::<BadInput>() || e.is::<frankenlab::shell::context::EnvError>();
             ExitCode::from(if bad { 2 } else { 1 })
         }

@@ -224,10 +224,10 @@ impl SparkShow {
                 (_, Err(e)) => {
                     self.skipped += 1;
                     if self.skipped == 1 {
-                        eprintln!(
+                        crate::shell::stdout::note(format_args!(
                             "{:?} spark: not drawn, and later ones like it will not be: {e:#}",
                             self.kind
-                        );
+                        ));
                     }
                     None
                 }

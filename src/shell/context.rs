@@ -175,9 +175,9 @@ pub fn create_instance(
     };
     match Instance::new(&desc) {
         Err(GpuError::NoValidationLayer) if !required => {
-            eprintln!(
+            crate::shell::stdout::note(format_args!(
                 "note: the Vulkan validation layer is not installed (vulkan-validationlayers); running without it"
-            );
+            ));
             Instance::new(&InstanceDesc {
                 validation: false,
                 synchronization_validation: false,

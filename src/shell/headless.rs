@@ -40,7 +40,7 @@ impl<P: Program> Headless<P> {
         let log = instance.validation_log().clone();
         let device = Device::new(&instance, None)?;
         let settings = Settings::choose(&device, samples)?;
-        eprintln!("{}: {}", P::NAME, settings.describe(&device));
+        crate::shell::stdout::note(format_args!("{}: {}", P::NAME, settings.describe(&device)));
         let extent = vk::Extent2D {
             width: common.width(),
             height: common.height(),

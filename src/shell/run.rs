@@ -51,7 +51,7 @@ pub fn run<P: Program>() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("{name}: error: {e:#}");
+            crate::shell::stdout::note(format_args!("{name}: error: {e:#}"));
             ExitCode::from(exit_code(&e))
         }
     }

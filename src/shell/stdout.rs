@@ -19,6 +19,13 @@ pub fn say(text: impl std::fmt::Display) -> anyhow::Result<()> {
     }
 }
 
+/// Prints `text` and a newline on stderr: notes and errors. A stderr that cannot be
+/// written (closed, a full device) loses the line; nothing else can be told, and the
+/// run goes on (`eprintln!` would panic).
+pub fn note(text: impl std::fmt::Display) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
+
 /// Prints a clap error, `--help` or `--version` where clap sends it, and returns the
 /// exit code: clap's own (0 for help, 2 for bad arguments), 1 when the text could not
 /// be written (a full device); a closed pipe keeps clap's code.

@@ -137,7 +137,10 @@ impl<P: Program> App<'_, P> {
             if let Err(e) = written
                 && !e.is::<stdout::StdoutClosed>()
             {
-                eprintln!("{}: the screenshot was not saved: {e:#}", P::NAME);
+                crate::shell::stdout::note(format_args!(
+                    "{}: the screenshot was not saved: {e:#}",
+                    P::NAME
+                ));
             }
         }
     }
@@ -443,7 +446,7 @@ impl<P: Program> WindowState<P> {
         };
         output.recreate()?;
         let settings = context::Settings::choose(&device, None)?;
-        eprintln!("{}: {}", P::NAME, settings.describe(&device));
+        stdout::note(format_args!("{}: {}", P::NAME, settings.describe(&device)));
         let extent = Output::extent(&output);
         let extent = vk::Extent2D {
             width: extent.width.max(1),

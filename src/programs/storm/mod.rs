@@ -260,13 +260,17 @@ impl Storm {
             }
             InputEvent::KeyDown(Key::F5) => self.save(&self.save_path).map(|paths| {
                 for path in paths {
-                    eprintln!("storm: saved {}", path.display());
+                    crate::shell::stdout::note(format_args!("storm: saved {}", path.display()));
                 }
             }),
             InputEvent::KeyDown(Key::F9) => {
                 let path = self.save_path.clone();
-                self.load(&path)
-                    .map(|n| eprintln!("storm: loaded {n} clouds from {}", path.display()))
+                self.load(&path).map(|n| {
+                    crate::shell::stdout::note(format_args!(
+                        "storm: loaded {n} clouds from {}",
+                        path.display()
+                    ))
+                })
             }
             InputEvent::Button {
                 button: MouseButton::Right,
@@ -319,7 +323,9 @@ impl Storm {
                 if still {
                     let (origin, direction, forward) = self.ray(context);
                     if let Err(e) = self.editor.place(origin, direction, forward) {
-                        eprintln!("storm: the ball was not placed: {e}");
+                        crate::shell::stdout::note(format_args!(
+                            "storm: the ball was not placed: {e}"
+                        ));
                     }
                     self.refresh();
                 }
@@ -458,7 +464,7 @@ impl Program for Storm {
             return false;
         };
         if let Err(e) = result {
-            eprintln!("storm: the edit was not made: {e:#}");
+            crate::shell::stdout::note(format_args!("storm: the edit was not made: {e:#}"));
         }
         self.refresh();
         true
