@@ -25,7 +25,7 @@ layout(set = 0, binding = 0) uniform Params {
     vec4 light_color;    // w: light power
     vec4 ambient;        // w: total bolt length
     uvec4 size;          // width, height, tiles_x, segment count
-    uvec4 counts;        // primitives, light samples, seed, flags
+    uvec4 counts;        // y: light samples, z: seed
     vec4 tone;           // x: exposure
 } p;
 
@@ -34,20 +34,36 @@ layout(set = 0, binding = 0) uniform Params {
 layout(constant_id = 0) const uint SPHERES = 0u;
 layout(constant_id = 1) const uint PLANES = 0u;
 layout(constant_id = 2) const uint BOXES = 0u;
+// BRUTE_FORCE | SCENE | SRGB | EXPOSURE: a constant too, as lavapipe runs both sides of
+// a branch on a uniform value.
+layout(constant_id = 3) const uint FLAGS = 0u;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
 layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
-// POOL points drawn along the bolt in proportion to length (crates/raytrace/light.rs).
+// POOL points drawn along the bolt in proportion to length (crates/raytrace/light.rs),
+// in a uniform block: lavapipe reads a lane's own index of one in straight-line code
+// and of a storage buffer one lane at a time (src/render/bolt_trace.rs); 1024 vec4 are
+// the 16 KiB every Vulkan device allows a uniform buffer.
 const uint POOL = 1024u;
-layout(set = 0, binding = 4) readonly buffer Pool { vec4 pool[]; };
+layout(set = 0, binding = 4) uniform Pool { vec4 pool[POOL]; };
 struct Primitive {
     vec4 a;      // sphere: centre, radius; plane: normal, offset; box: min
     vec4 b;      // box: max
     vec4 albedo; // w: 0 sphere, 1 plane, 2 box
 };
-layout(set = 0, binding = 5) readonly buffer Primitives { Primitive primitives[]; };
+// In a uniform block: lavapipe reads a storage buffer one lane at a time, even where
+// every lane reads the same primitive (src/render/bolt_trace.rs). One more entry than
+// primitives: a GLSL array cannot be empty.
+const uint PRIMITIVES = SPHERES + PLANES + BOXES;
+layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
 layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
+
+// The primitives' first two vectors, copied once per invocation (see main): lavapipe
+// reloads a buffer on every use, and the shadow loops use each primitive once a light
+// sample (the copies took the paper's figure from 2181 to 1121 million instructions).
+vec4 primitive_a[PRIMITIVES + 1u];
+vec4 primitive_b[PRIMITIVES + 1u];
 
 shared Segment staged[256];
 
@@ -123,21 +139,21 @@ bool occluded(vec3 from, vec3 to) {
     for (uint k = 0u; k < spheres; k++) {
         // In the way when the closest point of the shadow ray to the centre lies
         // inside (no square root).
-        vec4 s = primitives[k].a;
+        vec4 s = primitive_a[k];
         float along = clamp(dot(s.xyz - from, d), 0.0, distance);
         vec3 off = from + d * along - s.xyz;
         blocked = blocked || dot(off, off) < s.w * s.w;
     }
     for (uint k = spheres; k < planes; k++) {
         // In the way only when the two points are on its two sides.
-        vec4 q = primitives[k].a;
+        vec4 q = primitive_a[k];
         blocked = blocked || (dot(q.xyz, from) - q.w) * (dot(q.xyz, to) - q.w) < 0.0;
     }
     vec3 inv = 1.0 / d;
     for (uint k = planes; k < boxes; k++) {
         // The slab test of `intersect`, distance only.
-        vec3 t0 = (primitives[k].a.xyz - from) * inv;
-        vec3 t1 = (primitives[k].b.xyz - from) * inv;
+        vec3 t0 = (primitive_a[k].xyz - from) * inv;
+        vec3 t1 = (primitive_b[k].xyz - from) * inv;
         vec3 near = min(t0, t1);
         vec3 far = max(t0, t1);
         float t_near = max(max(near.x, near.y), near.z);
@@ -178,7 +194,7 @@ void main() {
     uint width = p.size.x;
     uint height = p.size.y;
     bool inside = pixel.x < width && pixel.y < height;
-    uint flags = p.counts.w;
+    const uint flags = FLAGS;
 
     vec3 o = p.eye.xyz;
     float aspect = p.right.w;
@@ -193,18 +209,20 @@ void main() {
     bool hit = false;
     if (inside && (flags & SCENE) != 0u) {
         // One loop per kind (see `occluded`); the nearest hit wins, the first of
-        // equally near ones.
+        // equally near ones. Each primitive is copied for the shadow tests on the way.
         const uint spheres = SPHERES;
         const uint planes = SPHERES + PLANES;
         const uint boxes = SPHERES + PLANES + BOXES;
         for (uint k = 0u; k < boxes; k++) {
             vec4 h;
+            primitive_a[k] = primitives[k].a;
+            primitive_b[k] = primitives[k].b;
             if (k < spheres) {
-                h = intersect_sphere(primitives[k].a, o, d);
+                h = intersect_sphere(primitive_a[k], o, d);
             } else if (k < planes) {
-                h = intersect_plane(primitives[k].a, o, d);
+                h = intersect_plane(primitive_a[k], o, d);
             } else {
-                h = intersect_box(primitives[k].a.xyz, primitives[k].b.xyz, o, d);
+                h = intersect_box(primitive_a[k].xyz, primitive_b[k].xyz, o, d);
             }
             if (h.w > 0.0 && (!hit || h.w < limit)) {
                 hit = true;

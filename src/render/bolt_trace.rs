@@ -13,7 +13,7 @@ use gpu::{
     Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, MemoryLocation,
     PipelineLayout, ShaderModule, TimestampQueries, vk,
 };
-use raytrace::{LightSampler, Method, Primitive, RenderParams, TraceSegment, bin};
+use raytrace::{LightSampler, Method, POOL, Primitive, RenderParams, TraceSegment, bin};
 
 use super::shaders;
 
@@ -53,6 +53,7 @@ const SCENE: u32 = 2;
 const SRGB: u32 = 4;
 const EXPOSURE: u32 = 8;
 const BINDINGS: u32 = 7;
+const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
 
 /// An image rendered on the GPU.
 pub struct Traced {
@@ -67,11 +68,33 @@ pub struct Traced {
 pub struct BoltTracer {
     device: Arc<Device>,
     shader: ShaderModule,
-    /// A pipeline for each count of spheres, planes and boxes met so far (the shader
-    /// takes them as specialization constants), each warmed up when made.
-    pipelines: RefCell<HashMap<[u32; 3], Rc<ComputePipeline>>>,
+    /// A pipeline for each count of spheres, planes and boxes and each set of flags met
+    /// so far (the shader takes them as specialization constants, so that lavapipe,
+    /// which runs both sides of every branch, runs only the code a render needs), each
+    /// warmed up when made.
+    pipelines: RefCell<HashMap<[u32; 4], Rc<ComputePipeline>>>,
     layout: PipelineLayout,
     set_layout: DescriptorSetLayout,
+}
+
+/// The bindings that are uniform buffers, not storage buffers: the parameters (0), the
+/// light pool (4) and the primitives (5). lavapipe reads a storage buffer one lane at a
+/// time with a bounds check per lane, even at an index every lane shares, and it reads
+/// a uniform buffer in straight-line code; the two uniform blocks took the paper's
+/// figure from 1121 to 755 million instructions (docs/PERFORMANCE.md).
+const UNIFORM_BINDINGS: [u32; 3] = [0, 4, 5];
+
+/// The most primitives the uniform block holds: 16 KiB, the least any Vulkan device
+/// allows a uniform buffer, of 48-byte primitives, less the one the shader's array
+/// adds.
+pub const MAX_GPU_PRIMITIVES: usize = 16384 / std::mem::size_of::<GpuPrimitive>() - 1;
+
+fn descriptor_type(binding: u32) -> vk::DescriptorType {
+    if UNIFORM_BINDINGS.contains(&binding) {
+        vk::DescriptorType::UNIFORM_BUFFER
+    } else {
+        vk::DescriptorType::STORAGE_BUFFER
+    }
 }
 
 fn primitive(p: &Primitive) -> GpuPrimitive {
@@ -103,14 +126,23 @@ fn primitive(p: &Primitive) -> GpuPrimitive {
     }
 }
 
+/// The sampler's pool as the shader's uniform block: always `POOL` points (zero for a
+/// bolt of no length, whose light the shader skips), padded to vec4.
+fn light_pool(sampler: &LightSampler) -> Vec<[f32; 4]> {
+    let mut pool: Vec<[f32; 4]> = sampler.pool.iter().map(|p| [p.x, p.y, p.z, 0.0]).collect();
+    pool.resize(POOL, [0.0; 4]);
+    pool
+}
+
 impl BoltTracer {
     /// Builds the pipeline for the paper's scene and runs it once on a tiny image:
     /// lavapipe compiles a shader on its first dispatch, and that is kept out of the
     /// timed renders (other scenes' pipelines are made and warmed on first use).
     pub fn new(device: &Arc<Device>) -> anyhow::Result<Self> {
         let stage = vk::ShaderStageFlags::COMPUTE;
-        let mut bindings = vec![(0, vk::DescriptorType::UNIFORM_BUFFER, stage)];
-        bindings.extend((1..BINDINGS).map(|b| (b, vk::DescriptorType::STORAGE_BUFFER, stage)));
+        let bindings: Vec<_> = (0..BINDINGS)
+            .map(|b| (b, descriptor_type(b), stage))
+            .collect();
         let set_layout = DescriptorSetLayout::new(device, &bindings)?;
         let layout = PipelineLayout::new(device, &[&set_layout], 0, stage)?;
         let tracer = Self {
@@ -133,41 +165,53 @@ impl BoltTracer {
         Ok(tracer)
     }
 
-    /// The pipeline for `kinds` (spheres, planes, boxes), made the first time and then
-    /// warmed up on a 16 x 16 render of the same scene, so that lavapipe's compile on
-    /// first use stays out of the timed render.
+    /// The pipeline for `constants` (spheres, planes, boxes and flags), made the first
+    /// time and then warmed up on a 16 x 16 render of the same scene, so that
+    /// lavapipe's compile on first use stays out of the timed render.
     fn pipeline(
         &self,
-        kinds: [u32; 3],
+        constants: [u32; 4],
         params: &RenderParams,
         segments: &[TraceSegment],
     ) -> anyhow::Result<Rc<ComputePipeline>> {
-        if let Some(pipeline) = self.pipelines.borrow().get(&kinds) {
+        if let Some(pipeline) = self.pipelines.borrow().get(&constants) {
             return Ok(pipeline.clone());
         }
         let pipeline = Rc::new(ComputePipeline::specialized(
             &self.device,
             &self.layout,
             &self.shader,
-            &kinds,
+            &constants,
         )?);
-        self.pipelines.borrow_mut().insert(kinds, pipeline.clone());
+        self.pipelines
+            .borrow_mut()
+            .insert(constants, pipeline.clone());
         let tiny = RenderParams {
             width: 16,
             height: 16,
             ..params.clone()
         };
-        self.render(&tiny, segments, Method::Tiled)?;
+        let method = if constants[3] & BRUTE_FORCE != 0 {
+            Method::BruteForce
+        } else {
+            Method::Tiled
+        };
+        self.render(&tiny, segments, method)?;
         Ok(pipeline)
     }
 
-    fn storage<T: bytemuck::Pod>(&self, name: &str, items: &[T]) -> gpu::Result<Buffer> {
+    fn upload<T: bytemuck::Pod>(
+        &self,
+        name: &str,
+        items: &[T],
+        usage: vk::BufferUsageFlags,
+    ) -> gpu::Result<Buffer> {
         let bytes: &[u8] = bytemuck::cast_slice(items);
         let mut buffer = Buffer::new(
             &self.device,
             name,
             bytes.len().max(16) as u64,
-            vk::BufferUsageFlags::STORAGE_BUFFER,
+            usage,
             MemoryLocation::CpuToGpu,
         )?;
         buffer.write(0, bytes)?;
@@ -193,13 +237,21 @@ impl BoltTracer {
             .map(|s| s.primitives.iter().map(primitive).collect())
             .unwrap_or_default();
         primitives.sort_by_key(|q| q.albedo[3] as u32);
+        if primitives.len() > MAX_GPU_PRIMITIVES {
+            anyhow::bail!(
+                "the GPU renderer takes at most {MAX_GPU_PRIMITIVES} primitives; the scene has {}",
+                primitives.len()
+            );
+        }
         let kinds = [0, 1, 2].map(|kind| {
             primitives
                 .iter()
                 .filter(|q| q.albedo[3] as u32 == kind)
                 .count() as u32
         });
-        let pipeline = self.pipeline(kinds, params, segments)?;
+        // The shader's block holds one more than the primitives (a GLSL array cannot be
+        // empty).
+        primitives.push(bytemuck::Zeroable::zeroed());
         let mut flags = 0;
         if method == Method::BruteForce {
             flags |= BRUTE_FORCE;
@@ -213,6 +265,7 @@ impl BoltTracer {
         if params.exposure.is_some() {
             flags |= EXPOSURE;
         }
+        let pipeline = self.pipeline([kinds[0], kinds[1], kinds[2], flags], params, segments)?;
         let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
         let uniforms = Params {
             eye: v4(params.camera.eye, 0.0),
@@ -227,12 +280,7 @@ impl BoltTracer {
                 sampler.total_length,
             ),
             size: [width, height, tiles.tiles_x, segments.len() as u32],
-            counts: [
-                primitives.len() as u32,
-                params.light_samples,
-                params.seed,
-                flags,
-            ],
+            counts: [0, params.light_samples, params.seed, 0],
             tone: [params.exposure.unwrap_or(1.0), 0.0, 0.0, 0.0],
         };
         let mut uniform = Buffer::new(
@@ -251,18 +299,19 @@ impl BoltTracer {
             })
             .collect();
         let buffers = [
-            self.storage("segments", &gpu_segments)?,
-            self.storage("tile offsets", &tiles.offsets)?,
-            self.storage("tile indices", &tiles.indices)?,
-            self.storage(
+            self.upload("segments", &gpu_segments, STORAGE)?,
+            self.upload("tile offsets", &tiles.offsets, STORAGE)?,
+            self.upload("tile indices", &tiles.indices, STORAGE)?,
+            self.upload(
                 "light pool",
-                &sampler
-                    .pool
-                    .iter()
-                    .map(|p| [p.x, p.y, p.z, 0.0])
-                    .collect::<Vec<_>>(),
+                &light_pool(&sampler),
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
             )?,
-            self.storage("primitives", &primitives)?,
+            self.upload(
+                "primitives",
+                &primitives,
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+            )?,
         ];
         let pixels = Buffer::new(
             &self.device,
@@ -275,14 +324,20 @@ impl BoltTracer {
             &self.device,
             1,
             &[
-                (vk::DescriptorType::UNIFORM_BUFFER, 1),
-                (vk::DescriptorType::STORAGE_BUFFER, BINDINGS - 1),
+                (
+                    vk::DescriptorType::UNIFORM_BUFFER,
+                    UNIFORM_BINDINGS.len() as u32,
+                ),
+                (
+                    vk::DescriptorType::STORAGE_BUFFER,
+                    BINDINGS - UNIFORM_BINDINGS.len() as u32,
+                ),
             ],
         )?;
         let set = pool.allocate(&self.set_layout)?;
         pool.write_buffer(set, 0, vk::DescriptorType::UNIFORM_BUFFER, &uniform);
         for (binding, buffer) in (1..).zip(buffers.iter().chain([&pixels])) {
-            pool.write_buffer(set, binding, vk::DescriptorType::STORAGE_BUFFER, buffer);
+            pool.write_buffer(set, binding, descriptor_type(binding), buffer);
         }
         let timestamps = TimestampQueries::new(&self.device, 2)?;
         if let Some(q) = &timestamps {
