@@ -7,7 +7,12 @@
 #extension GL_GOOGLE_include_directive : require
 #include "bolt.glsl"
 
-layout(local_size_x = 16, local_size_y = 16) in;
+// A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade four of its
+// pixels, one in each 8 x 8 quarter: every segment the tile stages in shared memory is
+// then read once for four pixels (lavapipe reads shared memory one lane at a time, and
+// those reads were most of the channel and glow's cost).
+layout(local_size_x = 8, local_size_y = 8) in;
+const uint INVOCATIONS = 64u;
 
 const uint BRUTE_FORCE = 1u;
 const uint SCENE = 2u;
@@ -65,7 +70,9 @@ layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
 vec4 primitive_a[PRIMITIVES + 1u];
 vec4 primitive_b[PRIMITIVES + 1u];
 
-shared Segment staged[256];
+// Segments staged at a time, four for each invocation.
+const uint BATCH = 256u;
+shared Segment staged[BATCH];
 
 uint hash(uint v) {
     uint state = v * 747796405u + 2891336453u;
@@ -189,34 +196,45 @@ float srgb(float c) {
     return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
 }
 
-void main() {
-    uvec2 pixel = gl_GlobalInvocationID.xy;
+// What one pixel needs through the shader: where it is, its ray, the scene's hit
+// along it (limit is infinite for none) and the channel and glow summed so far.
+struct Pixel {
+    uvec2 at;
+    bool inside;
+    vec3 d;
+    float limit;
+    bool hit;
+    vec3 normal;
+    vec3 albedo;
+    vec2 channel_glow;
+};
+
+// Pixel `quarter` of this invocation: the same place in quarter 0 to 3 of the tile.
+Pixel start(uint quarter) {
+    Pixel px;
+    px.at = gl_WorkGroupID.xy * 16u + gl_LocalInvocationID.xy + 8u * uvec2(quarter & 1u, quarter >> 1u);
     uint width = p.size.x;
     uint height = p.size.y;
-    bool inside = pixel.x < width && pixel.y < height;
-    const uint flags = FLAGS;
-
-    vec3 o = p.eye.xyz;
+    px.inside = px.at.x < width && px.at.y < height;
     float aspect = p.right.w;
     float tan_half = p.forward.w;
-    float x = (2.0 * (float(pixel.x) + 0.5) / float(width) - 1.0) * aspect * tan_half;
-    float y = (1.0 - 2.0 * (float(pixel.y) + 0.5) / float(height)) * tan_half;
+    float x = (2.0 * (float(px.at.x) + 0.5) / float(width) - 1.0) * aspect * tan_half;
+    float y = (1.0 - 2.0 * (float(px.at.y) + 0.5) / float(height)) * tan_half;
+    vec3 o = p.eye.xyz;
     vec3 d = normalize(p.forward.xyz + x * p.right.xyz + y * p.up.xyz);
-
-    float limit = 1.0 / 0.0;
-    vec3 hit_normal = vec3(0.0);
-    vec3 hit_albedo = vec3(0.0);
-    bool hit = false;
-    if (inside && (flags & SCENE) != 0u) {
+    px.d = d;
+    px.limit = 1.0 / 0.0;
+    px.hit = false;
+    px.normal = vec3(0.0);
+    px.albedo = vec3(0.0);
+    px.channel_glow = vec2(0.0);
+    if (px.inside && (FLAGS & SCENE) != 0u) {
         // One loop per kind (see `occluded`); the nearest hit wins, the first of
-        // equally near ones. Each primitive is copied for the shadow tests on the way.
+        // equally near ones.
         const uint spheres = SPHERES;
         const uint planes = SPHERES + PLANES;
-        const uint boxes = SPHERES + PLANES + BOXES;
-        for (uint k = 0u; k < boxes; k++) {
+        for (uint k = 0u; k < PRIMITIVES; k++) {
             vec4 h;
-            primitive_a[k] = primitives[k].a;
-            primitive_b[k] = primitives[k].b;
             if (k < spheres) {
                 h = intersect_sphere(primitive_a[k], o, d);
             } else if (k < planes) {
@@ -224,53 +242,70 @@ void main() {
             } else {
                 h = intersect_box(primitive_a[k].xyz, primitive_b[k].xyz, o, d);
             }
-            if (h.w > 0.0 && (!hit || h.w < limit)) {
-                hit = true;
-                limit = h.w;
-                hit_normal = dot(h.xyz, d) > 0.0 ? -h.xyz : h.xyz;
-                hit_albedo = primitives[k].albedo.xyz;
+            if (h.w > 0.0 && (!px.hit || h.w < px.limit)) {
+                px.hit = true;
+                px.limit = h.w;
+                px.normal = dot(h.xyz, d) > 0.0 ? -h.xyz : h.xyz;
+                px.albedo = primitives[k].albedo.xyz;
             }
         }
     }
+    return px;
+}
 
-    uint tile = gl_WorkGroupID.y * p.size.z + gl_WorkGroupID.x;
-    bool brute = (flags & BRUTE_FORCE) != 0u;
-    uint begin = brute ? 0u : offsets[tile];
-    uint end = brute ? p.size.w : offsets[tile + 1u];
-    float channel_sum = 0.0;
-    float glow_sum = 0.0;
-    for (uint base = begin; base < end; base += 256u) {
-        uint k = base + gl_LocalInvocationIndex;
-        if (k < end) {
-            staged[gl_LocalInvocationIndex] = segments[brute ? k : indices[k]];
-        }
-        barrier();
-        uint n = min(256u, end - base);
-        if (inside) {
-            for (uint m = 0u; m < n; m++) {
-                vec2 cg = channel_glow(staged[m], o, d, limit);
-                channel_sum += cg.x;
-                glow_sum += cg.y;
-            }
-        }
-        barrier();
-    }
-    if (!inside) {
+// The pixel's colour (channel, glow and the lit scene), tone-mapped and stored.
+void finish(Pixel px) {
+    if (!px.inside) {
         return;
     }
-    vec3 colour = p.channel_color.xyz * channel_sum + p.glow_color.xyz * glow_sum;
-    uint index = pixel.y * width + pixel.x;
-    if (hit) {
-        colour += light(o + d * limit, hit_normal, hit_albedo, index);
+    vec3 colour = p.channel_color.xyz * px.channel_glow.x + p.glow_color.xyz * px.channel_glow.y;
+    uint index = px.at.y * p.size.x + px.at.x;
+    if (px.hit) {
+        colour += light(p.eye.xyz + px.d * px.limit, px.normal, px.albedo, index);
     }
-    if ((flags & EXPOSURE) != 0u) {
+    if ((FLAGS & EXPOSURE) != 0u) {
         vec3 v = max(colour * p.tone.x, vec3(0.0));
         colour = (v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14);
     }
     colour = clamp(colour, vec3(0.0), vec3(1.0));
-    if ((flags & SRGB) != 0u) {
+    if ((FLAGS & SRGB) != 0u) {
         colour = vec3(srgb(colour.r), srgb(colour.g), srgb(colour.b));
     }
     uvec3 bytes = uvec3(colour * 255.0 + 0.5);
     pixels[index] = bytes.r | (bytes.g << 8u) | (bytes.b << 16u) | (255u << 24u);
+}
+
+void main() {
+    for (uint k = 0u; k < PRIMITIVES; k++) {
+        primitive_a[k] = primitives[k].a;
+        primitive_b[k] = primitives[k].b;
+    }
+    Pixel px[4] = Pixel[4](start(0u), start(1u), start(2u), start(3u));
+
+    vec3 o = p.eye.xyz;
+    uint tile = gl_WorkGroupID.y * p.size.z + gl_WorkGroupID.x;
+    bool brute = (FLAGS & BRUTE_FORCE) != 0u;
+    uint begin = brute ? 0u : offsets[tile];
+    uint end = brute ? p.size.w : offsets[tile + 1u];
+    for (uint base = begin; base < end; base += BATCH) {
+        for (uint j = gl_LocalInvocationIndex; j < BATCH; j += INVOCATIONS) {
+            uint k = base + j;
+            if (k < end) {
+                staged[j] = segments[brute ? k : indices[k]];
+            }
+        }
+        barrier();
+        uint n = min(BATCH, end - base);
+        for (uint m = 0u; m < n; m++) {
+            Segment s = staged[m];
+            for (uint q = 0u; q < 4u; q++) {
+                px[q].channel_glow += channel_glow(s, o, px[q].d, px[q].limit);
+            }
+        }
+        barrier();
+    }
+    finish(px[0]);
+    finish(px[1]);
+    finish(px[2]);
+    finish(px[3]);
 }
