@@ -1,8 +1,9 @@
 //! The lightning paper's renderer as a compute pass (`shaders/raytrace.comp`): the
-//! segments, their screen-tile lists and the scene go to storage buffers, one
-//! dispatch shades every pixel (a 16 x 16 workgroup per tile, segments staged in
-//! shared memory), and the packed pixels come back to the host. `raytrace::render`
-//! on the CPU is its reference.
+//! segments and their screen-tile lists go to storage buffers, the light pool and the
+//! scene's primitives to uniform buffers, one dispatch shades every pixel (a workgroup
+//! of 8 x 8 invocations per 16 x 16 tile, four pixels an invocation, segments staged
+//! in shared memory), and the packed pixels come back to the host.
+//! `raytrace::render` on the CPU is its reference.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
