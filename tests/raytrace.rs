@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use frankenlab::programs::raytrace::paper_figure;
-use frankenlab::render::bolt_trace::BoltTracer;
+use frankenlab::render::bolt_trace::{BoltTracer, MAX_GPU_PRIMITIVES};
 use frankenlab::shell::context::{Validation, create_instance};
 use glam::Vec3;
 use raytrace::{Camera, Method, RenderParams, TraceSegment, segments_of};
@@ -291,4 +291,36 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
         assert!(!target.exists(), "{args:?} wrote a file");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_scene_past_the_uniform_block_is_refused_and_one_at_it_renders() {
+    let Some(gpu) = Gpu::new() else { return };
+    let (mut params, segments) = figure(32);
+    let sphere = |k: usize| raytrace::Primitive::Sphere {
+        centre: Vec3::new(k as f32 * 0.01 - 2.0, -5.0, 0.0),
+        radius: 0.001,
+        albedo: Vec3::ONE,
+    };
+    let scene = params.scene.as_mut().unwrap();
+    let room = MAX_GPU_PRIMITIVES - scene.primitives.len();
+    scene.primitives.extend((0..room).map(sphere));
+    let full = gpu
+        .tracer
+        .render(&params, &segments, Method::Tiled)
+        .unwrap();
+    assert_eq!(full.rgb.len(), 32 * 32 * 3);
+    params.scene.as_mut().unwrap().primitives.push(sphere(room));
+    let error = gpu
+        .tracer
+        .render(&params, &segments, Method::Tiled)
+        .err()
+        .expect("one primitive too many is refused");
+    assert!(
+        error
+            .to_string()
+            .contains(&format!("at most {MAX_GPU_PRIMITIVES} primitives")),
+        "{error}"
+    );
+    gpu.assert_silent();
 }
