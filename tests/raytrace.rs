@@ -165,18 +165,20 @@ fn temp(name: &str) -> PathBuf {
 }
 
 #[test]
-fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed() {
+fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed_for_each_render() {
     if !support::vulkan_available() {
         return;
     }
     let dir = temp("formats");
-    for name in ["figure.png", "figure.ppm"] {
+    for (name, repeat) in [("figure.png", "1"), ("figure.ppm", "3")] {
         let path = dir.join(name);
         let out = raytrace_command(&[
             "--scene",
             "paper",
             "--size",
             "96x80",
+            "--repeat",
+            repeat,
             "--out",
             path.to_str().unwrap(),
         ]);
@@ -187,13 +189,13 @@ fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        let ms: f64 = stdout
+        let times: Vec<f64> = stdout
             .lines()
-            .find_map(|l| l.strip_prefix("render_ms="))
-            .expect("a render_ms line")
-            .parse()
-            .unwrap();
-        assert!(ms > 0.0);
+            .filter_map(|l| l.strip_prefix("render_ms="))
+            .map(|ms| ms.parse().unwrap())
+            .collect();
+        assert_eq!(times.len().to_string(), repeat, "{stdout}");
+        assert!(times.iter().all(|&ms| ms > 0.0), "{times:?}");
     }
     let png = image::open(dir.join("figure.png"))
         .unwrap()

@@ -79,6 +79,11 @@ pub struct RaytraceArgs {
     /// Encode the animation's frames into this video with ffmpeg
     #[arg(long, value_name = "FILE.mp4", requires = "animate")]
     pub video: Option<PathBuf>,
+    /// Render the image N times, printing each render_ms, and write it once (for
+    /// timing and profiling)
+    #[arg(long, value_name = "N", default_value_t = 1, conflicts_with = "animate",
+          value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeat: u32,
     /// The image (FILE.png or FILE.ppm), or the folder of an animation
     #[arg(long, value_name = "FILE|DIR")]
     pub out: PathBuf,
@@ -259,9 +264,13 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     match args.animate {
         None => {
             check_parent(&args.out)?;
-            let (rgb, ms) = renderer.render(&params, &segments, method)?;
+            let mut rgb = Vec::new();
+            for _ in 0..args.repeat {
+                let (image, ms) = renderer.render(&params, &segments, method)?;
+                stdout::say(format!("render_ms={ms:.3}"))?;
+                rgb = image;
+            }
             files::write_rgb(&args.out, params.width, params.height, &rgb)?;
-            stdout::say(format!("render_ms={ms:.3}"))?;
             stdout::say(args.out.display())?;
         }
         Some(frames) => animate(args, &renderer, &params, &bolts, floor, method, frames)?,
