@@ -11,8 +11,10 @@
 // pixels, one in each 8 x 8 quarter: every segment the tile stages in shared memory is
 // then read once for four pixels (lavapipe reads shared memory one lane at a time, and
 // those reads were most of the channel and glow's cost).
-layout(local_size_x = 8, local_size_y = 8) in;
-const uint INVOCATIONS = 64u;
+const uint TILE = 16u; // raytrace::TILE
+const uint HALF = TILE / 2u;
+layout(local_size_x = HALF, local_size_y = HALF) in;
+const uint INVOCATIONS = HALF * HALF;
 
 const uint BRUTE_FORCE = 1u;
 const uint SCENE = 2u;
@@ -212,7 +214,7 @@ struct Pixel {
 // Pixel `quarter` of this invocation: the same place in quarter 0 to 3 of the tile.
 Pixel start(uint quarter) {
     Pixel px;
-    px.at = gl_WorkGroupID.xy * 16u + gl_LocalInvocationID.xy + 8u * uvec2(quarter & 1u, quarter >> 1u);
+    px.at = gl_WorkGroupID.xy * TILE + gl_LocalInvocationID.xy + HALF * uvec2(quarter & 1u, quarter >> 1u);
     uint width = p.size.x;
     uint height = p.size.y;
     px.inside = px.at.x < width && px.at.y < height;

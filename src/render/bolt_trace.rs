@@ -336,8 +336,8 @@ impl BoltTracer {
             ],
         )?;
         let set = pool.allocate(&self.set_layout)?;
-        pool.write_buffer(set, 0, vk::DescriptorType::UNIFORM_BUFFER, &uniform);
-        for (binding, buffer) in (1..).zip(buffers.iter().chain([&pixels])) {
+        let bound = std::iter::once(&uniform).chain(&buffers).chain([&pixels]);
+        for (binding, buffer) in (0..).zip(bound) {
             pool.write_buffer(set, binding, descriptor_type(binding), buffer);
         }
         let timestamps = TimestampQueries::new(&self.device, 2)?;
