@@ -326,3 +326,42 @@ fn a_scene_past_the_uniform_block_is_refused_and_one_at_it_renders() {
     );
     gpu.assert_silent();
 }
+
+#[test]
+fn ctrl_c_stops_repeated_renders_and_the_last_image_is_written() {
+    use std::io::{BufRead, BufReader};
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("interrupt");
+    let path = dir.join("figure.png");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_raytrace"))
+        .args([
+            "--scene", "paper", "--size", "64x64", "--repeat", "1000", "--out",
+        ])
+        .arg(&path)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    for _ in 0..2 {
+        let line = lines.next().expect("a render_ms line").unwrap();
+        assert!(line.starts_with("render_ms="), "{line}");
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let rest: Vec<String> = lines.map(Result::unwrap).collect();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    assert!(rest.len() < 990, "stopped early: {} more lines", rest.len());
+    assert_eq!(rest.last().map(String::as_str), path.to_str());
+    let image = image::open(&path).unwrap();
+    assert_eq!((image.width(), image.height()), (64, 64));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -18,7 +18,14 @@ fn main() -> ExitCode {
         Err(e) => {
             frankenlab::shell::stdout::note(format_args!("raytrace: error: {e:#}"));
             let bad = e.is::<BadInput>() || e.is::<frankenlab::shell::context::EnvError>();
-            ExitCode::from(if bad { 2 } else { 1 })
+            let interrupted = e.is::<frankenlab::shell::signals::Interrupted>();
+            ExitCode::from(if bad {
+                2
+            } else if interrupted {
+                130
+            } else {
+                1
+            })
         }
     }
 }

@@ -264,14 +264,21 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     match args.animate {
         None => {
             check_parent(&args.out)?;
+            // Ctrl+C between repeats stops them; the last image is still written.
             let mut rgb = Vec::new();
             for _ in 0..args.repeat {
                 let (image, ms) = renderer.render(&params, &segments, method)?;
                 stdout::say(format!("render_ms={ms:.3}"))?;
                 rgb = image;
+                if crate::shell::signals::stop_requested() {
+                    break;
+                }
             }
             files::write_rgb(&args.out, params.width, params.height, &rgb)?;
             stdout::say(args.out.display())?;
+            if crate::shell::signals::stop_requested() {
+                return Err(crate::shell::signals::Interrupted.into());
+            }
         }
         Some(frames) => animate(args, &renderer, &params, &bolts, floor, method, frames)?,
     }
