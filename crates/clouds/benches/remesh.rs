@@ -90,8 +90,8 @@ fn main() {
         .build()
         .unwrap();
     let mut mesher = Mesher::new(&cloud).unwrap();
-    let (ours, theirs, their_triangles) = one_core.install(|| {
-        let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    let (ours, theirs, ratio, their_triangles) = one_core.install(|| {
+        let (mut ours, mut theirs, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
         let threshold = mesher.threshold();
         let (values, dims) = mesher.field();
         let sdf: Vec<f32> = values.iter().map(|v| threshold - v).collect();
@@ -107,8 +107,14 @@ fn main() {
             mesher.set_threshold(threshold).unwrap();
             let _mesh = mesher.mesh();
             ours.push(ms(started));
+            ratios.push(theirs[theirs.len() - 1] / ours[ours.len() - 1]);
         }
-        (median(ours), median(theirs), buffer.indices.len() / 3)
+        (
+            median(ours),
+            median(theirs),
+            median(ratios),
+            buffer.indices.len() / 3,
+        )
     });
     let (_, dims) = mesher.field();
     let cells: u64 = dims.iter().map(|&d| u64::from(d - 1)).product();
@@ -146,4 +152,7 @@ fn main() {
             tris as f64 / t / 1000.0
         );
     }
+    println!(
+        "\nOurs against theirs, speed: {ratio:.2} (the median of the 15 side-by-side pairs' ratios)"
+    );
 }

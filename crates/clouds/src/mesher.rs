@@ -267,13 +267,18 @@ impl Mesher {
         (c[0] + self.chunks[0] * (c[1] + self.chunks[1] * c[2])) as usize
     }
 
-    /// Re-meshes `chunks`, in parallel.
+    /// Re-meshes `chunks`, in parallel, each into its old part's buffers.
     fn mesh_chunks(&mut self, chunks: &[usize]) {
+        let old: Vec<ChunkPart> = chunks
+            .iter()
+            .map(|&c| std::mem::take(&mut self.parts[c]))
+            .collect();
         let meshed: Vec<ChunkPart> = chunks
             .par_iter()
+            .zip(old)
             .map_init(
                 || vec![NO_NUMBER; PART_TABLE],
-                |table, &c| self.chunk_part(c, table),
+                |table, (&c, part)| self.chunk_part(c, table, part),
             )
             .collect();
         for (&c, part) in chunks.iter().zip(meshed) {
@@ -281,9 +286,10 @@ impl Mesher {
         }
     }
 
-    /// Marches chunk `chunk`'s cells, numbering its crossed edges in `numbers` (all
-    /// `NO_NUMBER` on entry, and again on return).
-    fn chunk_part(&self, chunk: usize, numbers: &mut [u32]) -> ChunkPart {
+    /// Marches chunk `chunk`'s cells into `part` (emptied first, its buffers kept),
+    /// numbering its crossed edges in `numbers` (all `NO_NUMBER` on entry, and again
+    /// on return).
+    fn chunk_part(&self, chunk: usize, numbers: &mut [u32], mut part: ChunkPart) -> ChunkPart {
         let cx = chunk as u32 % self.chunks[0];
         let cy = chunk as u32 / self.chunks[0] % self.chunks[1];
         let cz = chunk as u32 / (self.chunks[0] * self.chunks[1]);
@@ -291,7 +297,8 @@ impl Mesher {
         let lo = [cx * CHUNK, cy * CHUNK, cz * CHUNK];
         let hi = [0, 1, 2].map(|a| (lo[a] + CHUNK).min(cells[a]));
         let cases = table();
-        let mut part = ChunkPart::default();
+        part.keys.clear();
+        part.triangles.clear();
         let side = (CHUNK + 1) as usize;
         let slot = |p: [u32; 3], axis: usize| {
             let local = [0, 1, 2].map(|a| (p[a] - lo[a]) as usize);
@@ -456,11 +463,10 @@ impl Mesher {
         Ok(())
     }
 
-    /// The field's gradient at grid point `p` by central differences, times twice the
-    /// cell size (only its direction is used): one-sided at the grid's border, where
-    /// the neighbour is the point itself.
-    fn gradient(&self, p: [u32; 3]) -> Vec3 {
-        let i = self.index(p);
+    /// The field's gradient at grid point `p` (index `i`) by central differences,
+    /// times twice the cell size (only its direction is used): one-sided at the grid's
+    /// border, where the neighbour is the point itself.
+    fn gradient(&self, p: [u32; 3], i: usize) -> Vec3 {
         let strides = [1, self.dims[0], self.dims[0] * self.dims[1]].map(|s| s as usize);
         let diff = |a: usize| {
             let lo = if p[a] > 0 { i - strides[a] } else { i };
@@ -546,13 +552,14 @@ impl Mesher {
     /// and the normal against the gradient interpolated there.
     fn vertex(&self, key: EdgeKey) -> (Vec3, Vec3) {
         let (a, axis) = edge_of(key);
-        let mut b = a;
-        b[axis] += 1;
+        // The edge's upper point, without indexing an array by `axis` (which kept the
+        // point in memory, and each vertex waited on reloading it).
+        let b = [0, 1, 2].map(|k| a[k] + u32::from(axis == k));
         let (ia, ib) = (self.index(a), self.index(b));
         let (va, vb) = (self.values[ia], self.values[ib]);
         let t = ((self.threshold - va) / (vb - va)).clamp(0.0, 1.0);
         let position = self.position(a).lerp(self.position(b), t);
-        let gradient = self.gradient(a).lerp(self.gradient(b), t);
+        let gradient = self.gradient(a, ia).lerp(self.gradient(b, ib), t);
         (position, -gradient.normalize_or(Vec3::Y))
     }
 }
