@@ -130,16 +130,31 @@ vec4 intersect_box(vec3 lo, vec3 hi, vec3 o, vec3 d) {
     return vec4(n, t);
 }
 
+// The primitives as seen from a shaded point `from`: the terms of the shadow tests that
+// do not change from one light sample to the next (lavapipe does not hoist them out of
+// the sample loop itself): each primitive's first vector less `from` and, in w, a
+// sphere's radius squared or a plane's signed distance to `from`; a box's second
+// corner less `from`.
+vec4 seen_a[PRIMITIVES + 1u];
+vec3 seen_b[PRIMITIVES + 1u];
+
+void seen_from(vec3 from) {
+    for (uint k = 0u; k < PRIMITIVES; k++) {
+        vec4 a = primitive_a[k];
+        float w = k < SPHERES ? a.w * a.w : dot(a.xyz, from) - a.w;
+        seen_a[k] = vec4(a.xyz - from, w);
+        seen_b[k] = primitive_b[k].xyz - from;
+    }
+}
+
 // Whether a primitive lies between the two points. One loop per kind, each test
 // folded into the result without branching: on a CPU device the lanes of a SIMD
 // group then run one straight line of code per primitive (a branch on the kind, or an
-// early return, made lavapipe run every kind's test for every primitive).
+// early return, made lavapipe run every kind's test for every primitive). The terms
+// that depend only on `from` come from `seen_from`, set once a pixel.
 bool occluded(vec3 from, vec3 to) {
     vec3 delta = to - from;
     float distance = length(delta);
-    if (distance <= EPSILON) {
-        return false;
-    }
     vec3 d = delta / distance;
     const uint spheres = SPHERES;
     const uint planes = SPHERES + PLANES;
@@ -149,20 +164,20 @@ bool occluded(vec3 from, vec3 to) {
         // In the way when the closest point of the shadow ray to the centre lies
         // inside (no square root).
         vec4 s = primitive_a[k];
-        float along = clamp(dot(s.xyz - from, d), 0.0, distance);
+        float along = clamp(dot(seen_a[k].xyz, d), 0.0, distance);
         vec3 off = from + d * along - s.xyz;
-        blocked = blocked || dot(off, off) < s.w * s.w;
+        blocked = blocked || dot(off, off) < seen_a[k].w;
     }
     for (uint k = spheres; k < planes; k++) {
         // In the way only when the two points are on its two sides.
         vec4 q = primitive_a[k];
-        blocked = blocked || (dot(q.xyz, from) - q.w) * (dot(q.xyz, to) - q.w) < 0.0;
+        blocked = blocked || seen_a[k].w * (dot(q.xyz, to) - q.w) < 0.0;
     }
     vec3 inv = 1.0 / d;
     for (uint k = planes; k < boxes; k++) {
         // The slab test of `intersect`, distance only.
-        vec3 t0 = (primitive_a[k].xyz - from) * inv;
-        vec3 t1 = (primitive_b[k].xyz - from) * inv;
+        vec3 t0 = seen_a[k].xyz * inv;
+        vec3 t1 = seen_b[k] * inv;
         vec3 near = min(t0, t1);
         vec3 far = max(t0, t1);
         float t_near = max(max(near.x, near.y), near.z);
@@ -171,7 +186,8 @@ bool occluded(vec3 from, vec3 to) {
         bool hit = !(t_near > t_far || t_far <= EPSILON);
         blocked = blocked || (hit && t > 0.0 && t < distance - EPSILON);
     }
-    return blocked;
+    // Two points closer than EPSILON see each other (tested last, without a branch).
+    return blocked && distance > EPSILON;
 }
 
 vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
@@ -179,8 +195,13 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
     float total = p.ambient.w;
     if (total > 0.0) {
         vec3 from = point + normal * 1e-3;
-        for (uint k = 0u; k < p.counts.y; k++) {
-            vec3 q = pool[hash(p.counts.z ^ hash(pixel ^ hash(k))) % POOL].xyz;
+        seen_from(from);
+        // Read once: lavapipe reloads a uniform at every use, loop or not (5% of the
+        // frame, in the loop's bound and the hash).
+        uint samples = p.counts.y;
+        uint seed = p.counts.z;
+        for (uint k = 0u; k < samples; k++) {
+            vec3 q = pool[hash(seed ^ hash(pixel ^ hash(k))) % POOL].xyz;
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);
