@@ -5,6 +5,7 @@
 // staged through shared memory; the scene lit by points sampled along the bolt, with
 // shadow rays; tone mapping to packed RGBA8.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
 #include "bolt.glsl"
 
 // A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade four of its
@@ -14,7 +15,6 @@
 const uint TILE = 16u; // raytrace::TILE
 const uint HALF = TILE / 2u;
 layout(local_size_x = HALF, local_size_y = HALF) in;
-const uint INVOCATIONS = HALF * HALF;
 
 const uint BRUTE_FORCE = 1u;
 const uint SCENE = 2u;
@@ -72,9 +72,10 @@ layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
 vec4 primitive_a[PRIMITIVES + 1u];
 vec4 primitive_b[PRIMITIVES + 1u];
 
-// Segments staged at a time, four for each invocation.
-const uint BATCH = 256u;
-shared Segment staged[BATCH];
+// Segments staged at a time, shared out among the workgroup's subgroups (64 each on
+// lavapipe's 8 subgroups of 8 lanes, 256 on a GPU's 2 of 32): 16 KiB.
+const uint STAGED = 512u;
+shared Segment staged[STAGED];
 
 uint hash(uint v) {
     uint state = v * 747796405u + 2891336453u;
@@ -200,7 +201,8 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
         // frame, in the loop's bound and the hash).
         uint samples = p.counts.y;
         uint seed = p.counts.z;
-        for (uint k = 0u; k < samples; k++) {
+        uint k = 0u;
+        do {
             vec3 q = pool[hash(seed ^ hash(pixel ^ hash(k))) % POOL].xyz;
             vec3 to = q - from;
             float d2 = dot(to, to);
@@ -209,7 +211,8 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
             // on a CPU device, and the same sum.
             bool blocked = occluded(from, q);
             sum += c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
-        }
+            k++;
+        } while (k < samples);
     }
     float energy = sum * p.light_color.w * total / float(p.counts.y);
     return albedo * (p.ambient.xyz + p.light_color.xyz * energy);
@@ -310,22 +313,38 @@ void main() {
     bool brute = (FLAGS & BRUTE_FORCE) != 0u;
     uint begin = brute ? 0u : offsets[tile];
     uint end = brute ? p.size.w : offsets[tile + 1u];
-    for (uint base = begin; base < end; base += BATCH) {
-        for (uint j = gl_LocalInvocationIndex; j < BATCH; j += INVOCATIONS) {
-            uint k = base + j;
-            if (k < end) {
-                staged[j] = segments[brute ? k : indices[k]];
-            }
-        }
-        barrier();
-        uint n = min(BATCH, end - base);
-        for (uint m = 0u; m < n; m++) {
-            Segment s = staged[m];
-            for (uint q = 0u; q < 4u; q++) {
-                px[q].channel_glow += channel_glow(s, o, px[q].d, px[q].limit);
-            }
-        }
-        barrier();
+    // Each subgroup stages the tile's segments for itself, into its own share of the
+    // shared memory, and waits only for its own lanes: on lavapipe a workgroup
+    // barrier() suspends and resumes every SIMD group, which cost 6% of the frame, and
+    // a subgroup barrier next to nothing. Every loop tests its condition after its
+    // body: lavapipe runs one more, masked, pass of a loop that tests first.
+    uint share = STAGED / gl_NumSubgroups;
+    uint first = gl_SubgroupID * share;
+    if (begin < end) {
+        uint base = begin;
+        do {
+            uint n = min(share, end - base);
+            uint j = gl_SubgroupInvocationID;
+            do {
+                if (j < n) {
+                    uint k = base + j;
+                    staged[first + j] = segments[brute ? k : indices[k]];
+                }
+                j += gl_SubgroupSize;
+            } while (j < n);
+            subgroupMemoryBarrierShared();
+            subgroupBarrier();
+            uint m = 0u;
+            do {
+                Segment s = staged[first + m];
+                for (uint q = 0u; q < 4u; q++) {
+                    px[q].channel_glow += channel_glow(s, o, px[q].d, px[q].limit);
+                }
+                m++;
+            } while (m < n);
+            subgroupBarrier();
+            base += share;
+        } while (base < end);
     }
     finish(px[0]);
     finish(px[1]);
