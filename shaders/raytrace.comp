@@ -20,6 +20,9 @@ const uint BRUTE_FORCE = 1u;
 const uint SCENE = 2u;
 const uint SRGB = 4u;
 const uint EXPOSURE = 8u;
+// This dispatch's tiles hold no segment: the segment loop is left out (lavapipe would
+// run it once, masked, for each of them).
+const uint NO_SEGMENTS = 16u;
 const float EPSILON = 1e-3;
 
 layout(set = 0, binding = 0) uniform Params {
@@ -41,8 +44,8 @@ layout(set = 0, binding = 0) uniform Params {
 layout(constant_id = 0) const uint SPHERES = 0u;
 layout(constant_id = 1) const uint PLANES = 0u;
 layout(constant_id = 2) const uint BOXES = 0u;
-// BRUTE_FORCE | SCENE | SRGB | EXPOSURE: a constant too, as lavapipe runs both sides of
-// a branch on a uniform value.
+// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS: a constant too, as lavapipe runs
+// both sides of a branch on a uniform value.
 layout(constant_id = 3) const uint FLAGS = 0u;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
@@ -65,6 +68,11 @@ struct Primitive {
 const uint PRIMITIVES = SPHERES + PLANES + BOXES;
 layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
 layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
+// The tiles in dispatch order, those with segments first. A dispatch shades `count`
+// of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (a row of tiles,
+// as one dimension of a dispatch may be as short as 65535), the last row part empty.
+layout(set = 0, binding = 7) readonly buffer Order { uint order[]; };
+layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
 
 // The primitives' first two vectors, copied once per invocation (see main): lavapipe
 // reloads a buffer on every use, and the shadow loops use each primitive once a light
@@ -236,9 +244,9 @@ struct Pixel {
 };
 
 // Pixel `quarter` of this invocation: the same place in quarter 0 to 3 of the tile.
-Pixel start(uint quarter) {
+Pixel start(uvec2 tile, uint quarter) {
     Pixel px;
-    px.at = gl_WorkGroupID.xy * TILE + gl_LocalInvocationID.xy + HALF * uvec2(quarter & 1u, quarter >> 1u);
+    px.at = tile * TILE + gl_LocalInvocationID.xy + HALF * uvec2(quarter & 1u, quarter >> 1u);
     uint width = p.size.x;
     uint height = p.size.y;
     px.inside = px.at.x < width && px.at.y < height;
@@ -306,10 +314,15 @@ void main() {
         primitive_a[k] = primitives[k].a;
         primitive_b[k] = primitives[k].b;
     }
-    Pixel px[4] = Pixel[4](start(0u), start(1u), start(2u), start(3u));
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (group >= dispatch.count) {
+        return;
+    }
+    uint tile = order[dispatch.first + group];
+    uvec2 at = uvec2(tile % p.size.z, tile / p.size.z);
+    Pixel px[4] = Pixel[4](start(at, 0u), start(at, 1u), start(at, 2u), start(at, 3u));
 
     vec3 o = p.eye.xyz;
-    uint tile = gl_WorkGroupID.y * p.size.z + gl_WorkGroupID.x;
     bool brute = (FLAGS & BRUTE_FORCE) != 0u;
     uint begin = brute ? 0u : offsets[tile];
     uint end = brute ? p.size.w : offsets[tile + 1u];
@@ -320,7 +333,7 @@ void main() {
     // body: lavapipe runs one more, masked, pass of a loop that tests first.
     uint share = STAGED / gl_NumSubgroups;
     uint first = gl_SubgroupID * share;
-    if (begin < end) {
+    if ((FLAGS & NO_SEGMENTS) == 0u && begin < end) {
         uint base = begin;
         do {
             uint n = min(share, end - base);

@@ -1,8 +1,9 @@
 //! The lightning paper's renderer as a compute pass (`shaders/raytrace.comp`): the
 //! segments and their screen-tile lists go to storage buffers, the light pool and the
-//! scene's primitives to uniform buffers, one dispatch shades every pixel (a workgroup
+//! scene's primitives to uniform buffers, two dispatches shade every pixel (a workgroup
 //! of 8 x 8 invocations per 16 x 16 tile, four pixels an invocation, segments staged
-//! in shared memory), and the packed pixels come back to the host.
+//! in shared memory: first the tiles that segments reach, then, with the segment loop
+//! left out, the rest), and the packed pixels come back to the host.
 //! `raytrace::render` on the CPU is its reference.
 
 use std::cell::RefCell;
@@ -53,7 +54,9 @@ const BRUTE_FORCE: u32 = 1;
 const SCENE: u32 = 2;
 const SRGB: u32 = 4;
 const EXPOSURE: u32 = 8;
-const BINDINGS: u32 = 7;
+/// The dispatch's tiles hold no segment (the shader leaves its segment loop out).
+const NO_SEGMENTS: u32 = 16;
+const BINDINGS: u32 = 8;
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
 
 /// An image rendered on the GPU.
@@ -145,7 +148,8 @@ impl BoltTracer {
             .map(|b| (b, descriptor_type(b), stage))
             .collect();
         let set_layout = DescriptorSetLayout::new(device, &bindings)?;
-        let layout = PipelineLayout::new(device, &[&set_layout], 0, stage)?;
+        // The push constants: the dispatch's first tile in the tile order, and how many.
+        let layout = PipelineLayout::new(device, &[&set_layout], 8, stage)?;
         let tracer = Self {
             device: device.clone(),
             shader: ShaderModule::new(device, shaders::RAYTRACE_COMP)?,
@@ -167,8 +171,8 @@ impl BoltTracer {
     }
 
     /// The pipeline for `constants` (spheres, planes, boxes and flags), made the first
-    /// time and then warmed up on a 16 x 16 render of the same scene, so that
-    /// lavapipe's compile on first use stays out of the timed render.
+    /// time and then warmed up on a 16 x 16 render of the same scene that dispatches
+    /// it, so that lavapipe's compile on first use stays out of the timed render.
     fn pipeline(
         &self,
         constants: [u32; 4],
@@ -197,7 +201,7 @@ impl BoltTracer {
         } else {
             Method::Tiled
         };
-        self.render(&tiny, segments, method)?;
+        self.trace(&tiny, segments, method, Some(constants[3] & NO_SEGMENTS))?;
         Ok(pipeline)
     }
 
@@ -225,6 +229,18 @@ impl BoltTracer {
         params: &RenderParams,
         segments: &[TraceSegment],
         method: Method,
+    ) -> anyhow::Result<Traced> {
+        self.trace(params, segments, method, None)
+    }
+
+    /// `render`, or with `warm` a warm-up: every tile in one dispatch of the pipeline
+    /// with that `NO_SEGMENTS` bit (its image is not the render's).
+    fn trace(
+        &self,
+        params: &RenderParams,
+        segments: &[TraceSegment],
+        method: Method,
+        warm: Option<u32>,
     ) -> anyhow::Result<Traced> {
         params.validate(segments)?;
         let basis = params.camera.basis()?;
@@ -266,7 +282,31 @@ impl BoltTracer {
         if params.exposure.is_some() {
             flags |= EXPOSURE;
         }
-        let pipeline = self.pipeline([kinds[0], kinds[1], kinds[2], flags], params, segments)?;
+        // The tiles that segments reach, then the rest (brute force: every tile, in
+        // one dispatch with the segment loop), each run of them with its pipeline.
+        let tile_count = tiles.offsets.len() - 1;
+        let reached = |t: &usize| {
+            warm.is_some()
+                || method == Method::BruteForce
+                || tiles.offsets[*t] < tiles.offsets[t + 1]
+        };
+        let order: Vec<u32> = (0..tile_count)
+            .filter(reached)
+            .chain((0..tile_count).filter(|t| !reached(t)))
+            .map(|t| t as u32)
+            .collect();
+        let busy = (0..tile_count).filter(reached).count() as u32;
+        let runs = [
+            (0, busy, warm.unwrap_or(0)),
+            (busy, tile_count as u32 - busy, NO_SEGMENTS),
+        ];
+        let mut dispatches = Vec::new();
+        for (first, count, extra) in runs {
+            if count > 0 {
+                let constants = [kinds[0], kinds[1], kinds[2], flags | extra];
+                dispatches.push((first, count, self.pipeline(constants, params, segments)?));
+            }
+        }
         let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
         let uniforms = Params {
             eye: v4(params.camera.eye, 0.0),
@@ -313,6 +353,7 @@ impl BoltTracer {
                 &primitives,
                 vk::BufferUsageFlags::UNIFORM_BUFFER,
             )?,
+            self.upload("tile order", &order, STORAGE)?,
         ];
         let pixels = Buffer::new(
             &self.device,
@@ -336,7 +377,24 @@ impl BoltTracer {
             ],
         )?;
         let set = pool.allocate(&self.set_layout)?;
-        let bound = std::iter::once(&uniform).chain(&buffers).chain([&pixels]);
+        let [
+            segments_buffer,
+            offsets,
+            indices,
+            pool_buffer,
+            primitives_buffer,
+            order_buffer,
+        ] = &buffers;
+        let bound = [
+            &uniform,
+            segments_buffer,
+            offsets,
+            indices,
+            pool_buffer,
+            primitives_buffer,
+            &pixels,
+            order_buffer,
+        ];
         for (binding, buffer) in (0..).zip(bound) {
             pool.write_buffer(set, binding, descriptor_type(binding), buffer);
         }
@@ -348,9 +406,12 @@ impl BoltTracer {
             if let Some(q) = &timestamps {
                 r.write_timestamp(q, 0);
             }
-            r.bind_compute_pipeline(&pipeline);
-            r.bind_compute_set(&self.layout, 0, set);
-            r.dispatch(tiles.tiles_x, tiles.tiles_y, 1);
+            for (first, count, pipeline) in &dispatches {
+                r.bind_compute_pipeline(pipeline);
+                r.bind_compute_set(&self.layout, 0, set);
+                r.push_constants(&self.layout, &[*first, *count]);
+                r.dispatch(tiles.tiles_x, count.div_ceil(tiles.tiles_x), 1);
+            }
             if let Some(q) = &timestamps {
                 r.write_timestamp(q, 1);
             }
