@@ -25,7 +25,7 @@ const uint EXPOSURE = 8u;
 const uint NO_SEGMENTS = 16u;
 const float EPSILON = 1e-3;
 
-layout(set = 0, binding = 0) uniform Params {
+struct Params {
     vec4 eye;            // w: unused
     vec4 forward;        // w: tan(fovy / 2)
     vec4 right;          // w: aspect
@@ -37,7 +37,10 @@ layout(set = 0, binding = 0) uniform Params {
     uvec4 size;          // width, height, tiles_x, segment count
     uvec4 counts;        // y: light samples, z: seed
     vec4 tone;           // x: exposure
-} p;
+};
+layout(set = 0, binding = 0) uniform Given { Params given; };
+// The parameters, copied once at the top of `main` (as the primitives are, below).
+Params p;
 
 // The scene's primitives, sorted by kind: this many spheres, then planes, then boxes.
 // Specialization constants, so that the loops over them unroll (a pipeline per count).
@@ -69,16 +72,19 @@ const uint PRIMITIVES = SPHERES + PLANES + BOXES;
 layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
 layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
 // The tiles in dispatch order, those with segments first. A dispatch shades `count`
-// of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (a row of tiles,
-// as one dimension of a dispatch may be as short as 65535), the last row part empty.
+// of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (one row up to
+// 65535 tiles, the least a device allows a dimension), the last row part empty.
 layout(set = 0, binding = 7) readonly buffer Order { uint order[]; };
 layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
 
-// The primitives' first two vectors, copied once per invocation (see main): lavapipe
-// reloads a buffer on every use, and the shadow loops use each primitive once a light
-// sample (the copies took the paper's figure from 2181 to 1121 million instructions).
+// The primitives, copied once per invocation at the top of `main`: lavapipe reads a
+// buffer once for all lanes only in straight-line code at a constant index, and one
+// lane at a time inside any branch or loop, where the shadow tests use each primitive
+// once a light sample (the copies took the paper's figure from 2181 to 1121 million
+// instructions).
 vec4 primitive_a[PRIMITIVES + 1u];
 vec4 primitive_b[PRIMITIVES + 1u];
+vec3 primitive_albedo[PRIMITIVES + 1u];
 
 // Segments staged at a time, shared out among the workgroup's subgroups (64 each on
 // lavapipe's 8 subgroups of 8 lanes, 256 on a GPU's 2 of 32): 16 KiB.
@@ -205,13 +211,9 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
     if (total > 0.0) {
         vec3 from = point + normal * 1e-3;
         seen_from(from);
-        // Read once: lavapipe reloads a uniform at every use, loop or not (5% of the
-        // frame, in the loop's bound and the hash).
-        uint samples = p.counts.y;
-        uint seed = p.counts.z;
         uint k = 0u;
         do {
-            vec3 q = pool[hash(seed ^ hash(pixel ^ hash(k))) % POOL].xyz;
+            vec3 q = pool[hash(p.counts.z ^ hash(pixel ^ hash(k))) % POOL].xyz;
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);
@@ -220,7 +222,7 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
             bool blocked = occluded(from, q);
             sum += c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
             k++;
-        } while (k < samples);
+        } while (k < p.counts.y);
     }
     float energy = sum * p.light_color.w * total / float(p.counts.y);
     return albedo * (p.ambient.xyz + p.light_color.xyz * energy);
@@ -280,7 +282,7 @@ Pixel start(uvec2 tile, uint quarter) {
                 px.hit = true;
                 px.limit = h.w;
                 px.normal = dot(h.xyz, d) > 0.0 ? -h.xyz : h.xyz;
-                px.albedo = primitives[k].albedo.xyz;
+                px.albedo = primitive_albedo[k];
             }
         }
     }
@@ -310,14 +312,15 @@ void finish(Pixel px) {
 }
 
 void main() {
+    p = given;
     for (uint k = 0u; k < PRIMITIVES; k++) {
         primitive_a[k] = primitives[k].a;
         primitive_b[k] = primitives[k].b;
+        primitive_albedo[k] = primitives[k].albedo.xyz;
     }
-    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (group >= dispatch.count) {
-        return;
-    }
+    // Past the count, a workgroup shades the last tile again (the same pixels): an
+    // early return would put the rest of the shader inside a branch.
+    uint group = min(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, dispatch.count - 1u);
     uint tile = order[dispatch.first + group];
     uvec2 at = uvec2(tile % p.size.z, tile / p.size.z);
     Pixel px[4] = Pixel[4](start(at, 0u), start(at, 1u), start(at, 2u), start(at, 3u));

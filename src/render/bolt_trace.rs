@@ -57,6 +57,8 @@ const EXPOSURE: u32 = 8;
 /// The dispatch's tiles hold no segment (the shader leaves its segment loop out).
 const NO_SEGMENTS: u32 = 16;
 const BINDINGS: u32 = 8;
+/// Workgroups along one dimension of a dispatch that every device allows.
+const MAX_GROUPS: u32 = 65535;
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
 
 /// An image rendered on the GPU.
@@ -410,7 +412,8 @@ impl BoltTracer {
                 r.bind_compute_pipeline(pipeline);
                 r.bind_compute_set(&self.layout, 0, set);
                 r.push_constants(&self.layout, &[*first, *count]);
-                r.dispatch(tiles.tiles_x, count.div_ceil(tiles.tiles_x), 1);
+                let rows = count.div_ceil(MAX_GROUPS);
+                r.dispatch(count.div_ceil(rows), rows, 1);
             }
             if let Some(q) = &timestamps {
                 r.write_timestamp(q, 1);
