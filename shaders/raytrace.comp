@@ -70,12 +70,12 @@ struct Primitive {
 // primitives: a GLSL array cannot be empty.
 const uint PRIMITIVES = SPHERES + PLANES + BOXES;
 layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
-layout(set = 0, binding = 6) writeonly buffer Pixels { uint pixels[]; };
 // The tiles in dispatch order, those with segments first. A dispatch shades `count`
 // of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (one row up to
 // 65535 tiles, the least a device allows a dimension), the last row part empty.
-layout(set = 0, binding = 7) readonly buffer Order { uint order[]; };
+layout(set = 0, binding = 6) readonly buffer Order { uint order[]; };
 layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
+layout(set = 0, binding = 7) writeonly buffer Pixels { uint pixels[]; };
 
 // The primitives, copied once per invocation at the top of `main`: lavapipe reads a
 // buffer once for all lanes only in straight-line code at a constant index, and one

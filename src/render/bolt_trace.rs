@@ -379,24 +379,7 @@ impl BoltTracer {
             ],
         )?;
         let set = pool.allocate(&self.set_layout)?;
-        let [
-            segments_buffer,
-            offsets,
-            indices,
-            pool_buffer,
-            primitives_buffer,
-            order_buffer,
-        ] = &buffers;
-        let bound = [
-            &uniform,
-            segments_buffer,
-            offsets,
-            indices,
-            pool_buffer,
-            primitives_buffer,
-            &pixels,
-            order_buffer,
-        ];
+        let bound = std::iter::once(&uniform).chain(&buffers).chain([&pixels]);
         for (binding, buffer) in (0..).zip(bound) {
             pool.write_buffer(set, binding, descriptor_type(binding), buffer);
         }
