@@ -72,7 +72,8 @@ const uint PRIMITIVES = SPHERES + PLANES + BOXES;
 layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
 // The tiles in dispatch order, those with segments first. A dispatch shades `count`
 // of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (one row up to
-// 65535 tiles, the least a device allows a dimension), the last row part empty.
+// 65535 tiles, the least a device allows a dimension); the spare workgroups of the
+// last row shade the last tile again.
 layout(set = 0, binding = 6) readonly buffer Order { uint order[]; };
 layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
 layout(set = 0, binding = 7) writeonly buffer Pixels { uint pixels[]; };
