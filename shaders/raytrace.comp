@@ -73,7 +73,7 @@ layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVE
 // The tiles in dispatch order, those with segments first. A dispatch shades `count`
 // of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (one row up to
 // 65535 tiles, the least a device allows a dimension); the spare workgroups of the
-// last row shade the last tile again.
+// last row store nothing.
 layout(set = 0, binding = 6) readonly buffer Order { uint order[]; };
 layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
 layout(set = 0, binding = 7) writeonly buffer Pixels { uint pixels[]; };
@@ -246,13 +246,14 @@ struct Pixel {
     vec2 channel_glow;
 };
 
-// Pixel `quarter` of this invocation: the same place in quarter 0 to 3 of the tile.
-Pixel start(uvec2 tile, uint quarter) {
+// Pixel `quarter` of this invocation: the same place in quarter 0 to 3 of the tile
+// (of a spare workgroup's: never inside the image).
+Pixel start(uvec2 tile, uint quarter, bool spare) {
     Pixel px;
     px.at = tile * TILE + gl_LocalInvocationID.xy + HALF * uvec2(quarter & 1u, quarter >> 1u);
     uint width = p.size.x;
     uint height = p.size.y;
-    px.inside = px.at.x < width && px.at.y < height;
+    px.inside = !spare && px.at.x < width && px.at.y < height;
     float aspect = p.right.w;
     float tan_half = p.forward.w;
     float x = (2.0 * (float(px.at.x) + 0.5) / float(width) - 1.0) * aspect * tan_half;
@@ -319,12 +320,13 @@ void main() {
         primitive_b[k] = primitives[k].b;
         primitive_albedo[k] = primitives[k].albedo.xyz;
     }
-    // Past the count, a workgroup shades the last tile again (the same pixels): an
+    // A spare workgroup past the count works on the last tile but stores nothing: an
     // early return would put the rest of the shader inside a branch.
-    uint group = min(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, dispatch.count - 1u);
-    uint tile = order[dispatch.first + group];
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    bool spare = group >= dispatch.count;
+    uint tile = order[dispatch.first + min(group, dispatch.count - 1u)];
     uvec2 at = uvec2(tile % p.size.z, tile / p.size.z);
-    Pixel px[4] = Pixel[4](start(at, 0u), start(at, 1u), start(at, 2u), start(at, 3u));
+    Pixel px[4] = Pixel[4](start(at, 0u, spare), start(at, 1u, spare), start(at, 2u, spare), start(at, 3u, spare));
 
     vec3 o = p.eye.xyz;
     bool brute = (FLAGS & BRUTE_FORCE) != 0u;
@@ -336,7 +338,7 @@ void main() {
     // a subgroup barrier next to nothing. Every loop tests its condition after its
     // body: lavapipe runs one more, masked, pass of a loop that tests first.
     uint share = STAGED / gl_NumSubgroups;
-    uint first = gl_SubgroupID * share;
+    uint own = gl_SubgroupID * share;
     if ((FLAGS & NO_SEGMENTS) == 0u && begin < end) {
         uint base = begin;
         do {
@@ -345,7 +347,7 @@ void main() {
             do {
                 if (j < n) {
                     uint k = base + j;
-                    staged[first + j] = segments[brute ? k : indices[k]];
+                    staged[own + j] = segments[brute ? k : indices[k]];
                 }
                 j += gl_SubgroupSize;
             } while (j < n);
@@ -353,7 +355,7 @@ void main() {
             subgroupBarrier();
             uint m = 0u;
             do {
-                Segment s = staged[first + m];
+                Segment s = staged[own + m];
                 for (uint q = 0u; q < 4u; q++) {
                     px[q].channel_glow += channel_glow(s, o, px[q].d, px[q].limit);
                 }

@@ -287,17 +287,15 @@ impl BoltTracer {
         // The tiles that segments reach, then the rest (brute force: every tile, in
         // one dispatch with the segment loop), each run of them with its pipeline.
         let tile_count = tiles.offsets.len() - 1;
-        let reached = |t: &usize| {
+        let reached = |t: usize| {
             warm.is_some()
                 || method == Method::BruteForce
-                || tiles.offsets[*t] < tiles.offsets[t + 1]
+                || tiles.offsets[t] < tiles.offsets[t + 1]
         };
-        let order: Vec<u32> = (0..tile_count)
-            .filter(reached)
-            .chain((0..tile_count).filter(|t| !reached(t)))
-            .map(|t| t as u32)
-            .collect();
-        let busy = (0..tile_count).filter(reached).count() as u32;
+        let (mut order, rest): (Vec<u32>, Vec<u32>) =
+            (0..tile_count as u32).partition(|&t| reached(t as usize));
+        let busy = order.len() as u32;
+        order.extend(rest);
         let runs = [
             (0, busy, warm.unwrap_or(0)),
             (busy, tile_count as u32 - busy, NO_SEGMENTS),
