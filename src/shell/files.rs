@@ -70,11 +70,26 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// Writes a file that appears whole or not at all: `write` fills a temporary file of
 /// a unique name in the same folder, which is renamed onto `path` at the end
 /// (atomically, so two runs writing the same name never see a half file, and the last
-/// one wins) and removed on every error path.
+/// one wins) and removed on every error path. A `path` that is a device, a pipe or a
+/// socket (`/dev/stdout`, a FIFO) is written in place instead: a rename would replace
+/// the node itself with a file.
 pub fn write_atomic(
     path: &Path,
-    write: impl FnOnce(&mut BufWriter<tempfile::NamedTempFile>) -> anyhow::Result<()>,
+    write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
+    let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+    if special {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .with_context(|| format!("opening {}", path.display()))?;
+        let mut writer = BufWriter::new(file);
+        write(&mut writer).with_context(|| format!("writing {}", path.display()))?;
+        writer
+            .flush()
+            .with_context(|| format!("writing {}", path.display()))?;
+        return Ok(());
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -146,5 +161,23 @@ mod tests {
         // Pixels that do not fill the image are refused before any file is made.
         assert!(write_rgba(&dir.path().join("short.png"), 4, 4, &[0; 8]).is_err());
         assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_are_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let device = |p: &str| std::fs::metadata(p).unwrap().file_type().is_char_device();
+        write_rgba(Path::new("/dev/null"), 1, 1, &[0, 0, 0, 255]).unwrap();
+        assert!(device("/dev/null"));
+        if Path::new("/dev/full").exists() {
+            let error = write_rgba(Path::new("/dev/full"), 1, 1, &[0, 0, 0, 255])
+                .expect_err("a full device is an error");
+            assert!(
+                format!("{error:#}").contains("writing /dev/full"),
+                "{error:#}"
+            );
+            assert!(device("/dev/full"), "/dev/full is still the device");
+        }
     }
 }
