@@ -149,16 +149,17 @@ vec4 intersect_box(vec3 lo, vec3 hi, vec3 o, vec3 d) {
 // The primitives as seen from a shaded point `from`: the terms of the shadow tests that
 // do not change from one light sample to the next (lavapipe does not hoist them out of
 // the sample loop itself): each primitive's first vector less `from` and, in w, a
-// sphere's radius squared or a plane's signed distance to `from`; a box's second
-// corner less `from`.
+// sphere's squared distance from `from` less its radius squared, or a plane's signed
+// distance to `from`; a box's second corner less `from`.
 vec4 seen_a[PRIMITIVES + 1u];
 vec3 seen_b[PRIMITIVES + 1u];
 
 void seen_from(vec3 from) {
     for (uint k = 0u; k < PRIMITIVES; k++) {
         vec4 a = primitive_a[k];
-        float w = k < SPHERES ? a.w * a.w : dot(a.xyz, from) - a.w;
-        seen_a[k] = vec4(a.xyz - from, w);
+        vec3 centre = a.xyz - from;
+        float w = k < SPHERES ? dot(centre, centre) - a.w * a.w : dot(a.xyz, from) - a.w;
+        seen_a[k] = vec4(centre, w);
         seen_b[k] = primitive_b[k].xyz - from;
     }
 }
@@ -178,11 +179,13 @@ bool occluded(vec3 from, vec3 to) {
     bool blocked = false;
     for (uint k = 0u; k < spheres; k++) {
         // In the way when the closest point of the shadow ray to the centre lies
-        // inside (no square root).
-        vec4 s = primitive_a[k];
-        float along = clamp(dot(seen_a[k].xyz, d), 0.0, distance);
-        vec3 off = from + d * along - s.xyz;
-        blocked = blocked || dot(off, off) < seen_a[k].w;
+        // inside. With c the centre less `from`, t = c.d and `along` t clamped to the
+        // ray, that point's squared distance to the centre is
+        // |c|^2 - 2 along t + along^2: inside when |c|^2 - r^2 (from `seen_from`)
+        // + along (along - 2t) < 0, with no square root.
+        float t = dot(seen_a[k].xyz, d);
+        float along = clamp(t, 0.0, distance);
+        blocked = blocked || along * (along - 2.0 * t) + seen_a[k].w < 0.0;
     }
     for (uint k = spheres; k < planes; k++) {
         // In the way only when the two points are on its two sides.
@@ -199,8 +202,7 @@ bool occluded(vec3 from, vec3 to) {
         float t_near = max(max(near.x, near.y), near.z);
         float t_far = min(min(far.x, far.y), far.z);
         float t = t_near > EPSILON ? t_near : t_far;
-        bool hit = !(t_near > t_far || t_far <= EPSILON);
-        blocked = blocked || (hit && t > 0.0 && t < distance - EPSILON);
+        blocked = blocked || (t_near <= t_far && t_far > EPSILON && t < distance - EPSILON);
     }
     // Two points closer than EPSILON see each other (tested last, without a branch).
     return blocked && distance > EPSILON;

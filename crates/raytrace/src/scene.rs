@@ -188,7 +188,7 @@ impl Scene {
         })
     }
 
-    /// The paper's two-strike figure: a ground plane and three spheres.
+    /// The paper's two-strike figure: a ground plane, two spheres and a box.
     pub fn paper() -> Self {
         let grey = Vec3::splat(0.55);
         Self {
