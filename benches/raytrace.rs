@@ -6,6 +6,8 @@
 //! 45-frame growth animation, tiled on the GPU. GPU figures are timestamps of the
 //! dispatch, after a warm-up dispatch (lavapipe compiles shaders on first use).
 //!
+//! Brute force against tiled is also the median ratio of alternated pairs of renders.
+//!
 //! `cargo bench --bench raytrace [-- --runs N]`; prints Markdown for
 //! docs/PERFORMANCE.md.
 
@@ -52,6 +54,30 @@ fn gpu(
     Ok((median(times), warm.pairs))
 }
 
+/// The median over `runs` pairs of one `slow` render's time divided by one `fast`
+/// render's, the two alternated: steadier than a ratio of medians taken seconds apart
+/// on a noisy machine.
+fn paired_ratio(
+    tracer: &BoltTracer,
+    params: &RenderParams,
+    segments: &[TraceSegment],
+    (fast, slow): (Method, Method),
+    runs: usize,
+) -> anyhow::Result<f64> {
+    let ms = |method| -> anyhow::Result<f64> {
+        Ok(tracer
+            .render(params, segments, method)?
+            .gpu_ms
+            .unwrap_or(f64::NAN))
+    };
+    let mut ratios = Vec::new();
+    for _ in 0..runs {
+        let f = ms(fast)?;
+        ratios.push(ms(slow)? / f);
+    }
+    Ok(median(ratios))
+}
+
 fn cpu(
     params: &RenderParams,
     segments: &[TraceSegment],
@@ -85,6 +111,8 @@ fn main() -> anyhow::Result<()> {
     );
     let (tiled, tiled_pairs) = gpu(&tracer, &params, &segments, Method::Tiled, args.runs)?;
     let (brute, brute_pairs) = gpu(&tracer, &params, &segments, Method::BruteForce, 3)?;
+    let pairs = (Method::Tiled, Method::BruteForce);
+    let paired = paired_ratio(&tracer, &params, &segments, pairs, args.runs)?;
     let cpu_all = cpu(&params, &segments, Method::Tiled, None, 3)?;
     let cpu_one = cpu(&params, &segments, Method::BruteForce, Some(1), 1)?;
     let mut no_scene = params.clone();
@@ -96,6 +124,10 @@ fn main() -> anyhow::Result<()> {
     println!(
         "| brute-force compute | {brute:.1} | {:.1}x |",
         brute / tiled
+    );
+    println!(
+        "| brute force / tiled, median of {} alternated pairs | | {paired:.1}x |",
+        args.runs
     );
     println!(
         "| CPU reference, all threads (tiled) | {cpu_all:.1} | {:.1}x |",
