@@ -209,6 +209,34 @@ fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed_for_each_render() {
 }
 
 #[test]
+fn an_image_written_to_stdout_is_all_that_stdout_holds() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let out = raytrace_command(&[
+        "--scene",
+        "paper",
+        "--size",
+        "40x30",
+        "--repeat",
+        "2",
+        "--out",
+        "/dev/stdout",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let image = image::load_from_memory(&out.stdout).expect("stdout is one PNG");
+    assert_eq!((image.width(), image.height()), (40, 30));
+    assert!(
+        out.stdout.starts_with(b"\x89PNG"),
+        "nothing before the image"
+    );
+    assert!(out.stdout.ends_with(b"IEND\xaeB`\x82"), "nothing after it");
+    assert_eq!(stderr.matches("render_ms=").count(), 2, "{stderr}");
+    assert!(stderr.contains("/dev/stdout"), "{stderr}");
+}
+
+#[test]
 fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
     if !support::vulkan_available() {
         return;

@@ -264,18 +264,29 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     match args.animate {
         None => {
             check_parent(&args.out)?;
+            // An image written to stdout (`--out /dev/stdout`) is all that goes there:
+            // the render_ms lines and the path go to stderr instead.
+            let to_stdout = stdout::is_stdout(&args.out);
+            let report = |line: String| {
+                if to_stdout {
+                    stdout::note(line);
+                    Ok(())
+                } else {
+                    stdout::say(line)
+                }
+            };
             // Ctrl+C between repeats stops them; the last image is still written.
             let mut rgb = Vec::new();
             for _ in 0..args.repeat {
                 let (image, ms) = renderer.render(&params, &segments, method)?;
-                stdout::say(format!("render_ms={ms:.3}"))?;
+                report(format!("render_ms={ms:.3}"))?;
                 rgb = image;
                 if crate::shell::signals::stop_requested() {
                     break;
                 }
             }
             files::write_rgb(&args.out, params.width, params.height, &rgb)?;
-            stdout::say(args.out.display())?;
+            report(args.out.display().to_string())?;
             if crate::shell::signals::stop_requested() {
                 return Err(crate::shell::signals::Interrupted.into());
             }

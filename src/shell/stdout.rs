@@ -3,6 +3,7 @@
 //! exit 0. Any other failure (a full device) is an error, exit 1.
 
 use std::io::Write;
+use std::path::Path;
 
 /// Stdout was closed by its reader.
 #[derive(Debug, thiserror::Error)]
@@ -16,6 +17,29 @@ pub fn say(text: impl std::fmt::Display) -> anyhow::Result<()> {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(StdoutClosed.into()),
         Err(e) => Err(anyhow::anyhow!("writing to stdout: {e}")),
+    }
+}
+
+/// Whether `path` is this process's stdout: `/dev/stdout`, `/proc/self/fd/1`, or the
+/// file, pipe or terminal stdout goes to. An image written there must be the only
+/// thing on it, so the program's own lines then go to stderr.
+pub fn is_stdout(path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsFd;
+        use std::os::unix::fs::MetadataExt;
+        let Ok(fd) = std::io::stdout().as_fd().try_clone_to_owned() else {
+            return false;
+        };
+        match (std::fs::File::from(fd).metadata(), std::fs::metadata(path)) {
+            (Ok(out), Ok(target)) => out.dev() == target.dev() && out.ino() == target.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = path;
+        false
     }
 }
 
