@@ -222,8 +222,8 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
         // Each sample's point is read one sample ahead, and its pool index worked out
         // two ahead: the three chained hashes and the pool's one-lane-at-a-time reads
         // are long chains of latency, which the shadow test of the sample before
-        // then hides (the frame took 17% less; the reads past the last sample are
-        // never used).
+        // then hides (0.86x the frame time; the reads past the last sample are never
+        // used).
         vec3 next = pool[sample_index(pixel, 0u)].xyz;
         uint index = sample_index(pixel, 1u);
         uint k = 0u;
