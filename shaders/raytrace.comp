@@ -36,7 +36,7 @@ struct Params {
     vec4 ambient;        // w: total bolt length
     uvec4 size;          // width, height, tiles_x, segment count
     uvec4 counts;        // y: light samples, z: seed
-    vec4 tone;           // x: exposure
+    vec4 tone;           // x: exposure, y: 1 / light samples
 };
 layout(set = 0, binding = 0) uniform Given { Params given; };
 // The parameters, copied once at the top of `main` (as the primitives are, below).
@@ -208,9 +208,12 @@ bool occluded(vec3 from, vec3 to) {
     return blocked && distance > EPSILON;
 }
 
-// The pool index of light sample `k` of `pixel` (crates/raytrace/light.rs).
+// The pool index of light sample `k` of `pixel`, stratified: a place, picked by a
+// hash, in the k-th of the sample count's equal runs of the pool (crates/raytrace
+// light.rs computes it the same way, bit for bit).
 uint sample_index(uint pixel, uint k) {
-    return hash(p.counts.z ^ hash(pixel ^ hash(k))) % POOL;
+    uint place = k * POOL + hash(p.counts.z ^ hash(pixel ^ hash(k))) % POOL;
+    return min(uint(float(place) * p.tone.y), POOL - 1u);
 }
 
 vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {

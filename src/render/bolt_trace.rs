@@ -322,7 +322,12 @@ impl BoltTracer {
             ),
             size: [width, height, tiles.tiles_x, segments.len() as u32],
             counts: [0, params.light_samples, params.seed, 0],
-            tone: [params.exposure.unwrap_or(1.0), 0.0, 0.0, 0.0],
+            tone: [
+                params.exposure.unwrap_or(1.0),
+                1.0 / params.light_samples as f32,
+                0.0,
+                0.0,
+            ],
         };
         let mut uniform = Buffer::new(
             &self.device,
