@@ -60,9 +60,8 @@ impl Frame<'_> {
         let mut sum = 0.0f32;
         if self.sampler.total_length > 0.0 {
             let from = hit.point + hit.normal * 1e-3;
-            let per_sample = 1.0 / p.light_samples as f32;
             for k in 0..p.light_samples {
-                let q = self.sampler.sample(p.seed, pixel, k, per_sample);
+                let q = self.sampler.sample(p.seed, pixel, k, p.light_samples);
                 let to = q - from;
                 let d2 = to.dot(to);
                 let cos = hit.normal.dot(to) / d2.sqrt().max(1e-6);

@@ -85,17 +85,17 @@ impl LightSampler {
     /// pool is in order along the bolt, and sample k takes a place, picked by a hash of
     /// (seed, pixel, k), in the k-th of `samples` equal runs of it. Against picks from
     /// the whole pool this halves the noise's variance at 16 samples (docs/RAYTRACE.md);
-    /// 1024 samples take each point once. `per_sample` is `1 / samples`, worked out
-    /// once: the shader computes the same index bit for bit from it (a product and a
-    /// truncation are exact in Vulkan; a division need not be).
-    pub fn index(seed: u32, pixel: u32, k: u32, per_sample: f32) -> usize {
+    /// 1024 samples (the most; `k < samples`) take each point once. The shader
+    /// computes the same index bit for bit from the host's `1 / samples`: a product
+    /// and a truncation are exact in Vulkan, a division need not be.
+    pub fn index(seed: u32, pixel: u32, k: u32, samples: u32) -> usize {
         let place = k * POOL as u32 + hash(seed ^ hash(pixel ^ hash(k))) % POOL as u32;
-        ((place as f32 * per_sample) as usize).min(POOL - 1)
+        ((place as f32 * (1.0 / samples as f32)) as usize).min(POOL - 1)
     }
 
-    /// Sample `k` of a pixel's `1 / per_sample` for `seed`: a point on the bolt.
-    pub fn sample(&self, seed: u32, pixel: u32, k: u32, per_sample: f32) -> Vec3 {
-        self.pool[Self::index(seed, pixel, k, per_sample)]
+    /// Sample `k` of a pixel's `samples` for `seed`: a point on the bolt.
+    pub fn sample(&self, seed: u32, pixel: u32, k: u32, samples: u32) -> Vec3 {
+        self.pool[Self::index(seed, pixel, k, samples)]
     }
 }
 
@@ -128,10 +128,9 @@ mod tests {
     #[test]
     fn samples_are_stratified_along_the_pool() {
         for samples in [1u32, 3, 4, 16, 1000, 1024] {
-            let per_sample = 1.0 / samples as f32;
             for pixel in [0, 7, 123_456] {
                 for k in 0..samples {
-                    let i = LightSampler::index(5, pixel, k, per_sample);
+                    let i = LightSampler::index(5, pixel, k, samples);
                     let run = k as usize * POOL / samples as usize;
                     let next = ((k as usize + 1) * POOL).div_ceil(samples as usize);
                     assert!(
@@ -142,7 +141,7 @@ mod tests {
             }
         }
         let all: Vec<usize> = (0..POOL as u32)
-            .map(|k| LightSampler::index(0, 9, k, 1.0 / POOL as f32))
+            .map(|k| LightSampler::index(0, 9, k, POOL as u32))
             .collect();
         assert_eq!(all, (0..POOL).collect::<Vec<_>>());
     }
