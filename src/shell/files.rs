@@ -72,7 +72,9 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// (atomically, so two runs writing the same name never see a half file, and the last
 /// one wins) and removed on every error path. A `path` that is a device, a pipe or a
 /// socket (`/dev/stdout`, a FIFO) is written in place instead: a rename would replace
-/// the node itself with a file.
+/// the node itself with a file. A symbolic link is followed, as a shell's `>` does:
+/// the file it names is replaced, not the link (`/dev/stdout` redirected to a file
+/// had become a file in `/dev`).
 pub fn write_atomic(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
@@ -90,7 +92,9 @@ pub fn write_atomic(
             .with_context(|| format!("writing {}", path.display()))?;
         return Ok(());
     }
-    let dir = match path.parent() {
+    let resolved = std::fs::canonicalize(path);
+    let target = resolved.as_deref().unwrap_or(path);
+    let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
@@ -111,7 +115,7 @@ pub fn write_atomic(
         .into_inner()
         .map_err(|e| e.into_error())
         .with_context(|| format!("writing {}", path.display()))?;
-    file.persist(path)
+    file.persist(target)
         .map_err(|e| e.error)
         .with_context(|| format!("writing {}", path.display()))?;
     Ok(())
@@ -160,6 +164,20 @@ mod tests {
         );
         // Pixels that do not fill the image are refused before any file is made.
         assert!(write_rgba(&dir.path().join("short.png"), 4, 4, &[0; 8]).is_err());
+        assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_is_followed_not_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("real.png");
+        std::fs::write(&file, b"old").unwrap();
+        let link = dir.path().join("link.png");
+        std::os::unix::fs::symlink(&file, &link).unwrap();
+        write_rgba(&link, 1, 1, &[0, 0, 0, 255]).unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().is_symlink());
+        assert_eq!(image::open(&file).unwrap().width(), 1, "the file it names");
         assert!(leftovers(dir.path()).is_empty());
     }
 
