@@ -208,11 +208,13 @@ bool occluded(vec3 from, vec3 to) {
     return blocked && distance > EPSILON;
 }
 
-// The pool index of light sample `k` of `pixel`, stratified: a place, picked by a
-// hash, in the k-th of the sample count's equal runs of the pool (crates/raytrace
-// light.rs computes it the same way, bit for bit).
-uint sample_index(uint pixel, uint k) {
-    uint place = k * POOL + hash(p.counts.z ^ hash(pixel ^ hash(k))) % POOL;
+// The pool index of light sample `k` of a pixel whose hash is `base`, stratified: a
+// place in the k-th of the sample count's equal runs of the pool, at the fraction
+// base + k x (the golden ratio's) of the run, a Weyl sequence (crates/raytrace
+// light.rs computes it the same way, bit for bit). The top 10 bits of the sum are the
+// place in a run, as POOL is 2^10.
+uint sample_index(uint base, uint k) {
+    uint place = k * POOL + ((base + k * 2654435769u) >> 22u);
     return min(uint(float(place) * p.tone.y), POOL - 1u);
 }
 
@@ -223,17 +225,18 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
         vec3 from = point + normal * 1e-3;
         seen_from(from);
         // Each sample's point is read one sample ahead, and its pool index worked out
-        // two ahead: the three chained hashes and the pool's one-lane-at-a-time reads
+        // two ahead: the pool's one-lane-at-a-time reads and the index's arithmetic
         // are long chains of latency, which the shadow test of the sample before
-        // then hides (0.86x the frame time; the reads past the last sample are never
-        // used).
-        vec3 next = pool[sample_index(pixel, 0u)].xyz;
-        uint index = sample_index(pixel, 1u);
+        // then hides (0.94x the frame time; the reads past the last sample are never
+        // used). One hash a pixel: a hash a sample cost 7% of the frame.
+        uint base = hash(p.counts.z ^ hash(pixel));
+        vec3 next = pool[sample_index(base, 0u)].xyz;
+        uint index = sample_index(base, 1u);
         uint k = 0u;
         do {
             vec3 q = next;
             next = pool[index].xyz;
-            index = sample_index(pixel, k + 2u);
+            index = sample_index(base, k + 2u);
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);

@@ -18,8 +18,11 @@ pub fn unit_float(h: u32) -> f32 {
 }
 
 /// Points drawn along the bolt, stratified in proportion to length; each pixel picks
-/// its light samples among them by a hash of (seed, pixel, sample).
+/// its light samples among them from a hash of (seed, pixel).
 pub const POOL: usize = 1024;
+
+/// 2^32 over the golden ratio: the step of a pixel's Weyl sequence of places.
+const GOLDEN: u32 = 2_654_435_769;
 
 /// The cumulative lengths of the segments and the pool of points drawn from them.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -82,14 +85,17 @@ impl LightSampler {
     }
 
     /// The pool index of sample `k` of a pixel's `samples` for `seed`, stratified: the
-    /// pool is in order along the bolt, and sample k takes a place, picked by a hash of
-    /// (seed, pixel, k), in the k-th of `samples` equal runs of it. Against picks from
-    /// the whole pool this halves the noise's variance at 16 samples (docs/RAYTRACE.md);
+    /// pool is in order along the bolt, and sample k takes a place in the k-th of
+    /// `samples` equal runs of it: the fraction h + k x 2^32 / golden ratio of the run
+    /// (a Weyl sequence, whose places spread evenly), for the hash h of (seed, pixel).
+    /// Against picks from the whole pool this halves the noise's variance at 16
+    /// samples (docs/RAYTRACE.md);
     /// 1024 samples (the most; `k < samples`) take each point once. The shader
     /// computes the same index bit for bit from the host's `1 / samples`: a product
     /// and a truncation are exact in Vulkan, a division need not be.
     pub fn index(seed: u32, pixel: u32, k: u32, samples: u32) -> usize {
-        let place = k * POOL as u32 + hash(seed ^ hash(pixel ^ hash(k))) % POOL as u32;
+        let base = hash(seed ^ hash(pixel));
+        let place = k * POOL as u32 + (base.wrapping_add(k.wrapping_mul(GOLDEN)) >> 22);
         ((place as f32 * (1.0 / samples as f32)) as usize).min(POOL - 1)
     }
 
