@@ -148,64 +148,71 @@ vec4 intersect_box(vec3 lo, vec3 hi, vec3 o, vec3 d) {
 
 // The primitives as seen from a shaded point `from`: the terms of the shadow tests that
 // do not change from one light sample to the next (lavapipe does not hoist them out of
-// the sample loop itself): each primitive's first vector less `from` and, in w, a
-// sphere's squared distance from `from` less its radius squared, or a plane's signed
-// distance to `from`; a box's second corner less `from`.
+// the sample loop itself). A sphere's centre less `from` and, in w, its squared
+// distance from `from` less its radius squared; a plane's normal and, in w, its signed
+// distance to `from`; a box's centre less `from` and its half size.
 vec4 seen_a[PRIMITIVES + 1u];
 vec3 seen_b[PRIMITIVES + 1u];
 
 void seen_from(vec3 from) {
     for (uint k = 0u; k < PRIMITIVES; k++) {
         vec4 a = primitive_a[k];
-        vec3 centre = a.xyz - from;
-        float w = k < SPHERES ? dot(centre, centre) - a.w * a.w : dot(a.xyz, from) - a.w;
-        seen_a[k] = vec4(centre, w);
-        seen_b[k] = primitive_b[k].xyz - from;
+        vec3 b = primitive_b[k].xyz;
+        if (k < SPHERES) {
+            vec3 centre = a.xyz - from;
+            seen_a[k] = vec4(centre, dot(centre, centre) - a.w * a.w);
+        } else if (k < SPHERES + PLANES) {
+            seen_a[k] = vec4(a.xyz, dot(a.xyz, from) - a.w);
+        } else {
+            seen_a[k] = vec4((a.xyz + b) * 0.5 - from, 0.0);
+            seen_b[k] = (b - a.xyz) * 0.5;
+        }
     }
 }
 
-// Whether a primitive lies between the two points. One loop per kind, each test
-// folded into the result without branching: on a CPU device the lanes of a SIMD
-// group then run one straight line of code per primitive (a branch on the kind, or an
-// early return, made lavapipe run every kind's test for every primitive). The terms
-// that depend only on `from` come from `seen_from`, set once a pixel.
-bool occluded(vec3 from, vec3 to) {
-    vec3 delta = to - from;
-    float distance = length(delta);
-    vec3 d = delta / distance;
+// Whether a primitive meets the shadow ray from `from` (see `seen_from`) to
+// from + delta, of squared length `length2`, without a division or a square root: the
+// tests take the segment as it is, not as a direction and a distance. One loop per
+// kind, each test folded into the result without branching: on a CPU device the lanes
+// of a SIMD group then run one straight line of code per primitive (a branch on the
+// kind, or an early return, made lavapipe run every kind's test for every primitive).
+// crates/raytrace/src/scene.rs has the same tests (`Primitive::blocks`).
+bool occluded(vec3 delta, float length2) {
     const uint spheres = SPHERES;
     const uint planes = SPHERES + PLANES;
     const uint boxes = SPHERES + PLANES + BOXES;
     bool blocked = false;
     for (uint k = 0u; k < spheres; k++) {
-        // In the way when the closest point of the shadow ray to the centre lies
-        // inside. With c the centre less `from`, t = c.d and `along` t clamped to the
-        // ray, that point's squared distance to the centre is
-        // |c|^2 - 2 along t + along^2: inside when |c|^2 - r^2 (from `seen_from`)
-        // + along (along - 2t) < 0, with no square root.
-        float t = dot(seen_a[k].xyz, d);
-        float along = clamp(t, 0.0, distance);
-        blocked = blocked || along * (along - 2.0 * t) + seen_a[k].w < 0.0;
+        // The squared distance to the centre c of the point at s in [0, 1] along the
+        // segment, less r^2, is f(s) = length2 s^2 - 2 t s + (|c|^2 - r^2), t = c.delta:
+        // in the way when its least value on [0, 1] is negative. That is
+        // |c|^2 - r^2 - t^2 / length2 where t / length2 lies inside, else f at an end.
+        vec4 c = seen_a[k];
+        float t = dot(c.xyz, delta);
+        bool inner = t > 0.0 && t < length2;
+        blocked = blocked || (inner ? t * t > c.w * length2 : min(c.w, length2 - 2.0 * t + c.w) < 0.0);
     }
     for (uint k = spheres; k < planes; k++) {
-        // In the way only when the two points are on its two sides.
-        vec4 q = primitive_a[k];
-        blocked = blocked || seen_a[k].w * (dot(q.xyz, to) - q.w) < 0.0;
+        // In the way only when the two ends are on its two sides.
+        vec4 q = seen_a[k];
+        blocked = blocked || q.w * (q.w + dot(q.xyz, delta)) < 0.0;
     }
-    vec3 inv = 1.0 / d;
     for (uint k = planes; k < boxes; k++) {
-        // The slab test of `intersect`, distance only.
-        vec3 t0 = seen_a[k].xyz * inv;
-        vec3 t1 = seen_b[k] * inv;
-        vec3 near = min(t0, t1);
-        vec3 far = max(t0, t1);
-        float t_near = max(max(near.x, near.y), near.z);
-        float t_far = min(min(far.x, far.y), far.z);
-        float t = t_near > EPSILON ? t_near : t_far;
-        blocked = blocked || (t_near <= t_far && t_far > EPSILON && t < distance - EPSILON);
+        // Separating axes: the box's three and the segment's cross products with
+        // them, for the segment's midpoint m and half h, both relative to the
+        // box's centre (Ericson, Real-Time Collision Detection, 5.3.3).
+        vec3 h = delta * 0.5;
+        vec3 m = h - seen_a[k].xyz;
+        vec3 e = seen_b[k];
+        vec3 ah = abs(h);
+        bool apart = any(greaterThan(abs(m), e + ah));
+        apart = apart || abs(m.y * h.z - m.z * h.y) > e.y * ah.z + e.z * ah.y;
+        apart = apart || abs(m.z * h.x - m.x * h.z) > e.x * ah.z + e.z * ah.x;
+        apart = apart || abs(m.x * h.y - m.y * h.x) > e.x * ah.y + e.y * ah.x;
+        blocked = blocked || !apart;
     }
     // Two points closer than EPSILON see each other (tested last, without a branch).
-    return blocked && distance > EPSILON;
+    return blocked && length2 > EPSILON * EPSILON;
 }
 
 // The pool index of light sample `k` of a pixel whose hash is `base`, stratified: a
@@ -242,7 +249,7 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);
             // The shadow test runs for every lane, lit or not: cheaper than a branch
             // on a CPU device, and the same sum.
-            bool blocked = occluded(from, q);
+            bool blocked = occluded(to, d2);
             sum += c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
             k++;
         } while (k < p.counts.y);

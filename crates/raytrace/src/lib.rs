@@ -29,6 +29,7 @@ mod light;
 mod params;
 mod scene;
 mod segments;
+mod shadow;
 mod tiles;
 mod tone;
 

@@ -174,20 +174,6 @@ impl Scene {
         best
     }
 
-    /// Whether something lies between `from` and `to`.
-    pub fn occluded(&self, from: Vec3, to: Vec3) -> bool {
-        let delta = to - from;
-        let distance = delta.length();
-        if distance <= EPSILON {
-            return false;
-        }
-        let dir = delta / distance;
-        self.primitives.iter().any(|p| {
-            p.intersect(from, dir)
-                .is_some_and(|(t, _)| t < distance - EPSILON)
-        })
-    }
-
     /// The paper's two-strike figure: a ground plane, two spheres and a box.
     pub fn paper() -> Self {
         let grey = Vec3::splat(0.55);
@@ -265,13 +251,5 @@ mod tests {
             b.closest_point(Vec3::new(0.5, 3.0, 0.5)),
             Vec3::new(0.5, 1.0, 0.5)
         );
-    }
-
-    #[test]
-    fn shadows() {
-        let scene = Scene::paper();
-        let under_sphere = Vec3::new(-1.6, 0.0, 0.0);
-        assert!(scene.occluded(under_sphere + Vec3::Y * 0.001, Vec3::new(-1.6, 5.0, 0.0)));
-        assert!(!scene.occluded(Vec3::new(-4.0, 0.001, 4.0), Vec3::new(-4.0, 5.0, 4.0)));
     }
 }
