@@ -37,6 +37,8 @@ struct Params {
     uvec4 size;          // width, height, tiles_x, segment count
     uvec4 counts;        // y: light samples, z: seed
     vec4 tone;           // x: exposure, y: 1 / light samples
+    vec4 pool_origin;    // the packed pool's origin and step (crates/raytrace
+    vec4 pool_step;      // packed_pool.rs)
 };
 layout(set = 0, binding = 0) uniform Given { Params given; };
 // The parameters, copied once at the top of `main` (as the primitives are, below).
@@ -55,11 +57,18 @@ layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
 layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
 // POOL points drawn along the bolt in proportion to length (crates/raytrace/light.rs),
-// in a uniform block: lavapipe reads a lane's own index of one in straight-line code
-// and of a storage buffer one lane at a time (src/render/bolt_trace.rs); 1024 vec4 are
-// the 16 KiB every Vulkan device allows a uniform buffer.
+// in a uniform block (lavapipe reads a storage buffer one lane at a time, even at an
+// index every lane shares: src/render/bolt_trace.rs), a word a point: x and y in 11
+// bits and z in 10, steps across the pool's box (crates/raytrace/packed_pool.rs). A
+// pixel's points differ from lane to lane, so each word is a load a lane: one word
+// instead of three floats took 0.92x the frame time.
 const uint POOL = 1024u;
-layout(set = 0, binding = 4) uniform Pool { vec4 pool[POOL]; };
+layout(set = 0, binding = 4) uniform Pool { uvec4 pool[POOL / 4u]; };
+
+vec3 pool_point(uint i) {
+    uint w = pool[i >> 2u][i & 3u];
+    return p.pool_origin.xyz + p.pool_step.xyz * vec3(uvec3(w & 2047u, (w >> 11u) & 2047u, w >> 22u));
+}
 struct Primitive {
     vec4 a;      // sphere: centre, radius; plane: normal, offset; box: min
     vec4 b;      // box: max
@@ -237,12 +246,12 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
         // then hides (0.94x the frame time; the reads past the last sample are never
         // used). One hash a pixel: a hash a sample cost 7% of the frame.
         uint base = hash(p.counts.z ^ hash(pixel));
-        vec3 next = pool[sample_index(base, 0u)].xyz;
+        vec3 next = pool_point(sample_index(base, 0u));
         uint index = sample_index(base, 1u);
         uint k = 0u;
         do {
             vec3 q = next;
-            next = pool[index].xyz;
+            next = pool_point(index);
             index = sample_index(base, k + 2u);
             vec3 to = q - from;
             float d2 = dot(to, to);

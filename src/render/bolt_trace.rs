@@ -33,6 +33,8 @@ struct Params {
     size: [u32; 4],
     counts: [u32; 4],
     tone: [f32; 4],
+    pool_origin: [f32; 4],
+    pool_step: [f32; 4],
 }
 
 #[repr(C)]
@@ -132,11 +134,11 @@ fn primitive(p: &Primitive) -> GpuPrimitive {
     }
 }
 
-/// The sampler's pool as the shader's uniform block: always `POOL` points (zero for a
-/// bolt of no length, whose light the shader skips), padded to vec4.
-fn light_pool(sampler: &LightSampler) -> Vec<[f32; 4]> {
-    let mut pool: Vec<[f32; 4]> = sampler.pool.iter().map(|p| [p.x, p.y, p.z, 0.0]).collect();
-    pool.resize(POOL, [0.0; 4]);
+/// The sampler's packed pool as the shader's uniform block: always `POOL` words (zero
+/// for a bolt of no length, whose light the shader skips).
+fn light_pool(sampler: &LightSampler) -> Vec<u32> {
+    let mut pool = sampler.packed.words.clone();
+    pool.resize(POOL, 0);
     pool
 }
 
@@ -328,6 +330,8 @@ impl BoltTracer {
                 0.0,
                 0.0,
             ],
+            pool_origin: v4(sampler.packed.origin, 0.0),
+            pool_step: v4(sampler.packed.step, 0.0),
         };
         let mut uniform = Buffer::new(
             &self.device,

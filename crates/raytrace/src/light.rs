@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use crate::packed_pool::PackedPool;
 use crate::segments::TraceSegment;
 
 /// PCG's output hash of `v` (the shader's `hash`).
@@ -30,8 +31,11 @@ pub struct LightSampler {
     /// `cdf[i]` is the length of segments `0..=i` divided by the total.
     pub cdf: Vec<f32>,
     pub total_length: f32,
-    /// `POOL` points on the bolt (empty for a bolt of no length).
+    /// `POOL` points on the bolt (empty for a bolt of no length), each as `packed`
+    /// holds it: within half a packing step of the bolt.
     pub pool: Vec<Vec3>,
+    /// The pool as the shader reads it, a word a point.
+    pub packed: PackedPool,
 }
 
 impl LightSampler {
@@ -55,9 +59,10 @@ impl LightSampler {
             cdf: sums,
             total_length,
             pool: Vec::new(),
+            packed: PackedPool::default(),
         };
         if total_length > 0.0 {
-            sampler.pool = (0..POOL as u32)
+            let drawn: Vec<Vec3> = (0..POOL as u32)
                 .map(|j| {
                     let h = hash(seed ^ hash(j ^ 0x51ED_270B));
                     let u = (j as f32 + unit_float(h)) / POOL as f32;
@@ -65,6 +70,8 @@ impl LightSampler {
                     s.a + (s.b - s.a) * unit_float(hash(h))
                 })
                 .collect();
+            sampler.packed = PackedPool::pack(&drawn);
+            sampler.pool = (0..POOL).map(|i| sampler.packed.point(i)).collect();
         }
         sampler
     }
