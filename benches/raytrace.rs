@@ -7,6 +7,8 @@
 //! dispatch, after a warm-up dispatch (lavapipe compiles shaders on first use).
 //!
 //! Brute force against tiled is also the median ratio of alternated pairs of renders.
+//! The same three figures follow with `--shared-light` (4 light samples a pixel,
+//! shared in 2 x 2 quads: about the noise of the default 16 a pixel).
 //!
 //! `cargo bench --bench raytrace [-- --runs N]`; prints Markdown for
 //! docs/PERFORMANCE.md.
@@ -140,6 +142,24 @@ fn main() -> anyhow::Result<()> {
     println!(
         "| the paper: 302.87 s on one core | 302870 | {:.0}x |",
         302_870.0 / tiled
+    );
+    let mut shared = params.clone();
+    (shared.light_samples, shared.shared_light) = (4, true);
+    let (shared_tiled, _) = gpu(&tracer, &shared, &segments, Method::Tiled, args.runs)?;
+    let (shared_brute, _) = gpu(&tracer, &shared, &segments, Method::BruteForce, 3)?;
+    let shared_paired = paired_ratio(&tracer, &shared, &segments, pairs, args.runs)?;
+    println!(
+        "\n| 700x700, --shared-light (4 samples a pixel, shared in 2x2 quads) | ms | against tiled |"
+    );
+    println!("|---|---|---|");
+    println!("| tiled compute (GPU timestamps) | {shared_tiled:.1} | 1.0 |");
+    println!(
+        "| brute-force compute | {shared_brute:.1} | {:.1}x |",
+        shared_brute / shared_tiled
+    );
+    println!(
+        "| brute force / tiled, median of {} alternated pairs | | {shared_paired:.1}x |",
+        args.runs
     );
     println!(
         "\npixel-segment pairs: tiled {tiled_pairs}, brute force {brute_pairs} ({:.0}x fewer); channel and glow alone (--no-scene), tiled: {glow_only:.1} ms\n",

@@ -8,13 +8,13 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #include "bolt.glsl"
 
-// A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade four of its
-// pixels, one in each 8 x 8 quarter: every segment the tile stages in shared memory is
-// then read once for four pixels (lavapipe reads shared memory one lane at a time, and
-// those reads were most of the channel and glow's cost).
+// A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade a 2 x 2 quad of
+// its pixels: every segment the tile stages in shared memory is then read once for
+// four pixels (lavapipe reads shared memory one lane at a time, and those reads were
+// most of the channel and glow's cost), and with SHARED_LIGHT the quad's pixels share
+// their light estimates (crates/raytrace/src/quad.rs).
 const uint TILE = 16u; // raytrace::TILE
-const uint HALF = TILE / 2u;
-layout(local_size_x = HALF, local_size_y = HALF) in;
+layout(local_size_x = TILE / 2u, local_size_y = TILE / 2u) in;
 
 const uint BRUTE_FORCE = 1u;
 const uint SCENE = 2u;
@@ -23,6 +23,7 @@ const uint EXPOSURE = 8u;
 // This dispatch's tiles hold no segment: the segment loop is left out (lavapipe would
 // run it once, masked, for each of them).
 const uint NO_SEGMENTS = 16u;
+const uint SHARED_LIGHT = 32u;
 const float EPSILON = 1e-3;
 
 struct Params {
@@ -49,7 +50,7 @@ Params p;
 layout(constant_id = 0) const uint SPHERES = 0u;
 layout(constant_id = 1) const uint PLANES = 0u;
 layout(constant_id = 2) const uint BOXES = 0u;
-// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS: a constant too, as lavapipe runs
+// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT: a constant too, as lavapipe runs
 // both sides of a branch on a uniform value.
 layout(constant_id = 3) const uint FLAGS = 0u;
 
@@ -224,17 +225,19 @@ bool occluded(vec3 delta, float length2) {
     return blocked && length2 > EPSILON * EPSILON;
 }
 
-// The pool index of light sample `k` of a pixel whose hash is `base`, stratified: a
-// place in the k-th of the sample count's equal runs of the pool, at the fraction
-// base + k x (the golden ratio's) of the run, a Weyl sequence (crates/raytrace
-// light.rs computes it the same way, bit for bit). The top 10 bits of the sum are the
+// The pool index of light sample `k` of the pixel in `slot` of a quad whose hash is
+// `base`, stratified: a place in the k-th of the sample count's equal runs of the pool,
+// at the fraction base + (4k + slot) x (the golden ratio's) of the run, a Weyl
+// sequence (crates/raytrace light.rs computes it the same way, bit for bit). The top 10 bits of the sum are the
 // place in a run, as POOL is 2^10.
-uint sample_index(uint base, uint k) {
-    uint place = k * POOL + ((base + k * 2654435769u) >> 22u);
+uint sample_index(uint base, uint slot, uint k) {
+    uint place = k * POOL + ((base + (4u * k + slot) * 2654435769u) >> 22u);
     return min(uint(float(place) * p.tone.y), POOL - 1u);
 }
 
-vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
+// The sum of cos / (1 + distance^2) over the light samples of the pixel in `slot` of
+// `quad` that nothing shadows.
+float light_sum(vec3 point, vec3 normal, uint quad, uint slot) {
     float sum = 0.0;
     float total = p.ambient.w;
     if (total > 0.0) {
@@ -245,14 +248,14 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
         // are long chains of latency, which the shadow test of the sample before
         // then hides (0.94x the frame time; the reads past the last sample are never
         // used). One hash a pixel: a hash a sample cost 7% of the frame.
-        uint base = hash(p.counts.z ^ hash(pixel));
-        vec3 next = pool_point(sample_index(base, 0u));
-        uint index = sample_index(base, 1u);
+        uint base = hash(p.counts.z ^ hash(quad));
+        vec3 next = pool_point(sample_index(base, slot, 0u));
+        uint index = sample_index(base, slot, 1u);
         uint k = 0u;
         do {
             vec3 q = next;
             next = pool_point(index);
-            index = sample_index(base, k + 2u);
+            index = sample_index(base, slot, k + 2u);
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);
@@ -263,8 +266,7 @@ vec3 light(vec3 point, vec3 normal, vec3 albedo, uint pixel) {
             k++;
         } while (k < p.counts.y);
     }
-    float energy = sum * p.light_color.w * total / float(p.counts.y);
-    return albedo * (p.ambient.xyz + p.light_color.xyz * energy);
+    return sum;
 }
 
 float srgb(float c) {
@@ -272,23 +274,25 @@ float srgb(float c) {
 }
 
 // What one pixel needs through the shader: where it is, its ray, the scene's hit
-// along it (limit is infinite for none) and the channel and glow summed so far.
+// along it (limit is infinite for none: the primitive it hit, its normal and albedo)
+// and the channel and glow summed so far.
 struct Pixel {
     uvec2 at;
     bool inside;
     vec3 d;
     float limit;
     bool hit;
+    uint primitive;
     vec3 normal;
     vec3 albedo;
     vec2 channel_glow;
 };
 
-// Pixel `quarter` of this invocation: the same place in quarter 0 to 3 of the tile
-// (of a spare workgroup's: never inside the image).
-Pixel start(uvec2 tile, uint quarter, bool spare) {
+// Pixel `slot` of this invocation's quad: left to right, then top to bottom (of a
+// spare workgroup's: never inside the image).
+Pixel start(uvec2 tile, uint slot, bool spare) {
     Pixel px;
-    px.at = tile * TILE + gl_LocalInvocationID.xy + HALF * uvec2(quarter & 1u, quarter >> 1u);
+    px.at = tile * TILE + 2u * gl_LocalInvocationID.xy + uvec2(slot & 1u, slot >> 1u);
     uint width = p.size.x;
     uint height = p.size.y;
     px.inside = !spare && px.at.x < width && px.at.y < height;
@@ -301,6 +305,7 @@ Pixel start(uvec2 tile, uint quarter, bool spare) {
     px.d = d;
     px.limit = 1.0 / 0.0;
     px.hit = false;
+    px.primitive = 0u;
     px.normal = vec3(0.0);
     px.albedo = vec3(0.0);
     px.channel_glow = vec2(0.0);
@@ -321,6 +326,7 @@ Pixel start(uvec2 tile, uint quarter, bool spare) {
             if (h.w > 0.0 && (!px.hit || h.w < px.limit)) {
                 px.hit = true;
                 px.limit = h.w;
+                px.primitive = k;
                 px.normal = dot(h.xyz, d) > 0.0 ? -h.xyz : h.xyz;
                 px.albedo = primitive_albedo[k];
             }
@@ -329,15 +335,35 @@ Pixel start(uvec2 tile, uint quarter, bool spare) {
     return px;
 }
 
-// The pixel's colour (channel, glow and the lit scene), tone-mapped and stored.
-void finish(Pixel px) {
+// The light sum of a pixel (0 for one that sees no surface): its quad is itself
+// unless SHARED_LIGHT.
+float light_of(Pixel px, uint slot) {
+    float sum = 0.0;
+    if (px.hit) {
+        uint width = p.size.x;
+        bool sharing = (FLAGS & SHARED_LIGHT) != 0u;
+        uint quad = sharing ? (px.at.y >> 1u) * ((width + 1u) >> 1u) + (px.at.x >> 1u) : px.at.y * width + px.at.x;
+        sum = light_sum(p.eye.xyz + px.d * px.limit, px.normal, quad, sharing ? slot : 0u);
+    }
+    return sum;
+}
+
+// Whether two pixels see the same smooth surface (crates/raytrace quad.rs).
+bool same_surface(Pixel a, Pixel b) {
+    return a.hit && b.hit && a.primitive == b.primitive && dot(a.normal, b.normal) > 0.9;
+}
+
+// The pixel's colour (channel, glow and the lit scene, whose light sums per sample
+// are `mean`), tone-mapped and stored.
+void finish(Pixel px, float mean) {
     if (!px.inside) {
         return;
     }
     vec3 colour = p.channel_color.xyz * px.channel_glow.x + p.glow_color.xyz * px.channel_glow.y;
     uint index = px.at.y * p.size.x + px.at.x;
     if (px.hit) {
-        colour += light(p.eye.xyz + px.d * px.limit, px.normal, px.albedo, index);
+        float energy = mean * p.light_color.w * p.ambient.w;
+        colour += px.albedo * (p.ambient.xyz + p.light_color.xyz * energy);
     }
     if ((FLAGS & EXPOSURE) != 0u) {
         vec3 v = max(colour * p.tone.x, vec3(0.0));
@@ -403,8 +429,17 @@ void main() {
             base += share;
         } while (base < end);
     }
-    finish(px[0]);
-    finish(px[1]);
-    finish(px[2]);
-    finish(px[3]);
+    float sums[4] = float[4](light_of(px[0], 0u), light_of(px[1], 1u), light_of(px[2], 2u), light_of(px[3], 3u));
+    for (uint q = 0u; q < 4u; q++) {
+        // The mean of the sums of the quad's pixels on this one's surface, in slot
+        // order, as the CPU adds them; unshared, its own.
+        float sum = 0.0;
+        uint count = 0u;
+        for (uint m = 0u; m < 4u; m++) {
+            bool mate = (FLAGS & SHARED_LIGHT) != 0u ? same_surface(px[q], px[m]) : m == q;
+            sum += mate ? sums[m] : 0.0;
+            count += mate ? 1u : 0u;
+        }
+        finish(px[q], sum / float(max(count, 1u) * p.counts.y));
+    }
 }

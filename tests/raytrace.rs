@@ -100,7 +100,17 @@ fn the_compute_pass_matches_the_cpu_reference() {
     let mut glow_only = full.clone();
     glow_only.scene = None;
     glow_only.light_samples = 1;
-    for (name, params) in [("raytrace-glow", &glow_only), ("raytrace-scene", &full)] {
+    // Light shared in 2 x 2 quads, on an odd size: the last column and row of quads
+    // are half empty.
+    let mut shared = full.clone();
+    shared.shared_light = true;
+    shared.light_samples = 4;
+    (shared.width, shared.height) = (157, 93);
+    for (name, params) in [
+        ("raytrace-glow", &glow_only),
+        ("raytrace-scene", &full),
+        ("raytrace-shared", &shared),
+    ] {
         let gpu_image = gpu
             .tracer
             .render(params, &segments, Method::Tiled)

@@ -58,9 +58,14 @@ pub struct RaytraceArgs {
     /// sRGB-encode the output (else 8-bit linear, as the paper)
     #[arg(long)]
     pub srgb: bool,
-    /// Points on the bolt each lit pixel samples with a shadow ray
-    #[arg(long, value_name = "N", default_value_t = 16)]
-    pub light_samples: u32,
+    /// Points on the bolt each lit pixel samples with a shadow ray [default: 16, or 4
+    /// with --shared-light]
+    #[arg(long, value_name = "N")]
+    pub light_samples: Option<u32>,
+    /// Share each pixel's light with the pixels of its 2x2 quad on the same surface:
+    /// the noise of 16 samples a pixel from 4, in grain of 2x2 pixels
+    #[arg(long)]
+    pub shared_light: bool,
     /// Seed of the light samples and of the --scene paper bolts
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub seed: u32,
@@ -346,7 +351,10 @@ fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::
     params.scene = if args.no_scene { None } else { scene };
     params.exposure = args.exposure;
     params.srgb = args.srgb;
-    params.light_samples = args.light_samples;
+    params.light_samples = args
+        .light_samples
+        .unwrap_or(if args.shared_light { 4 } else { 16 });
+    params.shared_light = args.shared_light;
     params.seed = args.seed;
     Ok((params, bolts))
 }

@@ -58,6 +58,8 @@ const SRGB: u32 = 4;
 const EXPOSURE: u32 = 8;
 /// The dispatch's tiles hold no segment (the shader leaves its segment loop out).
 const NO_SEGMENTS: u32 = 16;
+/// Each pixel's light is shared in its 2 x 2 quad (`raytrace::shared_light`).
+const SHARED_LIGHT: u32 = 32;
 const BINDINGS: u32 = 8;
 /// Workgroups along one dimension of a dispatch that every device allows.
 const MAX_GROUPS: u32 = 65535;
@@ -285,6 +287,9 @@ impl BoltTracer {
         }
         if params.exposure.is_some() {
             flags |= EXPOSURE;
+        }
+        if params.shared_light && scene.is_some() {
+            flags |= SHARED_LIGHT;
         }
         // The tiles that segments reach, then the rest (brute force: every tile, in
         // one dispatch with the segment loop), each run of them with its pipeline.

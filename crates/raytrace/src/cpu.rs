@@ -8,6 +8,7 @@ use crate::camera::Basis;
 use crate::formulas::{channel, glow, glow_width, ray_segment};
 use crate::light::LightSampler;
 use crate::params::{RenderParams, TraceError};
+use crate::quad::{quad_slot, shared_light};
 use crate::scene::{Hit, Scene};
 use crate::segments::TraceSegment;
 use crate::tiles::{TILE, TileLists, bin};
@@ -29,9 +30,16 @@ struct Frame<'a> {
     sampler: LightSampler,
 }
 
+/// A pixel's part of the image before its quad shares the light: the channel and
+/// glow, and the surface it sees with its sum of light samples.
+struct Part {
+    colour: Vec3,
+    lit: Option<(Hit, f32)>,
+}
+
 impl Frame<'_> {
-    /// The linear colour of pixel (i, j), visiting the segments `visit`.
-    fn shade(&self, i: u32, j: u32, visit: impl Iterator<Item = usize>) -> Vec3 {
+    /// Pixel (i, j)'s part, visiting the segments `visit`.
+    fn shade(&self, i: u32, j: u32, visit: impl Iterator<Item = usize>) -> Part {
         let p = self.params;
         let origin = p.camera.eye;
         let dir = self.basis.ray(i, j, p.width, p.height);
@@ -47,21 +55,25 @@ impl Frame<'_> {
             channel_sum += channel(d, s.w);
             glow_sum += glow(d, glow_width(s.w));
         }
-        let mut colour = p.channel_color * channel_sum + p.glow_color * glow_sum;
-        if let (Some(hit), Some(scene)) = (hit, &p.scene) {
-            colour += self.light(scene, &hit, j * p.width + i);
+        let lit = hit.zip(p.scene.as_ref()).map(|(hit, scene)| {
+            let (quad, slot) = quad_slot(i, j, p.width, p.shared_light);
+            (hit, self.light_sum(scene, &hit, quad, slot))
+        });
+        Part {
+            colour: p.channel_color * channel_sum + p.glow_color * glow_sum,
+            lit,
         }
-        colour
     }
 
-    /// The surface colour at `hit`: ambient plus the bolt's light, sampled.
-    fn light(&self, scene: &Scene, hit: &Hit, pixel: u32) -> Vec3 {
+    /// The sum of cos / (1 + distance^2) over the pixel's light samples that nothing
+    /// shadows.
+    fn light_sum(&self, scene: &Scene, hit: &Hit, quad: u32, slot: u32) -> f32 {
         let p = self.params;
         let mut sum = 0.0f32;
         if self.sampler.total_length > 0.0 {
             let from = hit.point + hit.normal * 1e-3;
             for k in 0..p.light_samples {
-                let q = self.sampler.sample(p.seed, pixel, k, p.light_samples);
+                let q = self.sampler.sample(p.seed, quad, slot, k, p.light_samples);
                 let to = q - from;
                 let d2 = to.dot(to);
                 let cos = hit.normal.dot(to) / d2.sqrt().max(1e-6);
@@ -71,8 +83,43 @@ impl Frame<'_> {
                 sum += cos / (1.0 + d2);
             }
         }
-        let energy = sum * p.light_power * self.sampler.total_length / p.light_samples as f32;
+        sum
+    }
+
+    /// The surface colour of `hit`, whose quad's lit pixels are `mates` (in slot
+    /// order, itself among them): ambient plus the bolt's light.
+    fn surface(&self, scene: &Scene, hit: &Hit, mates: &[(Hit, f32)]) -> Vec3 {
+        let p = self.params;
+        let mean = shared_light(hit, mates, p.light_samples);
+        let energy = mean * p.light_power * self.sampler.total_length;
         hit.albedo * (scene.ambient + p.light_color * energy)
+    }
+
+    /// The colours of a row of quads (two rows of pixels, or the last one), from their
+    /// parts.
+    fn finish(&self, parts: &[Vec<Part>]) -> Vec<Vec3> {
+        let p = self.params;
+        let mut colours = Vec::with_capacity(parts.len() * p.width as usize);
+        for row in parts {
+            for (i, part) in row.iter().enumerate() {
+                let mut colour = part.colour;
+                if let (Some((hit, sum)), Some(scene)) = (&part.lit, &p.scene) {
+                    let mates: Vec<(Hit, f32)> = if p.shared_light {
+                        let x = i & !1;
+                        parts
+                            .iter()
+                            .flat_map(|r| r[x..(x + 2).min(r.len())].iter())
+                            .filter_map(|m| m.lit)
+                            .collect()
+                    } else {
+                        vec![(*hit, *sum)]
+                    };
+                    colour += self.surface(scene, hit, &mates);
+                }
+                colours.push(colour);
+            }
+        }
+        colours
     }
 }
 
@@ -100,22 +147,34 @@ pub fn render(
             params.height,
         )
     });
-    let row = |j: u32| -> Vec<u8> {
-        let mut out = Vec::with_capacity(params.width as usize * 3);
-        for i in 0..params.width {
-            let colour = match &tiles {
-                Some(t) => {
-                    let list = t.tile(i / TILE, j / TILE);
-                    frame.shade(i, j, list.iter().map(|&k| k as usize))
-                }
-                None => frame.shade(i, j, 0..segments.len()),
-            };
-            out.extend(encode(colour, params.exposure, params.srgb));
-        }
-        out
+    // A row of quads at a time: two rows of pixels, the last maybe one.
+    let band = |r: u32| -> Vec<u8> {
+        let parts: Vec<Vec<Part>> = (2 * r..(2 * r + 2).min(params.height))
+            .map(|j| {
+                (0..params.width)
+                    .map(|i| match &tiles {
+                        Some(t) => {
+                            let list = t.tile(i / TILE, j / TILE);
+                            frame.shade(i, j, list.iter().map(|&k| k as usize))
+                        }
+                        None => frame.shade(i, j, 0..segments.len()),
+                    })
+                    .collect()
+            })
+            .collect();
+        frame
+            .finish(&parts)
+            .into_iter()
+            .flat_map(|c| encode(c, params.exposure, params.srgb))
+            .collect()
     };
     let rows = |pool: &rayon::ThreadPool| -> Vec<Vec<u8>> {
-        pool.install(|| (0..params.height).into_par_iter().map(row).collect())
+        pool.install(|| {
+            (0..params.height.div_ceil(2))
+                .into_par_iter()
+                .map(band)
+                .collect()
+        })
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
@@ -178,6 +237,43 @@ mod tests {
         let brute = render(&p, &segments, Method::BruteForce, None).unwrap();
         let tiled = render(&p, &segments, Method::Tiled, None).unwrap();
         assert_eq!(brute, tiled);
+    }
+
+    /// Shared in quads, four samples a pixel come clearly closer to a converged render
+    /// than four of its own (at 700 x 700 the paper's figure comes about as close as
+    /// with sixteen of its own; at this size a quad spans more of the scene).
+    #[test]
+    fn shared_light_has_the_noise_of_four_times_the_samples() {
+        let mut p = params(90, 61);
+        p.scene = Some(Scene::paper());
+        let segments = [TraceSegment::new(
+            Vec3::new(0.3, 3.0, -1.0),
+            Vec3::new(-0.5, 1.2, 0.5),
+            0.02,
+        )];
+        let render_with = |samples: u32, shared: bool| {
+            let mut q = p.clone();
+            (q.light_samples, q.shared_light) = (samples, shared);
+            render(&q, &segments, Method::Tiled, None).unwrap()
+        };
+        let reference = render_with(1024, false);
+        let rms = |image: &[u8]| {
+            let sum: f64 = image
+                .iter()
+                .zip(&reference)
+                .map(|(&a, &b)| (f64::from(a) - f64::from(b)).powi(2))
+                .sum();
+            (sum / image.len() as f64).sqrt()
+        };
+        let (own_4, shared_4, own_16) = (
+            rms(&render_with(4, false)),
+            rms(&render_with(4, true)),
+            rms(&render_with(16, false)),
+        );
+        assert!(
+            shared_4 < own_4 * 0.8 && own_16 < shared_4,
+            "RMS error: 4 own {own_4:.2}, 4 shared {shared_4:.2}, 16 own {own_16:.2}"
+        );
     }
 
     #[test]

@@ -20,6 +20,10 @@ pub struct RenderParams {
     pub light_power: f32,
     /// Points on the bolt each lit pixel samples (shadow rays).
     pub light_samples: u32,
+    /// Each pixel's light is the mean of its 2 x 2 quad's estimates on the same
+    /// surface (crate::quad): about the noise of four times `light_samples`, in grain
+    /// of 2 x 2 pixels. Else (the default, as the paper) its own estimate alone.
+    pub shared_light: bool,
     pub seed: u32,
     /// `Some(E)`: a filmic curve of the exposed value instead of clamping.
     pub exposure: Option<f32>,
@@ -65,6 +69,7 @@ impl RenderParams {
             light_color: Vec3::new(0.8, 0.82, 1.0),
             light_power: 1.5,
             light_samples: 16,
+            shared_light: false,
             seed: 0,
             exposure: None,
             srgb: false,

@@ -32,6 +32,8 @@ pub struct Hit {
     /// Facing the ray.
     pub normal: Vec3,
     pub albedo: Vec3,
+    /// Which of the scene's primitives.
+    pub primitive: usize,
 }
 
 /// Rays closer than this to their origin do not hit (shadow rays start on surfaces).
@@ -154,7 +156,7 @@ impl Scene {
     /// The nearest surface along the ray.
     pub fn hit(&self, origin: Vec3, dir: Vec3) -> Option<Hit> {
         let mut best: Option<Hit> = None;
-        for p in &self.primitives {
+        for (primitive, p) in self.primitives.iter().enumerate() {
             if let Some((t, normal)) = p.intersect(origin, dir)
                 && best.is_none_or(|b| t < b.t)
             {
@@ -168,6 +170,7 @@ impl Scene {
                     point: origin + dir * t,
                     normal,
                     albedo: p.albedo(),
+                    primitive,
                 });
             }
         }
