@@ -8,7 +8,7 @@
 //!
 //! Brute force against tiled is also the median ratio of alternated pairs of renders.
 //! The same three figures follow with `--shared-light` (4 light samples a pixel,
-//! shared in 3 x 3 windows: less noise than the default 16 a pixel).
+//! shared in 2 x 2 quads: about the noise of the default 16 a pixel).
 //!
 //! `cargo bench --bench raytrace [-- --runs N]`; prints Markdown for
 //! docs/PERFORMANCE.md.
@@ -149,7 +149,7 @@ fn main() -> anyhow::Result<()> {
     let (shared_brute, _) = gpu(&tracer, &shared, &segments, Method::BruteForce, 3)?;
     let shared_paired = paired_ratio(&tracer, &shared, &segments, pairs, args.runs)?;
     println!(
-        "\n| 700x700, --shared-light (4 samples a pixel, shared in 3x3 windows) | ms | against tiled |"
+        "\n| 700x700, --shared-light (4 samples a pixel, shared in 2x2 quads) | ms | against tiled |"
     );
     println!("|---|---|---|");
     println!("| tiled compute (GPU timestamps) | {shared_tiled:.1} | 1.0 |");

@@ -11,12 +11,8 @@
 // A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade a 2 x 2 quad of
 // its pixels: every segment the tile stages in shared memory is then read once for
 // four pixels (lavapipe reads shared memory one lane at a time, and those reads were
-// most of the channel and glow's cost).
-//
-// With SHARED_LIGHT this is the first of two passes: it stores each pixel's channel,
-// glow, light sum and surface to `parts`, and the second (SHARE_PASS, a dispatch of
-// every tile) gives each pixel the mean light of its 3 x 3 window on the same surface
-// (crates/raytrace/src/share.rs), then tone-maps and stores it.
+// most of the channel and glow's cost), and with SHARED_LIGHT the quad's pixels share
+// their light estimates (crates/raytrace/src/quad.rs).
 const uint TILE = 16u; // raytrace::TILE
 layout(local_size_x = TILE / 2u, local_size_y = TILE / 2u) in;
 
@@ -28,9 +24,6 @@ const uint EXPOSURE = 8u;
 // run it once, masked, for each of them).
 const uint NO_SEGMENTS = 16u;
 const uint SHARED_LIGHT = 32u;
-const uint SHARE_PASS = 64u;
-// A pixel's surface where it sees none (`surface_key`).
-const uint NO_SURFACE = 0xFFFFFFFFu;
 const float EPSILON = 1e-3;
 
 struct Params {
@@ -57,8 +50,7 @@ Params p;
 layout(constant_id = 0) const uint SPHERES = 0u;
 layout(constant_id = 1) const uint PLANES = 0u;
 layout(constant_id = 2) const uint BOXES = 0u;
-// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT | SHARE_PASS: a
-// constant too, as lavapipe runs
+// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT: a constant too, as lavapipe runs
 // both sides of a branch on a uniform value.
 layout(constant_id = 3) const uint FLAGS = 0u;
 
@@ -95,9 +87,6 @@ layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVE
 layout(set = 0, binding = 6) readonly buffer Order { uint order[]; };
 layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
 layout(set = 0, binding = 7) writeonly buffer Pixels { uint pixels[]; };
-// Per pixel, between the passes of SHARED_LIGHT: channel, glow, light sum, and the
-// surface's key as bits.
-layout(set = 0, binding = 8) buffer Parts { vec4 parts[]; };
 
 // The primitives, copied once per invocation at the top of `main`: lavapipe reads a
 // buffer once for all lanes only in straight-line code at a constant index, and one
@@ -236,19 +225,19 @@ bool occluded(vec3 delta, float length2) {
     return blocked && length2 > EPSILON * EPSILON;
 }
 
-// The pool index of light sample `k` of a pixel whose hash is `base`, stratified: a
-// place in the k-th of the sample count's equal runs of the pool, at the fraction
-// base + k x (the golden ratio's) of the run, a Weyl sequence (crates/raytrace
-// light.rs computes it the same way, bit for bit). The top 10 bits of the sum are the
+// The pool index of light sample `k` of the pixel in `slot` of a quad whose hash is
+// `base`, stratified: a place in the k-th of the sample count's equal runs of the pool,
+// at the fraction base + (4k + slot) x (the golden ratio's) of the run, a Weyl
+// sequence (crates/raytrace light.rs computes it the same way, bit for bit). The top 10 bits of the sum are the
 // place in a run, as POOL is 2^10.
-uint sample_index(uint base, uint k) {
-    uint place = k * POOL + ((base + k * 2654435769u) >> 22u);
+uint sample_index(uint base, uint slot, uint k) {
+    uint place = k * POOL + ((base + (4u * k + slot) * 2654435769u) >> 22u);
     return min(uint(float(place) * p.tone.y), POOL - 1u);
 }
 
-// The sum of cos / (1 + distance^2) over the light samples of pixel `pixel` that
-// nothing shadows.
-float light_sum(vec3 point, vec3 normal, uint pixel) {
+// The sum of cos / (1 + distance^2) over the light samples of the pixel in `slot` of
+// `quad` that nothing shadows.
+float light_sum(vec3 point, vec3 normal, uint quad, uint slot) {
     float sum = 0.0;
     float total = p.ambient.w;
     if (total > 0.0) {
@@ -259,14 +248,14 @@ float light_sum(vec3 point, vec3 normal, uint pixel) {
         // are long chains of latency, which the shadow test of the sample before
         // then hides (0.94x the frame time; the reads past the last sample are never
         // used). One hash a pixel: a hash a sample cost 7% of the frame.
-        uint base = hash(p.counts.z ^ hash(pixel));
-        vec3 next = pool_point(sample_index(base, 0u));
-        uint index = sample_index(base, 1u);
+        uint base = hash(p.counts.z ^ hash(quad));
+        vec3 next = pool_point(sample_index(base, slot, 0u));
+        uint index = sample_index(base, slot, 1u);
         uint k = 0u;
         do {
             vec3 q = next;
             next = pool_point(index);
-            index = sample_index(base, k + 2u);
+            index = sample_index(base, slot, k + 2u);
             vec3 to = q - from;
             float d2 = dot(to, to);
             float c = dot(normal, to) / max(sqrt(d2), 1e-6);
@@ -346,32 +335,35 @@ Pixel start(uvec2 tile, uint slot, bool spare) {
     return px;
 }
 
-// The light sum of a pixel (0 for one that sees no surface).
-float light_of(Pixel px) {
+// The light sum of a pixel (0 for one that sees no surface): its quad is itself
+// unless SHARED_LIGHT.
+float light_of(Pixel px, uint slot) {
     float sum = 0.0;
     if (px.hit) {
-        sum = light_sum(p.eye.xyz + px.d * px.limit, px.normal, px.at.y * p.size.x + px.at.x);
+        uint width = p.size.x;
+        bool sharing = (FLAGS & SHARED_LIGHT) != 0u;
+        uint quad = sharing ? (px.at.y >> 1u) * ((width + 1u) >> 1u) + (px.at.x >> 1u) : px.at.y * width + px.at.x;
+        sum = light_sum(p.eye.xyz + px.d * px.limit, px.normal, quad, sharing ? slot : 0u);
     }
     return sum;
 }
 
-// The surface a pixel sees, as a number: its primitive and, on a box, which face (its
-// axis times 2, plus 1 facing +), as crates/raytrace share.rs numbers them.
-uint surface_key(Pixel px) {
-    vec3 n = px.normal;
-    vec3 a = abs(n);
-    uint face = a.x >= a.y && a.x >= a.z ? (n.x > 0.0 ? 1u : 0u) : a.y >= a.z ? (n.y > 0.0 ? 3u : 2u) : (n.z > 0.0 ? 5u : 4u);
-    return px.hit ? px.primitive * 8u + (px.primitive >= SPHERES + PLANES ? face : 0u) : NO_SURFACE;
+// Whether two pixels see the same smooth surface (crates/raytrace quad.rs).
+bool same_surface(Pixel a, Pixel b) {
+    return a.hit && b.hit && a.primitive == b.primitive && dot(a.normal, b.normal) > 0.9;
 }
 
-// The colour of the pixel at `at` from its channel and glow, and the albedo of the
-// surface it sees (`lit`) with its light sum per sample `mean`: tone-mapped and
-// stored.
-void store(uvec2 at, vec2 channel_glow, bool lit, vec3 albedo, float mean) {
-    vec3 colour = p.channel_color.xyz * channel_glow.x + p.glow_color.xyz * channel_glow.y;
-    if (lit) {
+// The pixel's colour (channel, glow and the lit scene, whose light sums per sample
+// are `mean`), tone-mapped and stored.
+void finish(Pixel px, float mean) {
+    if (!px.inside) {
+        return;
+    }
+    vec3 colour = p.channel_color.xyz * px.channel_glow.x + p.glow_color.xyz * px.channel_glow.y;
+    uint index = px.at.y * p.size.x + px.at.x;
+    if (px.hit) {
         float energy = mean * p.light_color.w * p.ambient.w;
-        colour += albedo * (p.ambient.xyz + p.light_color.xyz * energy);
+        colour += px.albedo * (p.ambient.xyz + p.light_color.xyz * energy);
     }
     if ((FLAGS & EXPOSURE) != 0u) {
         vec3 v = max(colour * p.tone.x, vec3(0.0));
@@ -382,49 +374,7 @@ void store(uvec2 at, vec2 channel_glow, bool lit, vec3 albedo, float mean) {
         colour = vec3(srgb(colour.r), srgb(colour.g), srgb(colour.b));
     }
     uvec3 bytes = uvec3(colour * 255.0 + 0.5);
-    pixels[at.y * p.size.x + at.x] = bytes.r | (bytes.g << 8u) | (bytes.b << 16u) | (255u << 24u);
-}
-
-// The pixel's light worked out; it is stored (its own light), or with SHARED_LIGHT
-// its part is, for the second pass.
-void finish(Pixel px) {
-    if (!px.inside) {
-        return;
-    }
-    float sum = light_of(px);
-    if ((FLAGS & SHARED_LIGHT) != 0u) {
-        parts[px.at.y * p.size.x + px.at.x] = vec4(px.channel_glow, sum, uintBitsToFloat(surface_key(px)));
-    } else {
-        store(px.at, px.channel_glow, px.hit, px.albedo, sum / float(p.counts.y));
-    }
-}
-
-// The second pass of SHARED_LIGHT for the pixel at `at`: the mean light sum of its
-// 3 x 3 window's pixels on its surface, rows top to bottom, each left to right (as
-// `shared_mean` in crates/raytrace share.rs).
-void share(uvec2 at) {
-    uint width = p.size.x;
-    uint height = p.size.y;
-    vec4 own = parts[at.y * width + at.x];
-    uint key = floatBitsToUint(own.w);
-    float sum = 0.0;
-    uint count = 0u;
-    if (key != NO_SURFACE) {
-        uint y = at.y == 0u ? 0u : at.y - 1u;
-        do {
-            uint x = at.x == 0u ? 0u : at.x - 1u;
-            do {
-                vec4 mate = parts[y * width + x];
-                bool same = floatBitsToUint(mate.w) == key;
-                sum += same ? mate.z : 0.0;
-                count += same ? 1u : 0u;
-                x++;
-            } while (x <= at.x + 1u && x < width);
-            y++;
-        } while (y <= at.y + 1u && y < height);
-    }
-    uint primitive = min(key >> 3u, PRIMITIVES);
-    store(at, own.xy, key != NO_SURFACE, primitive_albedo[primitive], sum / float(max(count, 1u) * p.counts.y));
+    pixels[index] = bytes.r | (bytes.g << 8u) | (bytes.b << 16u) | (255u << 24u);
 }
 
 void main() {
@@ -440,15 +390,6 @@ void main() {
     bool spare = group >= dispatch.count;
     uint tile = order[dispatch.first + min(group, dispatch.count - 1u)];
     uvec2 at = uvec2(tile % p.size.z, tile / p.size.z);
-    if ((FLAGS & SHARE_PASS) != 0u) {
-        for (uint slot = 0u; slot < 4u; slot++) {
-            uvec2 pixel = at * TILE + 2u * gl_LocalInvocationID.xy + uvec2(slot & 1u, slot >> 1u);
-            if (!spare && pixel.x < p.size.x && pixel.y < p.size.y) {
-                share(pixel);
-            }
-        }
-        return;
-    }
     Pixel px[4] = Pixel[4](start(at, 0u, spare), start(at, 1u, spare), start(at, 2u, spare), start(at, 3u, spare));
 
     vec3 o = p.eye.xyz;
@@ -488,8 +429,17 @@ void main() {
             base += share;
         } while (base < end);
     }
-    finish(px[0]);
-    finish(px[1]);
-    finish(px[2]);
-    finish(px[3]);
+    float sums[4] = float[4](light_of(px[0], 0u), light_of(px[1], 1u), light_of(px[2], 2u), light_of(px[3], 3u));
+    for (uint q = 0u; q < 4u; q++) {
+        // The mean of the sums of the quad's pixels on this one's surface, in slot
+        // order, as the CPU adds them; unshared, its own.
+        float sum = 0.0;
+        uint count = 0u;
+        for (uint m = 0u; m < 4u; m++) {
+            bool mate = (FLAGS & SHARED_LIGHT) != 0u ? same_surface(px[q], px[m]) : m == q;
+            sum += mate ? sums[m] : 0.0;
+            count += mate ? 1u : 0u;
+        }
+        finish(px[q], sum / float(max(count, 1u) * p.counts.y));
+    }
 }

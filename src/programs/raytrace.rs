@@ -62,8 +62,8 @@ pub struct RaytraceArgs {
     /// with --shared-light]
     #[arg(long, value_name = "N")]
     pub light_samples: Option<u32>,
-    /// Share each pixel's light with the pixels of its 3x3 window on the same surface:
-    /// with 4 samples a pixel, less noise than 16 of its own, smoothed over 3 pixels
+    /// Share each pixel's light with the pixels of its 2x2 quad on the same surface:
+    /// the noise of 16 samples a pixel from 4, in grain of 2x2 pixels
     #[arg(long)]
     pub shared_light: bool,
     /// Seed of the light samples and of the --scene paper bolts

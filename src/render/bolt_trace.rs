@@ -58,11 +58,9 @@ const SRGB: u32 = 4;
 const EXPOSURE: u32 = 8;
 /// The dispatch's tiles hold no segment (the shader leaves its segment loop out).
 const NO_SEGMENTS: u32 = 16;
-/// The first of two passes: each pixel's part goes to the parts buffer.
+/// Each pixel's light is shared in its 2 x 2 quad (`raytrace::shared_light`).
 const SHARED_LIGHT: u32 = 32;
-/// The second: each pixel's light shared in its 3 x 3 window (`raytrace::shared_mean`).
-const SHARE_PASS: u32 = 64;
-const BINDINGS: u32 = 9;
+const BINDINGS: u32 = 8;
 /// Workgroups along one dimension of a dispatch that every device allows.
 const MAX_GROUPS: u32 = 65535;
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -316,19 +314,6 @@ impl BoltTracer {
                 dispatches.push((first, count, self.pipeline(constants, params, segments)?));
             }
         }
-        // Shared light: a second pass over every tile, once the first has written
-        // every pixel's part.
-        let share_pass = dispatches.len();
-        if flags & SHARED_LIGHT != 0 {
-            let constants = [
-                kinds[0],
-                kinds[1],
-                kinds[2],
-                flags & !(BRUTE_FORCE | SHARED_LIGHT) | SHARE_PASS,
-            ];
-            let pipeline = self.pipeline(constants, params, segments)?;
-            dispatches.push((0, tile_count as u32, pipeline));
-        }
         let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
         let uniforms = Params {
             eye: v4(params.camera.eye, 0.0),
@@ -391,18 +376,6 @@ impl BoltTracer {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
-        let parts_size = if flags & SHARED_LIGHT != 0 {
-            u64::from(width) * u64::from(height) * 16
-        } else {
-            16
-        };
-        let parts = Buffer::new(
-            &self.device,
-            "raytrace light parts",
-            parts_size,
-            STORAGE,
-            MemoryLocation::GpuOnly,
-        )?;
         let pool = DescriptorPool::new(
             &self.device,
             1,
@@ -418,9 +391,7 @@ impl BoltTracer {
             ],
         )?;
         let set = pool.allocate(&self.set_layout)?;
-        let bound = std::iter::once(&uniform)
-            .chain(&buffers)
-            .chain([&pixels, &parts]);
+        let bound = std::iter::once(&uniform).chain(&buffers).chain([&pixels]);
         for (binding, buffer) in (0..).zip(bound) {
             pool.write_buffer(set, binding, descriptor_type(binding), buffer);
         }
@@ -432,10 +403,7 @@ impl BoltTracer {
             if let Some(q) = &timestamps {
                 r.write_timestamp(q, 0);
             }
-            for (n, (first, count, pipeline)) in dispatches.iter().enumerate() {
-                if n == share_pass {
-                    r.memory_barrier(Access::ComputeWrite, Access::ComputeRead);
-                }
+            for (first, count, pipeline) in &dispatches {
                 r.bind_compute_pipeline(pipeline);
                 r.bind_compute_set(&self.layout, 0, set);
                 r.push_constants(&self.layout, &[*first, *count]);

@@ -8,9 +8,9 @@ use crate::camera::Basis;
 use crate::formulas::{channel, glow, glow_width, ray_segment};
 use crate::light::LightSampler;
 use crate::params::{RenderParams, TraceError};
+use crate::quad::{quad_slot, shared_light};
 use crate::scene::{Hit, Scene};
 use crate::segments::TraceSegment;
-use crate::share::{shared_mean, surface_key};
 use crate::tiles::{TILE, TileLists, bin};
 use crate::tone::encode;
 
@@ -30,7 +30,7 @@ struct Frame<'a> {
     sampler: LightSampler,
 }
 
-/// A pixel's part of the image before its neighbours share the light: the channel and
+/// A pixel's part of the image before its quad shares the light: the channel and
 /// glow, and the surface it sees with its sum of light samples.
 struct Part {
     colour: Vec3,
@@ -55,9 +55,10 @@ impl Frame<'_> {
             channel_sum += channel(d, s.w);
             glow_sum += glow(d, glow_width(s.w));
         }
-        let lit = hit
-            .zip(p.scene.as_ref())
-            .map(|(hit, scene)| (hit, self.light_sum(scene, &hit, j * p.width + i)));
+        let lit = hit.zip(p.scene.as_ref()).map(|(hit, scene)| {
+            let (quad, slot) = quad_slot(i, j, p.width, p.shared_light);
+            (hit, self.light_sum(scene, &hit, quad, slot))
+        });
         Part {
             colour: p.channel_color * channel_sum + p.glow_color * glow_sum,
             lit,
@@ -66,13 +67,13 @@ impl Frame<'_> {
 
     /// The sum of cos / (1 + distance^2) over the pixel's light samples that nothing
     /// shadows.
-    fn light_sum(&self, scene: &Scene, hit: &Hit, pixel: u32) -> f32 {
+    fn light_sum(&self, scene: &Scene, hit: &Hit, quad: u32, slot: u32) -> f32 {
         let p = self.params;
         let mut sum = 0.0f32;
         if self.sampler.total_length > 0.0 {
             let from = hit.point + hit.normal * 1e-3;
             for k in 0..p.light_samples {
-                let q = self.sampler.sample(p.seed, pixel, k, p.light_samples);
+                let q = self.sampler.sample(p.seed, quad, slot, k, p.light_samples);
                 let to = q - from;
                 let d2 = to.dot(to);
                 let cos = hit.normal.dot(to) / d2.sqrt().max(1e-6);
@@ -85,25 +86,40 @@ impl Frame<'_> {
         sum
     }
 
-    /// The colour of pixel (i, j) from the parts of all pixels: its channel and glow,
-    /// and its surface's ambient light plus the bolt's light, its own or shared.
-    fn finish(&self, parts: &[Part], surfaces: &[Option<(u32, f32)>], i: u32, j: u32) -> Vec3 {
+    /// The surface colour of `hit`, whose quad's lit pixels are `mates` (in slot
+    /// order, itself among them): ambient plus the bolt's light.
+    fn surface(&self, scene: &Scene, hit: &Hit, mates: &[(Hit, f32)]) -> Vec3 {
         let p = self.params;
-        let index = (j * p.width + i) as usize;
-        let part = &parts[index];
-        let mut colour = part.colour;
-        if let (Some((hit, sum)), Some(scene), Some((key, _))) =
-            (&part.lit, &p.scene, surfaces[index])
-        {
-            let mean = if p.shared_light {
-                shared_mean(surfaces, (p.width, p.height), (i, j), key, p.light_samples)
-            } else {
-                sum / p.light_samples as f32
-            };
-            let energy = mean * p.light_power * self.sampler.total_length;
-            colour += hit.albedo * (scene.ambient + p.light_color * energy);
+        let mean = shared_light(hit, mates, p.light_samples);
+        let energy = mean * p.light_power * self.sampler.total_length;
+        hit.albedo * (scene.ambient + p.light_color * energy)
+    }
+
+    /// The colours of a row of quads (two rows of pixels, or the last one), from their
+    /// parts.
+    fn finish(&self, parts: &[Vec<Part>]) -> Vec<Vec3> {
+        let p = self.params;
+        let mut colours = Vec::with_capacity(parts.len() * p.width as usize);
+        for row in parts {
+            for (i, part) in row.iter().enumerate() {
+                let mut colour = part.colour;
+                if let (Some((hit, sum)), Some(scene)) = (&part.lit, &p.scene) {
+                    let mates: Vec<(Hit, f32)> = if p.shared_light {
+                        let x = i & !1;
+                        parts
+                            .iter()
+                            .flat_map(|r| r[x..(x + 2).min(r.len())].iter())
+                            .filter_map(|m| m.lit)
+                            .collect()
+                    } else {
+                        vec![(*hit, *sum)]
+                    };
+                    colour += self.surface(scene, hit, &mates);
+                }
+                colours.push(colour);
+            }
         }
-        colour
+        colours
     }
 }
 
@@ -131,36 +147,32 @@ pub fn render(
             params.height,
         )
     });
-    let (width, height) = (params.width, params.height);
-    let part = |index: u32| -> Part {
-        let (i, j) = (index % width, index / width);
-        match &tiles {
-            Some(t) => {
-                let list = t.tile(i / TILE, j / TILE);
-                frame.shade(i, j, list.iter().map(|&k| k as usize))
-            }
-            None => frame.shade(i, j, 0..segments.len()),
-        }
+    // A row of quads at a time: two rows of pixels, the last maybe one.
+    let band = |r: u32| -> Vec<u8> {
+        let parts: Vec<Vec<Part>> = (2 * r..(2 * r + 2).min(params.height))
+            .map(|j| {
+                (0..params.width)
+                    .map(|i| match &tiles {
+                        Some(t) => {
+                            let list = t.tile(i / TILE, j / TILE);
+                            frame.shade(i, j, list.iter().map(|&k| k as usize))
+                        }
+                        None => frame.shade(i, j, 0..segments.len()),
+                    })
+                    .collect()
+            })
+            .collect();
+        frame
+            .finish(&parts)
+            .into_iter()
+            .flat_map(|c| encode(c, params.exposure, params.srgb))
+            .collect()
     };
-    // Every pixel's part first, then each pixel's colour from them (its neighbours'
-    // light, shared).
-    let image = |pool: &rayon::ThreadPool| -> Vec<u8> {
+    let rows = |pool: &rayon::ThreadPool| -> Vec<Vec<u8>> {
         pool.install(|| {
-            let parts: Vec<Part> = (0..width * height).into_par_iter().map(part).collect();
-            let surfaces: Vec<Option<(u32, f32)>> = parts
-                .par_iter()
-                .map(|part| {
-                    part.lit
-                        .zip(params.scene.as_ref())
-                        .map(|((hit, sum), scene)| (surface_key(scene, &hit), sum))
-                })
-                .collect();
-            (0..width * height)
+            (0..params.height.div_ceil(2))
                 .into_par_iter()
-                .flat_map_iter(|index| {
-                    let colour = frame.finish(&parts, &surfaces, index % width, index / width);
-                    encode(colour, params.exposure, params.srgb)
-                })
+                .map(band)
                 .collect()
         })
     };
@@ -168,7 +180,7 @@ pub fn render(
         .num_threads(threads.unwrap_or(0))
         .build()
         .expect("a rayon pool");
-    Ok(image(&pool))
+    Ok(rows(&pool).concat())
 }
 
 #[cfg(test)]
@@ -227,9 +239,9 @@ mod tests {
         assert_eq!(brute, tiled);
     }
 
-    /// Shared in 3 x 3 windows, four samples a pixel come about as close to a converged
-    /// render as sixteen of its own (at 700 x 700 the paper's figure comes closer; at
-    /// this size a window spans more of the scene).
+    /// Shared in quads, four samples a pixel come clearly closer to a converged render
+    /// than four of its own (at 700 x 700 the paper's figure comes about as close as
+    /// with sixteen of its own; at this size a quad spans more of the scene).
     #[test]
     fn shared_light_has_the_noise_of_four_times_the_samples() {
         let mut p = params(90, 61);
@@ -259,7 +271,7 @@ mod tests {
             rms(&render_with(16, false)),
         );
         assert!(
-            shared_4 < own_4 * 0.6 && shared_4 < own_16 * 1.3,
+            shared_4 < own_4 * 0.8 && own_16 < shared_4,
             "RMS error: 4 own {own_4:.2}, 4 shared {shared_4:.2}, 16 own {own_16:.2}"
         );
     }

@@ -91,24 +91,27 @@ impl LightSampler {
         lo.min(self.cdf.len().saturating_sub(1))
     }
 
-    /// The pool index of sample `k` of a pixel's `samples` for `seed`, stratified: the
-    /// pool is in order along the bolt, and sample k takes a place in the k-th of
-    /// `samples` equal runs of it: the fraction h + k x 2^32 / golden ratio of the run
-    /// (a Weyl sequence, whose places spread evenly), for the hash h of (seed, pixel).
-    /// Against picks from the whole pool this halves the noise's variance at 16
-    /// samples (docs/RAYTRACE.md); 1024 samples (the most; `k < samples`) take each
-    /// point once. The shader computes the same index bit for bit from the host's
-    /// `1 / samples`: a product and a truncation are exact in Vulkan, a division need
-    /// not be.
-    pub fn index(seed: u32, pixel: u32, k: u32, samples: u32) -> usize {
-        let base = hash(seed ^ hash(pixel));
-        let place = k * POOL as u32 + (base.wrapping_add(k.wrapping_mul(GOLDEN)) >> 22);
+    /// The pool index of sample `k` of `samples` for the pixel in `slot` of `quad`
+    /// (crate::quad), for `seed`, stratified: the pool is in order along the bolt, and
+    /// sample k takes a place in the k-th of `samples` equal runs of it, at the fraction
+    /// h + (4k + slot) x 2^32 / golden ratio of the run, for the hash h of (seed,
+    /// quad): a Weyl sequence, whose places spread evenly, so that the four pixels of a
+    /// quad put their samples of a run at four well-spread places, and each alone still
+    /// has samples anywhere in every run. Against picks from the whole pool this halves
+    /// the noise's variance at 16 samples (docs/RAYTRACE.md); 1024 samples (the most;
+    /// `k < samples`) take each point once. The shader computes the same index bit for
+    /// bit from the host's `1 / samples`: a product and a truncation are exact in
+    /// Vulkan, a division need not be.
+    pub fn index(seed: u32, quad: u32, slot: u32, k: u32, samples: u32) -> usize {
+        let base = hash(seed ^ hash(quad));
+        let step = (4 * k + slot).wrapping_mul(GOLDEN);
+        let place = k * POOL as u32 + (base.wrapping_add(step) >> 22);
         ((place as f32 * (1.0 / samples as f32)) as usize).min(POOL - 1)
     }
 
-    /// Sample `k` of a pixel's `samples` for `seed`: a point on the bolt.
-    pub fn sample(&self, seed: u32, pixel: u32, k: u32, samples: u32) -> Vec3 {
-        self.pool[Self::index(seed, pixel, k, samples)]
+    /// Sample `k` of `samples` for the pixel in `slot` of `quad`: a point on the bolt.
+    pub fn sample(&self, seed: u32, quad: u32, slot: u32, k: u32, samples: u32) -> Vec3 {
+        self.pool[Self::index(seed, quad, slot, k, samples)]
     }
 }
 
@@ -141,9 +144,9 @@ mod tests {
     #[test]
     fn samples_are_stratified_along_the_pool() {
         for samples in [1u32, 3, 4, 16, 1000, 1024] {
-            for pixel in [0, 7, 123_456] {
+            for (quad, slot) in [(0, 0), (7, 3), (123_456, 1)] {
                 for k in 0..samples {
-                    let i = LightSampler::index(5, pixel, k, samples);
+                    let i = LightSampler::index(5, quad, slot, k, samples);
                     let run = k as usize * POOL / samples as usize;
                     let next = ((k as usize + 1) * POOL).div_ceil(samples as usize);
                     assert!(
@@ -154,7 +157,7 @@ mod tests {
             }
         }
         let all: Vec<usize> = (0..POOL as u32)
-            .map(|k| LightSampler::index(0, 9, k, POOL as u32))
+            .map(|k| LightSampler::index(0, 9, 2, k, POOL as u32))
             .collect();
         assert_eq!(all, (0..POOL).collect::<Vec<_>>());
     }

@@ -20,9 +20,9 @@ pub struct RenderParams {
     pub light_power: f32,
     /// Points on the bolt each lit pixel samples (shadow rays).
     pub light_samples: u32,
-    /// Each pixel's light is the mean of the estimates of its 3 x 3 window on the same
-    /// surface (crate::share): the noise of several times `light_samples`, smoothed
-    /// over three pixels. Else (the default, as the paper) its own estimate alone.
+    /// Each pixel's light is the mean of its 2 x 2 quad's estimates on the same
+    /// surface (crate::quad): about the noise of four times `light_samples`, in grain
+    /// of 2 x 2 pixels. Else (the default, as the paper) its own estimate alone.
     pub shared_light: bool,
     pub seed: u32,
     /// `Some(E)`: a filmic curve of the exposed value instead of clamping.
