@@ -174,6 +174,36 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
+/// `--shared-light` takes 4 samples a pixel unless told otherwise, on the GPU as on the
+/// CPU.
+#[test]
+fn shared_light_from_the_command_line_takes_four_samples_on_both_renderers() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("shared");
+    let render = |name: &str, extra: &[&str]| -> Vec<u8> {
+        let path = dir.join(name);
+        let mut args = vec!["--scene", "paper", "--size", "90x61", "--shared-light"];
+        args.extend(extra);
+        args.extend(["--out", path.to_str().unwrap()]);
+        let out = raytrace_command(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read(&path).unwrap()
+    };
+    let gpu = render("gpu.ppm", &[]);
+    assert_eq!(gpu, render("gpu-4.ppm", &["--light-samples", "4"]));
+    assert_ne!(gpu, render("gpu-16.ppm", &["--light-samples", "16"]));
+    let cpu = render("cpu.ppm", &["--cpu"]);
+    let (share, worst) = mismatch(&gpu, &cpu);
+    assert!(share <= 0.005, "{:.3}% off (worst {worst})", share * 100.0);
+}
+
 #[test]
 fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed_for_each_render() {
     if !support::vulkan_available() {
