@@ -136,10 +136,10 @@ fn primitive(p: &Primitive) -> GpuPrimitive {
     }
 }
 
-/// The sampler's packed pool as the shader's uniform block: always `POOL` words (zero
+/// The sampler's pool as the shader's uniform block: always `POOL` words (zero
 /// for a bolt of no length, whose light the shader skips).
 fn light_pool(sampler: &LightSampler) -> Vec<u32> {
-    let mut pool = sampler.packed.words.clone();
+    let mut pool = sampler.pool.words.clone();
     pool.resize(POOL, 0);
     pool
 }
@@ -335,8 +335,8 @@ impl BoltTracer {
                 0.0,
                 0.0,
             ],
-            pool_origin: v4(sampler.packed.origin, 0.0),
-            pool_step: v4(sampler.packed.step, 0.0),
+            pool_origin: v4(sampler.pool.origin, 0.0),
+            pool_step: v4(sampler.pool.step, 0.0),
         };
         let mut uniform = Buffer::new(
             &self.device,

@@ -88,7 +88,12 @@ impl Frame<'_> {
 
     /// The surface colour of `hit`, whose quad's lit pixels are `mates` (in slot
     /// order, itself among them): ambient plus the bolt's light.
-    fn surface(&self, scene: &Scene, hit: &Hit, mates: &[(Hit, f32)]) -> Vec3 {
+    fn surface<'a>(
+        &self,
+        scene: &Scene,
+        hit: &Hit,
+        mates: impl IntoIterator<Item = &'a (Hit, f32)>,
+    ) -> Vec3 {
         let p = self.params;
         let mean = shared_light(hit, mates, p.light_samples);
         let energy = mean * p.light_power * self.sampler.total_length;
@@ -103,18 +108,17 @@ impl Frame<'_> {
         for row in parts {
             for (i, part) in row.iter().enumerate() {
                 let mut colour = part.colour;
-                if let (Some((hit, sum)), Some(scene)) = (&part.lit, &p.scene) {
-                    let mates: Vec<(Hit, f32)> = if p.shared_light {
-                        let x = i & !1;
-                        parts
-                            .iter()
-                            .flat_map(|r| r[x..(x + 2).min(r.len())].iter())
-                            .filter_map(|m| m.lit)
-                            .collect()
+                if let (Some((hit, _)), Some(scene)) = (&part.lit, &p.scene) {
+                    let x = i & !1;
+                    let quad = parts
+                        .iter()
+                        .flat_map(|r| r[x..(x + 2).min(r.len())].iter())
+                        .filter_map(|m| m.lit.as_ref());
+                    colour += if p.shared_light {
+                        self.surface(scene, hit, quad)
                     } else {
-                        vec![(*hit, *sum)]
+                        self.surface(scene, hit, part.lit.as_ref())
                     };
-                    colour += self.surface(scene, hit, &mates);
                 }
                 colours.push(colour);
             }

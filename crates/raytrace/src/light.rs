@@ -31,11 +31,9 @@ pub struct LightSampler {
     /// `cdf[i]` is the length of segments `0..=i` divided by the total.
     pub cdf: Vec<f32>,
     pub total_length: f32,
-    /// `POOL` points on the bolt (empty for a bolt of no length), each as `packed`
-    /// holds it: within half a packing step of the bolt.
-    pub pool: Vec<Vec3>,
-    /// The pool as the shader reads it, a word a point.
-    pub packed: PackedPool,
+    /// `POOL` points on the bolt (none for a bolt of no length), a word each as the
+    /// shader reads them: each within half a packing step of the bolt.
+    pub pool: PackedPool,
 }
 
 impl LightSampler {
@@ -58,8 +56,7 @@ impl LightSampler {
         let mut sampler = Self {
             cdf: sums,
             total_length,
-            pool: Vec::new(),
-            packed: PackedPool::default(),
+            pool: PackedPool::default(),
         };
         if total_length > 0.0 {
             let drawn: Vec<Vec3> = (0..POOL as u32)
@@ -70,8 +67,7 @@ impl LightSampler {
                     s.a + (s.b - s.a) * unit_float(hash(h))
                 })
                 .collect();
-            sampler.packed = PackedPool::pack(&drawn);
-            sampler.pool = (0..POOL).map(|i| sampler.packed.point(i)).collect();
+            sampler.pool = PackedPool::pack(&drawn);
         }
         sampler
     }
@@ -111,7 +107,7 @@ impl LightSampler {
 
     /// Sample `k` of `samples` for the pixel in `slot` of `quad`: a point on the bolt.
     pub fn sample(&self, seed: u32, quad: u32, slot: u32, k: u32, samples: u32) -> Vec3 {
-        self.pool[Self::index(seed, quad, slot, k, samples)]
+        self.pool.point(Self::index(seed, quad, slot, k, samples))
     }
 }
 
@@ -134,7 +130,7 @@ mod tests {
             .filter(|&i| sampler.pick(unit_float(hash(i))) == 1)
             .count();
         assert!((2800..3200).contains(&long), "{long}");
-        let beyond = sampler.pool.iter().filter(|p| p.x > 1.0).count();
+        let beyond = (0..POOL).filter(|&i| sampler.pool.point(i).x > 1.0).count();
         assert!(
             (700..840).contains(&beyond),
             "the pool follows length: {beyond}"

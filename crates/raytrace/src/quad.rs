@@ -28,9 +28,13 @@ pub fn same_surface(a: &Hit, b: &Hit) -> bool {
 
 /// The mean of the light sums of `mates` (the quad's lit pixels, in slot order) that
 /// share `me`'s surface, per sample: `samples` each.
-pub fn shared_light(me: &Hit, mates: &[(Hit, f32)], samples: u32) -> f32 {
+pub fn shared_light<'a>(
+    me: &Hit,
+    mates: impl IntoIterator<Item = &'a (Hit, f32)>,
+    samples: u32,
+) -> f32 {
     let (sum, count) = mates
-        .iter()
+        .into_iter()
         .filter(|(hit, _)| same_surface(me, hit))
         .fold((0.0f32, 0u32), |(s, n), (_, sum)| (s + sum, n + 1));
     sum / (count.max(1) * samples) as f32
@@ -78,5 +82,10 @@ mod tests {
         ];
         assert_eq!(shared_light(&ground, &mates, 2), 3.0);
         assert_eq!(shared_light(&mates[2].0, &mates, 2), 50.0);
+        assert_eq!(
+            shared_light(&ground, Some(&mates[1]), 4),
+            2.0,
+            "unshared: its own"
+        );
     }
 }
