@@ -50,8 +50,8 @@ Params p;
 layout(constant_id = 0) const uint SPHERES = 0u;
 layout(constant_id = 1) const uint PLANES = 0u;
 layout(constant_id = 2) const uint BOXES = 0u;
-// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT: a constant too, as lavapipe runs
-// both sides of a branch on a uniform value.
+// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT: a constant too,
+// as lavapipe runs both sides of a branch on a uniform value.
 layout(constant_id = 3) const uint FLAGS = 0u;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
@@ -62,7 +62,7 @@ layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
 // index every lane shares: src/render/bolt_trace.rs), a word a point: x and y in 11
 // bits and z in 10, steps across the pool's box (crates/raytrace/packed_pool.rs). A
 // pixel's points differ from lane to lane, so each word is a load a lane: one word
-// instead of three floats took 0.92x the frame time.
+// instead of three floats cut the sample loop from 246 to 211 instructions.
 const uint POOL = 1024u;
 layout(set = 0, binding = 4) uniform Pool { uvec4 pool[POOL / 4u]; };
 
@@ -186,7 +186,7 @@ void seen_from(vec3 from) {
 // kind, each test folded into the result without branching: on a CPU device the lanes
 // of a SIMD group then run one straight line of code per primitive (a branch on the
 // kind, or an early return, made lavapipe run every kind's test for every primitive).
-// crates/raytrace/src/scene.rs has the same tests (`Primitive::blocks`).
+// crates/raytrace/src/shadow.rs has the same tests (`Primitive::blocks`).
 bool occluded(vec3 delta, float length2) {
     const uint spheres = SPHERES;
     const uint planes = SPHERES + PLANES;
@@ -228,8 +228,8 @@ bool occluded(vec3 delta, float length2) {
 // The pool index of light sample `k` of the pixel in `slot` of a quad whose hash is
 // `base`, stratified: a place in the k-th of the sample count's equal runs of the pool,
 // at the fraction base + (4k + slot) x (the golden ratio's) of the run, a Weyl
-// sequence (crates/raytrace light.rs computes it the same way, bit for bit). The top 10 bits of the sum are the
-// place in a run, as POOL is 2^10.
+// sequence (crates/raytrace light.rs computes it the same way, bit for bit). The top
+// 10 bits of the sum are the place in a run, as POOL is 2^10.
 uint sample_index(uint base, uint slot, uint k) {
     uint place = k * POOL + ((base + (4u * k + slot) * 2654435769u) >> 22u);
     return min(uint(float(place) * p.tone.y), POOL - 1u);

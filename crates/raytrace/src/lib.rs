@@ -12,10 +12,11 @@
 //!
 //! The [`Scene`] (spheres, planes, boxes) is lit by the bolt: [`POOL`] points are
 //! drawn along it, stratified in proportion to segment length (seeded); each pixel
-//! takes `light_samples` of them, stratified along the pool and placed by a
-//! Weyl sequence from a hash of (seed, pixel) ([`LightSampler::index`]), casts a shadow ray to each, and
-//! adds `light_power x cos / (1 + distance^2)` per unit of
-//! bolt length. The pixel is
+//! takes `light_samples` of them, stratified along the pool and placed by a Weyl
+//! sequence from a hash of (seed, pixel) ([`LightSampler::index`]), casts a shadow
+//! ray to each, and adds `light_power x cos / (1 + distance^2)` per unit of bolt
+//! length; with `shared_light`, the pixels of a 2 x 2 quad on one surface share their
+//! estimates ([`shared_light`]). The pixel is
 //! `I x channel colour + G x glow colour + scene`, clamped to [0, 1] (or through a
 //! filmic curve with `exposure`), 8 bits, linear unless `srgb`.
 //!
