@@ -395,6 +395,33 @@ fn a_scene_past_the_uniform_block_is_refused_and_one_at_it_renders() {
     gpu.assert_silent();
 }
 
+/// An image whose pixels pass the device's largest storage buffer is refused with a
+/// message, before anything is bound (lavapipe's 128 MiB hold 33.5 million pixels;
+/// 16384 x 16384 was a validation error).
+#[test]
+fn an_image_past_the_storage_buffer_range_is_refused() {
+    let Some(gpu) = Gpu::new() else { return };
+    let (mut params, segments) = figure(32);
+    let most = u64::from(gpu.device.info().max_storage_buffer_range) / 4;
+    let side = 16384; // the largest --size
+
+    if u64::from(side) * u64::from(side) <= most {
+        return; // this device takes the largest image
+    }
+    (params.width, params.height) = (side, side);
+    let error = gpu
+        .tracer
+        .render(&params, &segments, Method::Tiled)
+        .err()
+        .expect("too large an image is refused");
+    let message = error.to_string();
+    assert!(
+        message.contains(&format!("{side}x{side}")) && message.contains("--cpu"),
+        "{message}"
+    );
+    gpu.assert_silent();
+}
+
 #[test]
 fn ctrl_c_stops_repeated_renders_and_the_last_image_is_written() {
     use std::io::{BufRead, BufReader};

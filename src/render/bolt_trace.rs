@@ -211,6 +211,21 @@ impl BoltTracer {
         Ok(pipeline)
     }
 
+    /// An error unless `bytes` of `what` fit one storage buffer of this device (its
+    /// `maxStorageBufferRange`; `limit` says what that allows).
+    fn fits(&self, what: &str, bytes: u64, limit: impl Fn(u64) -> String) -> anyhow::Result<()> {
+        let most = u64::from(self.device.info().max_storage_buffer_range);
+        if bytes > most {
+            anyhow::bail!(
+                "{what} is too large for the GPU renderer on {}, which takes {} (in \
+                 {most}-byte storage buffers): render a smaller --size, or with --cpu",
+                self.device.info().name,
+                limit(most)
+            );
+        }
+        Ok(())
+    }
+
     fn upload<T: bytemuck::Pod>(
         &self,
         name: &str,
@@ -251,7 +266,15 @@ impl BoltTracer {
         params.validate(segments)?;
         let basis = params.camera.basis()?;
         let (width, height) = (params.width, params.height);
+        let pixel_bytes = u64::from(width) * u64::from(height) * 4;
+        self.fits(&format!("a {width}x{height} image"), pixel_bytes, |most| {
+            format!("at most {} pixels", most / 4)
+        })?;
         let tiles = bin(segments, params.camera.eye, &basis, width, height);
+        let pairs = tiles.indices.len() as u64;
+        self.fits(&format!("{pairs} tile-segment pairs"), pairs * 4, |most| {
+            format!("at most {}", most / 4)
+        })?;
         let sampler = LightSampler::new(segments, params.seed);
         let scene = params.scene.as_ref();
         // Sorted by kind for the shader's shadow loops (a stable sort: the nearest hit
@@ -372,7 +395,7 @@ impl BoltTracer {
         let pixels = Buffer::new(
             &self.device,
             "raytrace pixels",
-            u64::from(width) * u64::from(height) * 4,
+            pixel_bytes,
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;

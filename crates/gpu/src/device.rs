@@ -31,6 +31,8 @@ pub struct DeviceInfo {
     pub max_compute_workgroup_count: [u32; 3],
     /// Fragment shaders may write storage images and buffers (enabled when offered).
     pub fragment_stores: bool,
+    /// The most bytes one storage-buffer descriptor may span.
+    pub max_storage_buffer_range: u32,
 }
 
 /// The logical device, its one graphics+compute queue and the memory allocator.
@@ -412,6 +414,7 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
         max_compute_workgroup_count: limits.max_compute_work_group_count,
         fragment_stores: core.fragment_stores_and_atomics != 0,
+        max_storage_buffer_range: limits.max_storage_buffer_range,
     })
 }
 
