@@ -15,6 +15,8 @@ pub enum CameraError {
     NotFinite,
     #[error("the camera's eye and target are the same point")]
     NoDirection,
+    #[error("the camera's eye and target are too far apart to measure in f32")]
+    TooFar,
     #[error("the camera's forward and up directions are parallel")]
     UpParallel,
     #[error("the field of view must be between 0 and 180 degrees, got {0}")]
@@ -39,12 +41,18 @@ impl Camera {
         if !(self.fovy_deg > 0.0 && self.fovy_deg < 180.0) {
             return Err(CameraError::FieldOfView(self.fovy_deg));
         }
-        let forward = (self.target - self.eye).normalize_or_zero();
+        let towards = self.target - self.eye;
+        if !towards.is_finite() {
+            return Err(CameraError::TooFar);
+        }
+        let forward = direction(towards);
         if forward == Vec3::ZERO {
             return Err(CameraError::NoDirection);
         }
-        let right = forward.cross(self.up);
-        if right.length() < 1e-6 * self.up.length().max(1e-30) || right.length() < 1e-12 {
+        // Up matters only as a direction: scaled first, so that a huge or tiny one
+        // neither overflows nor vanishes.
+        let right = forward.cross(direction(self.up));
+        if right.length() < 1e-6 {
             return Err(CameraError::UpParallel);
         }
         let right = right.normalize();
@@ -54,6 +62,17 @@ impl Camera {
             up: right.cross(forward),
             tan_half: (self.fovy_deg.to_radians() * 0.5).tan(),
         })
+    }
+}
+
+/// `v` as a unit vector (zero for zero), scaled by its largest component first so
+/// that its squared length cannot overflow or underflow.
+fn direction(v: Vec3) -> Vec3 {
+    let scale = v.abs().max_element();
+    if scale > 0.0 {
+        (v / scale).normalize_or_zero()
+    } else {
+        Vec3::ZERO
     }
 }
 
@@ -103,5 +122,23 @@ mod tests {
         let mut c = camera(Vec3::Y);
         c.target = c.eye;
         assert_eq!(c.basis(), Err(CameraError::NoDirection));
+        c.eye = Vec3::splat(3e38);
+        c.target = Vec3::splat(-3e38);
+        assert_eq!(c.basis(), Err(CameraError::TooFar));
+    }
+
+    /// Only the directions of up and of eye to target count, however large or small
+    /// (a huge up had given a basis of NaN, and a black image).
+    #[test]
+    fn extreme_magnitudes_give_the_same_frame() {
+        let unit = camera(Vec3::Y).basis().unwrap();
+        for up in [Vec3::Y * 1e30, Vec3::Y * 1e-30] {
+            let b = camera(up).basis().unwrap();
+            assert!((b.up - unit.up).length() < 1e-6, "{up}: {b:?}");
+        }
+        let mut far = camera(Vec3::Y);
+        far.eye = Vec3::new(0.0, 0.0, 1e30);
+        let b = far.basis().unwrap();
+        assert!((b.forward - Vec3::NEG_Z).length() < 1e-6, "{b:?}");
     }
 }
