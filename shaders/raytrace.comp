@@ -57,10 +57,11 @@ layout(constant_id = 3) const uint FLAGS = 0u;
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
 layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
-// POOL points drawn along the bolt in proportion to length (crates/raytrace/light.rs),
-// in a uniform block (lavapipe reads a storage buffer one lane at a time, even at an
-// index every lane shares: src/render/bolt_trace.rs), a word a point: x and y in 11
-// bits and z in 10, steps across the pool's box (crates/raytrace/packed_pool.rs). A
+// POOL points drawn along the bolt in proportion to length, in k-d order
+// (crates/raytrace/light.rs, kd_order.rs), in a uniform block (lavapipe reads a
+// storage buffer one lane at a time, even at an index every lane shares:
+// src/render/bolt_trace.rs), a word a point: x and y in 11 bits and z in 10, steps
+// across the pool's box (crates/raytrace/packed_pool.rs). A
 // pixel's points differ from lane to lane, so each word is a load a lane: one word
 // instead of three floats cut the sample loop from 246 to 211 instructions.
 const uint POOL = 1024u;

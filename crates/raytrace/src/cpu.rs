@@ -244,17 +244,31 @@ mod tests {
     }
 
     /// Shared in quads, four samples a pixel come clearly closer to a converged render
-    /// than four of its own (at 700 x 700 the paper's figure comes about as close as
-    /// with sixteen of its own; at this size a quad spans more of the scene).
+    /// than four of its own, for a jagged, branching bolt (at 700 x 700 the paper's
+    /// figure comes about as close as with sixteen of its own). Not in a much smaller
+    /// image, where a quad spans more of the scene and its spread of light shows.
     #[test]
     fn shared_light_has_the_noise_of_four_times_the_samples() {
-        let mut p = params(90, 61);
+        let mut p = params(240, 160);
         p.scene = Some(Scene::paper());
-        let segments = [TraceSegment::new(
-            Vec3::new(0.3, 3.0, -1.0),
-            Vec3::new(-0.5, 1.2, 0.5),
-            0.02,
-        )];
+        // A jagged bolt down to the left sphere, with a branch towards the box.
+        let zigzag = |from: Vec3, step: Vec3, n: usize| -> Vec<TraceSegment> {
+            (0..n)
+                .map(|k| {
+                    let jag = |k: usize| {
+                        Vec3::new(0.15 * (k % 3) as f32 - 0.15, 0.0, 0.1 * (k % 2) as f32)
+                    };
+                    let a = from + step * k as f32 + jag(k);
+                    TraceSegment::new(a, from + step * (k + 1) as f32 + jag(k + 1), 0.02)
+                })
+                .collect()
+        };
+        let mut segments = zigzag(Vec3::new(-1.3, 4.0, 0.0), Vec3::new(-0.02, -0.2, 0.0), 14);
+        segments.extend(zigzag(
+            Vec3::new(-1.4, 2.4, 0.0),
+            Vec3::new(0.15, -0.12, 0.1),
+            10,
+        ));
         let render_with = |samples: u32, shared: bool| {
             let mut q = p.clone();
             (q.light_samples, q.shared_light) = (samples, shared);

@@ -11,8 +11,9 @@
 //!   beyond its [`reach`], where both terms fall under [`CUTOFF`] (a quarter of 1/255).
 //!
 //! The [`Scene`] (spheres, planes, boxes) is lit by the bolt: [`POOL`] points are
-//! drawn along it, stratified in proportion to segment length (seeded); each pixel
-//! takes `light_samples` of them, stratified along the pool and placed by a Weyl
+//! drawn along it, stratified in proportion to segment length (seeded), and put in
+//! k-d order, so that runs of the pool are compact cells of space; each pixel takes
+//! `light_samples` of them, stratified over those runs and placed by a Weyl
 //! sequence from a hash of (seed, pixel) ([`LightSampler::index`]), casts a shadow
 //! ray to each, and adds `light_power x cos / (1 + distance^2)` per unit of bolt
 //! length; with `shared_light`, the pixels of a 2 x 2 quad on one surface share their
@@ -26,6 +27,7 @@
 mod camera;
 mod cpu;
 mod formulas;
+mod kd_order;
 mod light;
 mod packed_pool;
 mod params;

@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use crate::kd_order::kd_order;
 use crate::packed_pool::PackedPool;
 use crate::segments::TraceSegment;
 
@@ -18,8 +19,9 @@ pub fn unit_float(h: u32) -> f32 {
     (h >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
-/// Points drawn along the bolt, stratified in proportion to length; each pixel picks
-/// its light samples among them from a hash of (seed, pixel).
+/// Points drawn along the bolt, stratified in proportion to length, and put in k-d
+/// order (crate::kd_order); each pixel picks its light samples among them from a hash
+/// of (seed, pixel).
 pub const POOL: usize = 1024;
 
 /// 2^32 over the golden ratio: the step of a pixel's Weyl sequence of places.
@@ -31,8 +33,8 @@ pub struct LightSampler {
     /// `cdf[i]` is the length of segments `0..=i` divided by the total.
     pub cdf: Vec<f32>,
     pub total_length: f32,
-    /// `POOL` points on the bolt (none for a bolt of no length), a word each as the
-    /// shader reads them: each within half a packing step of the bolt.
+    /// `POOL` points on the bolt (none for a bolt of no length) in k-d order, a word
+    /// each as the shader reads them: each within half a packing step of the bolt.
     pub pool: PackedPool,
 }
 
@@ -59,7 +61,7 @@ impl LightSampler {
             pool: PackedPool::default(),
         };
         if total_length > 0.0 {
-            let drawn: Vec<Vec3> = (0..POOL as u32)
+            let mut drawn: Vec<Vec3> = (0..POOL as u32)
                 .map(|j| {
                     let h = hash(seed ^ hash(j ^ 0x51ED_270B));
                     let u = (j as f32 + unit_float(h)) / POOL as f32;
@@ -67,6 +69,7 @@ impl LightSampler {
                     s.a + (s.b - s.a) * unit_float(hash(h))
                 })
                 .collect();
+            kd_order(&mut drawn);
             sampler.pool = PackedPool::pack(&drawn);
         }
         sampler
@@ -88,13 +91,14 @@ impl LightSampler {
     }
 
     /// The pool index of sample `k` of `samples` for the pixel in `slot` of `quad`
-    /// (crate::quad), for `seed`, stratified: the pool is in order along the bolt, and
-    /// sample k takes a place in the k-th of `samples` equal runs of it, at the fraction
-    /// h + (4k + slot) x 2^32 / golden ratio of the run, for the hash h of (seed,
-    /// quad): a Weyl sequence, whose places spread evenly, so that the four pixels of a
-    /// quad put their samples of a run at four well-spread places, and each alone still
-    /// has samples anywhere in every run. Against picks from the whole pool this halves
-    /// the noise's variance at 16 samples (docs/RAYTRACE.md); 1024 samples (the most;
+    /// (crate::quad), for `seed`, stratified: the pool is in k-d order, so that its
+    /// runs are compact cells of space (crate::kd_order), and sample k takes a place
+    /// in the k-th of `samples` equal runs of it, at the fraction h + (4k + slot) x
+    /// 2^32 / golden ratio of the run, for the hash h of (seed, quad): a Weyl
+    /// sequence, whose places spread evenly, so that the four pixels of a quad put
+    /// their samples of a run at four well-spread places, and each alone still has
+    /// samples anywhere in every run. Against picks from the whole pool this more than
+    /// halves the noise's variance at 16 samples (docs/RAYTRACE.md); 1024 samples (the most;
     /// `k < samples`) take each point once. The shader computes the same index bit for
     /// bit from the host's `1 / samples`: a product and a truncation are exact in
     /// Vulkan, a division need not be.
