@@ -161,34 +161,35 @@ vec4 intersect_box(vec3 lo, vec3 hi, vec3 o, vec3 d) {
 // do not change from one light sample to the next (lavapipe does not hoist them out of
 // the sample loop itself). A sphere's centre less `from` and, in w, its squared
 // distance from `from` less its radius squared; a plane's normal and, in w, its signed
-// distance to `from`; a box's centre less `from` and its half size.
-vec4 seen_a[PRIMITIVES + 1u];
-vec3 seen_b[PRIMITIVES + 1u];
+// distance to `from`; a box's centre less `from` and its half size. One set for each
+// of the invocation's four pixels (`q`).
+vec4 seen_a[4][PRIMITIVES + 1u];
+vec3 seen_b[4][PRIMITIVES + 1u];
 
-void seen_from(vec3 from) {
+void seen_from(uint q, vec3 from) {
     for (uint k = 0u; k < PRIMITIVES; k++) {
         vec4 a = primitive_a[k];
         vec3 b = primitive_b[k].xyz;
         if (k < SPHERES) {
             vec3 centre = a.xyz - from;
-            seen_a[k] = vec4(centre, dot(centre, centre) - a.w * a.w);
+            seen_a[q][k] = vec4(centre, dot(centre, centre) - a.w * a.w);
         } else if (k < SPHERES + PLANES) {
-            seen_a[k] = vec4(a.xyz, dot(a.xyz, from) - a.w);
+            seen_a[q][k] = vec4(a.xyz, dot(a.xyz, from) - a.w);
         } else {
-            seen_a[k] = vec4((a.xyz + b) * 0.5 - from, 0.0);
-            seen_b[k] = (b - a.xyz) * 0.5;
+            seen_a[q][k] = vec4((a.xyz + b) * 0.5 - from, 0.0);
+            seen_b[q][k] = (b - a.xyz) * 0.5;
         }
     }
 }
 
-// Whether a primitive meets the shadow ray from `from` (see `seen_from`) to
+// Whether a primitive meets the shadow ray from pixel q's `from` (see `seen_from`) to
 // from + delta, of squared length `length2`, without a division or a square root: the
 // tests take the segment as it is, not as a direction and a distance. One loop per
 // kind, each test folded into the result without branching: on a CPU device the lanes
 // of a SIMD group then run one straight line of code per primitive (a branch on the
 // kind, or an early return, made lavapipe run every kind's test for every primitive).
 // crates/raytrace/src/shadow.rs has the same tests (`Primitive::blocks`).
-bool occluded(vec3 delta, float length2) {
+bool occluded(uint q, vec3 delta, float length2) {
     const uint spheres = SPHERES;
     const uint planes = SPHERES + PLANES;
     const uint boxes = SPHERES + PLANES + BOXES;
@@ -198,23 +199,23 @@ bool occluded(vec3 delta, float length2) {
         // segment, less r^2, is f(s) = length2 s^2 - 2 t s + (|c|^2 - r^2), t = c.delta:
         // in the way when its least value on [0, 1] is negative. That is
         // |c|^2 - r^2 - t^2 / length2 where t / length2 lies inside, else f at an end.
-        vec4 c = seen_a[k];
+        vec4 c = seen_a[q][k];
         float t = dot(c.xyz, delta);
         bool inner = t > 0.0 && t < length2;
         blocked = blocked || (inner ? t * t > c.w * length2 : min(c.w, length2 - 2.0 * t + c.w) < 0.0);
     }
     for (uint k = spheres; k < planes; k++) {
         // In the way only when the two ends are on its two sides.
-        vec4 q = seen_a[k];
-        blocked = blocked || q.w * (q.w + dot(q.xyz, delta)) < 0.0;
+        vec4 pl = seen_a[q][k];
+        blocked = blocked || pl.w * (pl.w + dot(pl.xyz, delta)) < 0.0;
     }
     for (uint k = planes; k < boxes; k++) {
         // Separating axes: the box's three and the segment's cross products with
         // them, for the segment's midpoint m and half h, both relative to the
         // box's centre (Ericson, Real-Time Collision Detection, 5.3.3).
         vec3 h = delta * 0.5;
-        vec3 m = h - seen_a[k].xyz;
-        vec3 e = seen_b[k];
+        vec3 m = h - seen_a[q][k].xyz;
+        vec3 e = seen_b[q][k];
         vec3 ah = abs(h);
         bool apart = any(greaterThan(abs(m), e + ah));
         apart = apart || abs(m.y * h.z - m.z * h.y) > e.y * ah.z + e.z * ah.y;
@@ -236,38 +237,50 @@ uint sample_index(uint base, uint slot, uint k) {
     return min(uint(float(place) * p.tone.y), POOL - 1u);
 }
 
-// The sum of cos / (1 + distance^2) over the light samples of the pixel in `slot` of
-// `quad` that nothing shadows.
-float light_sum(vec3 point, vec3 normal, uint quad, uint slot) {
-    float sum = 0.0;
-    float total = p.ambient.w;
-    if (total > 0.0) {
-        vec3 from = point + normal * 1e-3;
-        seen_from(from);
-        // Each sample's point is read one sample ahead, and its pool index worked out
-        // two ahead: the pool's one-lane-at-a-time reads and the index's arithmetic
-        // are long chains of latency, which the shadow test of the sample before
-        // then hides (0.94x the frame time; the reads past the last sample are never
-        // used). One hash a pixel: a hash a sample cost 7% of the frame.
-        uint base = hash(p.counts.z ^ hash(quad));
-        vec3 next = pool_point(sample_index(base, slot, 0u));
-        uint index = sample_index(base, slot, 1u);
-        uint k = 0u;
-        do {
-            vec3 q = next;
-            next = pool_point(index);
-            index = sample_index(base, slot, k + 2u);
-            vec3 to = q - from;
-            float d2 = dot(to, to);
-            float c = dot(normal, to) / max(sqrt(d2), 1e-6);
-            // The shadow test runs for every lane, lit or not: cheaper than a branch
-            // on a CPU device, and the same sum.
-            bool blocked = occluded(to, d2);
-            sum += c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
-            k++;
-        } while (k < p.counts.y);
-    }
-    return sum;
+// The light of each of the invocation's four pixels, summed over the sample loop in
+// `main`: the sum of cos / (1 + distance^2) over the pixel's light samples that nothing
+// shadows. The loop takes a sample of each pixel in turn, one pass for all four: a
+// loop for each pixel paid lavapipe's per-pass masking four times over, and gave the
+// CPU four chains of work in a row where now they interleave (0.93x the frame).
+struct Light {
+    vec3 from;   // the shaded point, lifted off its surface
+    vec3 normal;
+    uint base;   // the hash of (seed, quad) that places the samples
+    uint slot;   // the pixel's slot in its quad (0 unless SHARED_LIGHT)
+    vec3 next;   // the next sample's point, read a sample ahead
+    uint index;  // the pool index of the one after, worked out two ahead
+    float sum;
+};
+Light light[4];
+
+// Pixel q's light before its first sample. Each sample's point is read one sample
+// ahead, and its pool index worked out two ahead: the pool's one-lane-at-a-time reads
+// and the index's arithmetic are long chains of latency, which the shadow test of the
+// sample before then hides (0.94x the frame time; the reads past the last sample are
+// never used). One hash a pixel: a hash a sample cost 7% of the frame.
+void light_start(uint q, vec3 point, vec3 normal, uint quad, uint slot) {
+    light[q].from = point + normal * 1e-3;
+    light[q].normal = normal;
+    seen_from(q, light[q].from);
+    light[q].base = hash(p.counts.z ^ hash(quad));
+    light[q].slot = slot;
+    light[q].next = pool_point(sample_index(light[q].base, slot, 0u));
+    light[q].index = sample_index(light[q].base, slot, 1u);
+    light[q].sum = 0.0;
+}
+
+// Sample k of pixel q, added to its sum where the pixel is `lit` (sees a surface). The
+// shadow test runs for every lane, lit or not: cheaper than a branch on a CPU device,
+// and the same sum.
+void light_step(uint q, uint k, bool lit) {
+    vec3 point = light[q].next;
+    light[q].next = pool_point(light[q].index);
+    light[q].index = sample_index(light[q].base, light[q].slot, k + 2u);
+    vec3 to = point - light[q].from;
+    float d2 = dot(to, to);
+    float c = dot(light[q].normal, to) / max(sqrt(d2), 1e-6);
+    bool blocked = occluded(q, to, d2);
+    light[q].sum += lit && c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
 }
 
 float srgb(float c) {
@@ -336,17 +349,15 @@ Pixel start(uvec2 tile, uint slot, bool spare) {
     return px;
 }
 
-// The light sum of a pixel (0 for one that sees no surface): its quad is itself
-// unless SHARED_LIGHT.
-float light_of(Pixel px, uint slot) {
-    float sum = 0.0;
-    if (px.hit) {
-        uint width = p.size.x;
-        bool sharing = (FLAGS & SHARED_LIGHT) != 0u;
-        uint quad = sharing ? (px.at.y >> 1u) * ((width + 1u) >> 1u) + (px.at.x >> 1u) : px.at.y * width + px.at.x;
-        sum = light_sum(p.eye.xyz + px.d * px.limit, px.normal, quad, sharing ? slot : 0u);
-    }
-    return sum;
+// light_start for pixel `px` in `slot` of the invocation's quad: its light's quad is
+// itself unless SHARED_LIGHT. A pixel that sees no surface starts at the eye (its sum
+// stays 0).
+void light_of(Pixel px, uint slot) {
+    uint width = p.size.x;
+    bool sharing = (FLAGS & SHARED_LIGHT) != 0u;
+    uint quad = sharing ? (px.at.y >> 1u) * ((width + 1u) >> 1u) + (px.at.x >> 1u) : px.at.y * width + px.at.x;
+    vec3 point = p.eye.xyz + px.d * (px.hit ? px.limit : 0.0);
+    light_start(slot, point, px.normal, quad, sharing ? slot : 0u);
 }
 
 // Whether two pixels see the same smooth surface (crates/raytrace quad.rs).
@@ -430,7 +441,22 @@ void main() {
             base += share;
         } while (base < end);
     }
-    float sums[4] = float[4](light_of(px[0], 0u), light_of(px[1], 1u), light_of(px[2], 2u), light_of(px[3], 3u));
+    light_of(px[0], 0u);
+    light_of(px[1], 1u);
+    light_of(px[2], 2u);
+    light_of(px[3], 3u);
+    // No light from a bolt of no length, nor for four pixels that see no surface.
+    if (p.ambient.w > 0.0 && (px[0].hit || px[1].hit || px[2].hit || px[3].hit)) {
+        uint k = 0u;
+        do {
+            light_step(0u, k, px[0].hit);
+            light_step(1u, k, px[1].hit);
+            light_step(2u, k, px[2].hit);
+            light_step(3u, k, px[3].hit);
+            k++;
+        } while (k < p.counts.y);
+    }
+    float sums[4] = float[4](light[0].sum, light[1].sum, light[2].sum, light[3].sum);
     for (uint q = 0u; q < 4u; q++) {
         // The mean of the sums of the quad's pixels on this one's surface, in slot
         // order, as the CPU adds them; unshared, its own.
