@@ -6,6 +6,7 @@
 // shadow rays; tone mapping to packed RGBA8.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_vote : require
 #include "bolt.glsl"
 
 // A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade a 2 x 2 quad of
@@ -36,7 +37,7 @@ struct Params {
     vec4 light_color;    // w: light power
     vec4 ambient;        // w: total bolt length
     uvec4 size;          // width, height, tiles_x, segment count
-    uvec4 counts;        // y: light samples, z: seed
+    uvec4 counts;        // x: bands, y: light samples, z: seed
     vec4 tone;           // x: exposure, y: 1 / light samples
     vec4 pool_origin;    // the packed pool's origin and step (crates/raytrace
     vec4 pool_step;      // packed_pool.rs)
@@ -55,6 +56,9 @@ layout(constant_id = 2) const uint BOXES = 0u;
 layout(constant_id = 3) const uint FLAGS = 0u;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
+// The segments that can reach each band of TILE x 2 pixels (a row of the workgroup's
+// invocations), then those of each tile: a band's list is `indices[offsets[b] ..
+// offsets[b + 1]]`, tile t's at b = the band count + t (crates/raytrace tiles.rs).
 layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
 layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
 // POOL points drawn along the bolt in proportion to length, in k-d order
@@ -406,8 +410,14 @@ void main() {
 
     vec3 o = p.eye.xyz;
     bool brute = (FLAGS & BRUTE_FORCE) != 0u;
-    uint begin = brute ? 0u : offsets[tile];
-    uint end = brute ? p.size.w : offsets[tile + 1u];
+    // A subgroup that is one row of invocations (lavapipe's 8 lanes) visits only the
+    // segments that reach its band, about a quarter fewer than its tile's in the
+    // paper's figure; a wider one, its tile's.
+    bool one_row = subgroupAllEqual(gl_LocalInvocationID.y);
+    uint band = (at.y * (TILE / 2u) + gl_LocalInvocationID.y) * p.size.z + at.x;
+    uint list = one_row ? band : p.counts.x + tile;
+    uint begin = brute ? 0u : offsets[list];
+    uint end = brute ? p.size.w : offsets[list + 1u];
     // Each subgroup stages the tile's segments for itself, into its own share of the
     // shared memory, and waits only for its own lanes: on lavapipe a workgroup
     // barrier() suspends and resumes every SIMD group, which cost 6% of the frame, and

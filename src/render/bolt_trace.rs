@@ -15,7 +15,7 @@ use gpu::{
     Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, MemoryLocation,
     PipelineLayout, ShaderModule, TimestampQueries, vk,
 };
-use raytrace::{LightSampler, Method, POOL, Primitive, RenderParams, TraceSegment, bin};
+use raytrace::{LightSampler, Method, POOL, Primitive, RenderParams, TraceSegment, bin, bin_cells};
 
 use super::shaders;
 
@@ -61,6 +61,9 @@ const NO_SEGMENTS: u32 = 16;
 /// Each pixel's light is shared in its 2 x 2 quad (`raytrace::shared_light`).
 const SHARED_LIGHT: u32 = 32;
 const BINDINGS: u32 = 8;
+/// The rows of pixels a row of the workgroup's invocations shades: a subgroup that
+/// holds one such row (lavapipe's 8 lanes) visits its band's segments only.
+const BAND: u32 = 2;
 /// Workgroups along one dimension of a dispatch that every device allows.
 const MAX_GROUPS: u32 = 65535;
 const STORAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -71,7 +74,9 @@ pub struct Traced {
     pub rgb: Vec<u8>,
     /// GPU time of the dispatch, where the device has timestamps.
     pub gpu_ms: Option<f64>,
-    /// Pixel-segment pairs the tiles list (brute force: pixels x segments).
+    /// Pixel-segment pairs the bands list (brute force: pixels x segments): what a
+    /// device whose subgroups are rows of the workgroup visits, as lavapipe's are;
+    /// one with wider subgroups visits its tiles' lists.
     pub pairs: u64,
 }
 
@@ -271,7 +276,18 @@ impl BoltTracer {
             format!("at most {} pixels", most / 4)
         })?;
         let tiles = bin(segments, params.camera.eye, &basis, width, height);
-        let pairs = tiles.indices.len() as u64;
+        // Each tile's lists twice: for the whole tile and for each band of its rows
+        // that a row of its invocations shades (BAND pixels tall), in one pair of
+        // buffers, the bands' first.
+        let bands = bin_cells(segments, params.camera.eye, &basis, width, height, BAND);
+        let band_count = bands.offsets.len() as u32 - 1;
+        let mut offsets = bands.offsets.clone();
+        offsets.pop();
+        let band_pairs = bands.indices.len() as u32;
+        offsets.extend(tiles.offsets.iter().map(|o| o + band_pairs));
+        let mut indices = bands.indices.clone();
+        indices.extend_from_slice(&tiles.indices);
+        let pairs = indices.len() as u64;
         self.fits(&format!("{pairs} tile-segment pairs"), pairs * 4, |most| {
             format!("at most {}", most / 4)
         })?;
@@ -351,7 +367,7 @@ impl BoltTracer {
                 sampler.total_length,
             ),
             size: [width, height, tiles.tiles_x, segments.len() as u32],
-            counts: [0, params.light_samples, params.seed, 0],
+            counts: [band_count, params.light_samples, params.seed, 0],
             tone: [
                 params.exposure.unwrap_or(1.0),
                 1.0 / params.light_samples as f32,
@@ -378,8 +394,8 @@ impl BoltTracer {
             .collect();
         let buffers = [
             self.upload("segments", &gpu_segments, STORAGE)?,
-            self.upload("tile offsets", &tiles.offsets, STORAGE)?,
-            self.upload("tile indices", &tiles.indices, STORAGE)?,
+            self.upload("tile offsets", &offsets, STORAGE)?,
+            self.upload("tile indices", &indices, STORAGE)?,
             self.upload(
                 "light pool",
                 &light_pool(&sampler),
@@ -448,7 +464,7 @@ impl BoltTracer {
             .flat_map(|p| [p[0], p[1], p[2]])
             .collect();
         let pairs = match method {
-            Method::Tiled => tiles.pairs(),
+            Method::Tiled => bands.pairs(),
             Method::BruteForce => u64::from(width) * u64::from(height) * segments.len() as u64,
         };
         Ok(Traced { rgb, gpu_ms, pairs })

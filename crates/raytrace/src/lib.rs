@@ -47,5 +47,5 @@ pub use params::{RenderParams, TraceError};
 pub use quad::{quad_slot, same_surface, shared_light};
 pub use scene::{Hit, Primitive, Scene};
 pub use segments::{TraceSegment, segments_of};
-pub use tiles::{TILE, TileLists, bin};
+pub use tiles::{TILE, TileLists, bin, bin_cells};
 pub use tone::{encode, ppm};

@@ -1,7 +1,8 @@
 //! Screen tiles and the segments that can touch each: a segment's reach (a capsule
 //! around it) is boxed in camera space, each corner projected, and the segment is
 //! listed in every tile the box covers. A capsule that comes within the camera's
-//! plane is listed everywhere; one wholly behind the camera nowhere.
+//! plane is listed everywhere; one wholly behind the camera nowhere. The same lists
+//! can be made for cells shorter than a tile (`bin_cells`), a band of a tile's rows.
 
 use glam::Vec3;
 
@@ -12,11 +13,15 @@ use crate::segments::TraceSegment;
 pub const TILE: u32 = 16;
 
 /// For each tile, row by row, the indices of the segments that may touch it, in
-/// segment order: tile k's are `indices[offsets[k]..offsets[k + 1]]`.
+/// segment order: tile k's are `indices[offsets[k]..offsets[k + 1]]`. From
+/// `bin_cells`, the same for cells TILE pixels wide and `cell_height` tall, which
+/// `tiles_x` and `tiles_y` then count.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct TileLists {
     pub tiles_x: u32,
     pub tiles_y: u32,
+    /// TILE, or a cell's height.
+    pub cell_height: u32,
     pub offsets: Vec<u32>,
     pub indices: Vec<u32>,
 }
@@ -27,9 +32,9 @@ impl TileLists {
         &self.indices[self.offsets[k] as usize..self.offsets[k + 1] as usize]
     }
 
-    /// Pixel-segment pairs visited, counting every pixel of every tile.
+    /// Pixel-segment pairs visited, counting every pixel of every tile (or cell).
     pub fn pairs(&self) -> u64 {
-        self.indices.len() as u64 * u64::from(TILE * TILE)
+        self.indices.len() as u64 * u64::from(TILE * self.cell_height)
     }
 
     /// The tiles some segment may touch, in order.
@@ -64,14 +69,15 @@ impl TileLists {
     /// height)`.
     pub fn active_rect(&self, width: u32, height: u32) -> Option<(u32, u32, u32, u32)> {
         let (x0, y0, x1, y1) = self.active_span()?;
-        let (x, y) = (x0 * TILE, y0 * TILE);
+        let (x, y) = (x0 * TILE, y0 * self.cell_height);
         let right = ((x1 + 1) * TILE).min(width);
-        let bottom = ((y1 + 1) * TILE).min(height);
+        let bottom = ((y1 + 1) * self.cell_height).min(height);
         Some((x, y, right - x, bottom - y))
     }
 }
 
-/// The tile range `(x0, y0, x1, y1)` inclusive that segment `s` may touch, or `None`.
+/// The range `(x0, y0, x1, y1)` inclusive of the cells (`cells` of them across and
+/// down, TILE x `cell_height` pixels) that segment `s` may touch, or `None`.
 fn tile_range(
     s: &TraceSegment,
     eye: Vec3,
@@ -79,6 +85,7 @@ fn tile_range(
     width: u32,
     height: u32,
     tiles: (u32, u32),
+    cell_height: u32,
 ) -> Option<(u32, u32, u32, u32)> {
     let all = Some((0, 0, tiles.0 - 1, tiles.1 - 1));
     let to_camera = |p: Vec3| {
@@ -126,12 +133,12 @@ fn tile_range(
     if i1 < 0.0 || j1 < 0.0 || i0 > width as f32 || j0 > height as f32 {
         return None;
     }
-    let tile = |v: f32, max: u32| ((v.max(0.0) / TILE as f32) as u32).min(max - 1);
+    let cell = |v: f32, size: u32, max: u32| ((v.max(0.0) / size as f32) as u32).min(max - 1);
     Some((
-        tile(i0, tiles.0),
-        tile(j0, tiles.1),
-        tile(i1, tiles.0),
-        tile(j1, tiles.1),
+        cell(i0, TILE, tiles.0),
+        cell(j0, cell_height, tiles.1),
+        cell(i1, TILE, tiles.0),
+        cell(j1, cell_height, tiles.1),
     ))
 }
 
@@ -143,11 +150,33 @@ pub fn bin(
     width: u32,
     height: u32,
 ) -> TileLists {
-    let tiles = (width.div_ceil(TILE), height.div_ceil(TILE));
+    bin_cells(segments, eye, basis, width, height, TILE)
+}
+
+/// Bins `segments` into cells TILE pixels wide and `cell_height` tall (a divisor of
+/// TILE), the rows of each tile cut into bands: as many cells down as whole tiles
+/// cover the image, so that every tile has all its bands. A cell's list holds the
+/// segments of its tile's that reach its band, in the same order.
+pub fn bin_cells(
+    segments: &[TraceSegment],
+    eye: Vec3,
+    basis: &Basis,
+    width: u32,
+    height: u32,
+    cell_height: u32,
+) -> TileLists {
+    assert!(
+        cell_height > 0 && TILE.is_multiple_of(cell_height),
+        "a cell's height divides the tile's"
+    );
+    let tiles = (
+        width.div_ceil(TILE),
+        height.div_ceil(TILE) * (TILE / cell_height),
+    );
     let count = (tiles.0 * tiles.1) as usize;
     let ranges: Vec<_> = segments
         .iter()
-        .map(|s| tile_range(s, eye, basis, width, height, tiles))
+        .map(|s| tile_range(s, eye, basis, width, height, tiles, cell_height))
         .collect();
     let mut counts = vec![0u32; count + 1];
     for (x0, y0, x1, y1) in ranges.iter().flatten() {
@@ -176,6 +205,7 @@ pub fn bin(
     TileLists {
         tiles_x: tiles.0,
         tiles_y: tiles.1,
+        cell_height,
         offsets: counts,
         indices,
     }
@@ -184,6 +214,58 @@ pub fn bin(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::camera::Camera;
+
+    #[test]
+    fn bands_of_a_tile_hold_its_segments_that_reach_them_in_order() {
+        let camera = Camera {
+            eye: Vec3::new(0.0, 1.0, 6.0),
+            target: Vec3::new(0.0, 1.0, 0.0),
+            up: Vec3::Y,
+            fovy_deg: 45.0,
+        };
+        let basis = camera.basis().unwrap();
+        // Level segments at a few heights, a slanted one and one across the view.
+        let mut segments: Vec<TraceSegment> = (0..6)
+            .map(|k| {
+                let y = 0.4 + 0.23 * k as f32;
+                TraceSegment::new(Vec3::new(-0.5, y, 0.0), Vec3::new(0.4, y, 0.0), 0.01)
+            })
+            .collect();
+        segments.push(TraceSegment::new(
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(1.0, 2.0, 0.0),
+            0.02,
+        ));
+        let (width, height) = (100, 70);
+        let tiles = bin(&segments, camera.eye, &basis, width, height);
+        let bands = bin_cells(&segments, camera.eye, &basis, width, height, 2);
+        assert_eq!(
+            (bands.tiles_x, bands.tiles_y),
+            (tiles.tiles_x, tiles.tiles_y * 8)
+        );
+        for ty in 0..tiles.tiles_y {
+            for tx in 0..tiles.tiles_x {
+                let whole = tiles.tile(tx, ty);
+                let mut union = Vec::new();
+                for band in 0..8 {
+                    let list = bands.tile(tx, ty * 8 + band);
+                    assert!(list.is_sorted(), "in segment order");
+                    assert!(list.iter().all(|k| whole.contains(k)), "within the tile's");
+                    union.extend_from_slice(list);
+                }
+                union.sort_unstable();
+                union.dedup();
+                assert_eq!(union, whole, "tile ({tx}, {ty})");
+            }
+        }
+        assert!(
+            bands.pairs() * 3 < tiles.pairs() * 2,
+            "level segments reach few bands: {} against {}",
+            bands.pairs(),
+            tiles.pairs()
+        );
+    }
 
     /// 3 x 2 tiles over a 40 x 20 image (the last column and row are partial).
     fn lists(counts: [u32; 6]) -> TileLists {
@@ -194,6 +276,7 @@ mod tests {
         TileLists {
             tiles_x: 3,
             tiles_y: 2,
+            cell_height: TILE,
             indices: vec![0; *offsets.last().unwrap() as usize],
             offsets,
         }
