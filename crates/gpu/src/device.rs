@@ -388,6 +388,26 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
     if core.fill_mode_non_solid == 0 {
         missing.push("fillModeNonSolid");
     }
+    // raytrace's compute shader waits on subgroup barriers and asks whether its
+    // subgroup is one row of the workgroup (subgroupAllEqual).
+    let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
+    {
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
+        // SAFETY: plain query.
+        unsafe {
+            instance
+                .raw
+                .get_physical_device_properties2(chosen.physical, &mut props2)
+        };
+    }
+    let needed = vk::SubgroupFeatureFlags::BASIC | vk::SubgroupFeatureFlags::VOTE;
+    if !subgroups
+        .supported_stages
+        .contains(vk::ShaderStageFlags::COMPUTE)
+        || !subgroups.supported_operations.contains(needed)
+    {
+        missing.push("subgroup basic and vote operations in compute shaders");
+    }
     if !missing.is_empty() {
         return Err(GpuError::Unsupported {
             name: chosen.name.clone(),
