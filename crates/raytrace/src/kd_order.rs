@@ -51,27 +51,16 @@ mod tests {
     fn each_half_is_a_cell_of_its_own() {
         // Two clusters far apart along z, interleaved in the input, each spread along
         // x: the first half of the order is one cluster, the second the other.
-        let mut points: Vec<Vec3> = (0..64)
-            .map(|i| {
-                Vec3::new(
-                    (i / 2) as f32 * 0.01,
-                    0.0,
-                    if i % 2 == 0 { 0.0 } else { 10.0 },
-                )
-            })
-            .collect();
+        let clusters = || -> Vec<Vec3> {
+            (0..64)
+                .map(|i| Vec3::new((i / 2) as f32 * 0.01, 0.0, (i % 2) as f32 * 10.0))
+                .collect()
+        };
+        let mut points = clusters();
         kd_order(&mut points);
         assert!(points[..32].iter().all(|p| p.z == 0.0));
         assert!(points[32..].iter().all(|p| p.z == 10.0));
-        let mut again: Vec<Vec3> = (0..64)
-            .map(|i| {
-                Vec3::new(
-                    (i / 2) as f32 * 0.01,
-                    0.0,
-                    if i % 2 == 0 { 0.0 } else { 10.0 },
-                )
-            })
-            .collect();
+        let mut again = clusters();
         kd_order(&mut again);
         assert_eq!(points, again, "deterministic");
     }
