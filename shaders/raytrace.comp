@@ -25,6 +25,9 @@ const uint EXPOSURE = 8u;
 // run it once, masked, for each of them).
 const uint NO_SEGMENTS = 16u;
 const uint SHARED_LIGHT = 32u;
+// This dispatch's tiles see no primitive and hold no segment (crates/raytrace
+// seen_tiles.rs): their pixels are black, stored without shading them.
+const uint EMPTY = 64u;
 const float EPSILON = 1e-3;
 
 struct Params {
@@ -51,8 +54,8 @@ Params p;
 layout(constant_id = 0) const uint SPHERES = 0u;
 layout(constant_id = 1) const uint PLANES = 0u;
 layout(constant_id = 2) const uint BOXES = 0u;
-// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT: a constant too,
-// as lavapipe runs both sides of a branch on a uniform value.
+// BRUTE_FORCE | SCENE | SRGB | EXPOSURE | NO_SEGMENTS | SHARED_LIGHT | EMPTY: a
+// constant too, as lavapipe runs both sides of a branch on a uniform value.
 layout(constant_id = 3) const uint FLAGS = 0u;
 
 layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
@@ -406,6 +409,16 @@ void main() {
     bool spare = group >= dispatch.count;
     uint tile = order[dispatch.first + min(group, dispatch.count - 1u)];
     uvec2 at = uvec2(tile % p.size.z, tile / p.size.z);
+    if ((FLAGS & EMPTY) != 0u) {
+        // Black, as `finish` would store a pixel with nothing in it.
+        for (uint slot = 0u; slot < 4u; slot++) {
+            uvec2 pixel = at * TILE + 2u * gl_LocalInvocationID.xy + uvec2(slot & 1u, slot >> 1u);
+            if (!spare && pixel.x < p.size.x && pixel.y < p.size.y) {
+                pixels[pixel.y * p.size.x + pixel.x] = 255u << 24u;
+            }
+        }
+        return;
+    }
     Pixel px[4] = Pixel[4](start(at, 0u, spare), start(at, 1u, spare), start(at, 2u, spare), start(at, 3u, spare));
 
     vec3 o = p.eye.xyz;

@@ -15,7 +15,9 @@ use gpu::{
     Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, MemoryLocation,
     PipelineLayout, ShaderModule, TimestampQueries, vk,
 };
-use raytrace::{LightSampler, Method, POOL, Primitive, RenderParams, TraceSegment, bin, bin_cells};
+use raytrace::{
+    LightSampler, Method, POOL, Primitive, RenderParams, TraceSegment, bin, bin_cells, seen_tiles,
+};
 
 use super::shaders;
 
@@ -60,6 +62,8 @@ const EXPOSURE: u32 = 8;
 const NO_SEGMENTS: u32 = 16;
 /// Each pixel's light is shared in its 2 x 2 quad (`raytrace::shared_light`).
 const SHARED_LIGHT: u32 = 32;
+/// The dispatch's tiles see no primitive and hold no segment: black, unshaded.
+const EMPTY: u32 = 64;
 const BINDINGS: u32 = 8;
 /// The rows of pixels a row of the workgroup's invocations shades: a subgroup that
 /// holds one such row (lavapipe's 8 lanes) visits its band's segments only.
@@ -212,7 +216,12 @@ impl BoltTracer {
         } else {
             Method::Tiled
         };
-        self.trace(&tiny, segments, method, Some(constants[3] & NO_SEGMENTS))?;
+        self.trace(
+            &tiny,
+            segments,
+            method,
+            Some(constants[3] & (NO_SEGMENTS | EMPTY)),
+        )?;
         Ok(pipeline)
     }
 
@@ -260,7 +269,7 @@ impl BoltTracer {
     }
 
     /// `render`, or with `warm` a warm-up: every tile in one dispatch of the pipeline
-    /// with that `NO_SEGMENTS` bit (its image is not the render's).
+    /// with those `NO_SEGMENTS` and `EMPTY` bits (its image is not the render's).
     fn trace(
         &self,
         params: &RenderParams,
@@ -330,21 +339,28 @@ impl BoltTracer {
         if params.shared_light && scene.is_some() {
             flags |= SHARED_LIGHT;
         }
-        // The tiles that segments reach, then the rest (brute force: every tile, in
-        // one dispatch with the segment loop), each run of them with its pipeline.
+        // The tiles that segments reach, then those that only see the scene, then
+        // those that see nothing (brute force: every tile, in one dispatch with the
+        // segment loop), each run of them with its pipeline.
         let tile_count = tiles.offsets.len() - 1;
         let reached = |t: usize| {
             warm.is_some()
                 || method == Method::BruteForce
                 || tiles.offsets[t] < tiles.offsets[t + 1]
         };
+        let seen = scene.map(|s| seen_tiles(s, params.camera.eye, &basis, width, height));
+        let sees = |t: u32| seen.as_ref().is_some_and(|seen| seen[t as usize]);
         let (mut order, rest): (Vec<u32>, Vec<u32>) =
             (0..tile_count as u32).partition(|&t| reached(t as usize));
+        let (scenery, empty): (Vec<u32>, Vec<u32>) = rest.into_iter().partition(|&t| sees(t));
         let busy = order.len() as u32;
-        order.extend(rest);
+        let lit = scenery.len() as u32;
+        order.extend(scenery);
+        order.extend(empty);
         let runs = [
             (0, busy, warm.unwrap_or(0)),
-            (busy, tile_count as u32 - busy, NO_SEGMENTS),
+            (busy, lit, NO_SEGMENTS),
+            (busy + lit, tile_count as u32 - busy - lit, EMPTY),
         ];
         let mut dispatches = Vec::new();
         for (first, count, extra) in runs {

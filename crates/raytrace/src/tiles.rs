@@ -78,7 +78,7 @@ impl TileLists {
 
 /// The range `(x0, y0, x1, y1)` inclusive of the cells (`cells` of them across and
 /// down, TILE x `cell_height` pixels) that segment `s` may touch, or `None`.
-fn tile_range(
+pub(crate) fn tile_range(
     s: &TraceSegment,
     eye: Vec3,
     basis: &Basis,
