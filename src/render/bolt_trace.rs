@@ -1,9 +1,10 @@
 //! The lightning paper's renderer as a compute pass (`shaders/raytrace.comp`): the
-//! segments and their screen-tile lists go to storage buffers, the light pool and the
-//! scene's primitives to uniform buffers, two dispatches shade every pixel (a workgroup
-//! of 8 x 8 invocations per 16 x 16 tile, four pixels an invocation, segments staged
-//! in shared memory: first the tiles that segments reach, then, with the segment loop
-//! left out, the rest), and the packed pixels come back to the host.
+//! segments and their screen-tile and band lists go to storage buffers, the light pool
+//! and the scene's primitives to uniform buffers, up to three dispatches shade every
+//! pixel (a workgroup of 8 x 8 invocations per 16 x 16 tile, four pixels an
+//! invocation, segments staged in shared memory: first the tiles that segments reach,
+//! then, with the segment loop left out, those that see a primitive, then the rest,
+//! stored black unshaded), and the packed pixels come back to the host.
 //! `raytrace::render` on the CPU is its reference.
 
 use std::cell::RefCell;
