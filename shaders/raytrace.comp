@@ -309,11 +309,17 @@ struct Pixel {
     vec2 channel_glow;
 };
 
-// Pixel `slot` of this invocation's quad: left to right, then top to bottom (of a
-// spare workgroup's: never inside the image).
+// The pixel in `slot` (0 to 3: left to right, then top to bottom) of this
+// invocation's 2 x 2 quad of `tile`.
+uvec2 quad_pixel(uvec2 tile, uint slot) {
+    return tile * TILE + 2u * gl_LocalInvocationID.xy + uvec2(slot & 1u, slot >> 1u);
+}
+
+// Pixel `slot` of this invocation's quad (`quad_pixel`; of a spare workgroup's: never
+// inside the image).
 Pixel start(uvec2 tile, uint slot, bool spare) {
     Pixel px;
-    px.at = tile * TILE + 2u * gl_LocalInvocationID.xy + uvec2(slot & 1u, slot >> 1u);
+    px.at = quad_pixel(tile, slot);
     uint width = p.size.x;
     uint height = p.size.y;
     px.inside = !spare && px.at.x < width && px.at.y < height;
@@ -412,7 +418,7 @@ void main() {
     if ((FLAGS & EMPTY) != 0u) {
         // Black, as `finish` would store a pixel with nothing in it.
         for (uint slot = 0u; slot < 4u; slot++) {
-            uvec2 pixel = at * TILE + 2u * gl_LocalInvocationID.xy + uvec2(slot & 1u, slot >> 1u);
+            uvec2 pixel = quad_pixel(at, slot);
             if (!spare && pixel.x < p.size.x && pixel.y < p.size.y) {
                 pixels[pixel.y * p.size.x + pixel.x] = 255u << 24u;
             }

@@ -290,12 +290,12 @@ impl BoltTracer {
         // that a row of its invocations shades (BAND pixels tall), in one pair of
         // buffers, the bands' first.
         let bands = bin_cells(segments, params.camera.eye, &basis, width, height, BAND);
-        let band_count = bands.offsets.len() as u32 - 1;
-        let mut offsets = bands.offsets.clone();
+        let visited = bands.pairs();
+        let (mut offsets, mut indices) = (bands.offsets, bands.indices);
+        let band_count = offsets.len() as u32 - 1;
         offsets.pop();
-        let band_pairs = bands.indices.len() as u32;
+        let band_pairs = indices.len() as u32;
         offsets.extend(tiles.offsets.iter().map(|o| o + band_pairs));
-        let mut indices = bands.indices.clone();
         indices.extend_from_slice(&tiles.indices);
         let pairs = indices.len() as u64;
         self.fits(&format!("{pairs} tile-segment pairs"), pairs * 4, |most| {
@@ -481,7 +481,7 @@ impl BoltTracer {
             .flat_map(|p| [p[0], p[1], p[2]])
             .collect();
         let pairs = match method {
-            Method::Tiled => bands.pairs(),
+            Method::Tiled => visited,
             Method::BruteForce => u64::from(width) * u64::from(height) * segments.len() as u64,
         };
         Ok(Traced { rgb, gpu_ms, pairs })

@@ -81,10 +81,18 @@ impl Basis {
     /// x = (2(i + 0.5)/W - 1) aspect tan, y = (1 - 2(j + 0.5)/H) tan,
     /// direction normalize(forward + x right + y up).
     pub fn ray(&self, i: u32, j: u32, width: u32, height: u32) -> Vec3 {
+        self.through(i as f32 + 0.5, j as f32 + 0.5, width, height)
+            .normalize()
+    }
+
+    /// The direction, not normalized, through the point (u, v) of the image plane in
+    /// pixels from the image's top left corner (a pixel's centre is at its index plus
+    /// a half).
+    pub fn through(&self, u: f32, v: f32, width: u32, height: u32) -> Vec3 {
         let aspect = width as f32 / height as f32;
-        let x = (2.0 * (i as f32 + 0.5) / width as f32 - 1.0) * aspect * self.tan_half;
-        let y = (1.0 - 2.0 * (j as f32 + 0.5) / height as f32) * self.tan_half;
-        (self.forward + x * self.right + y * self.up).normalize()
+        let x = (2.0 * u / width as f32 - 1.0) * aspect * self.tan_half;
+        let y = (1.0 - 2.0 * v / height as f32) * self.tan_half;
+        self.forward + x * self.right + y * self.up
     }
 }
 

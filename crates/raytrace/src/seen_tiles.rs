@@ -58,7 +58,7 @@ pub fn seen_tiles(scene: &Scene, eye: Vec3, basis: &Basis, width: u32, height: u
     seen
 }
 
-/// Whether a ray through tile (tx, ty) of an image of `size` may hit the plane of
+/// Whether a ray through tile (tx, ty) of a `width` x `height` image may hit the plane of
 /// `normal` and `offset`.
 fn sees_plane(
     normal: Vec3,
@@ -72,15 +72,11 @@ fn sees_plane(
     if side == 0.0 {
         return true;
     }
-    let aspect = width as f32 / height as f32;
     let edges = |t: u32| [(t * TILE) as f32 - 1.0, ((t + 1) * TILE) as f32 + 1.0];
-    edges(tx).into_iter().any(|i| {
-        edges(ty).into_iter().any(|j| {
-            let x = (2.0 * i / width as f32 - 1.0) * aspect * basis.tan_half;
-            let y = (1.0 - 2.0 * j / height as f32) * basis.tan_half;
-            let d = basis.forward + x * basis.right + y * basis.up;
-            side * normal.dot(d) < 0.0
-        })
+    edges(tx).into_iter().any(|u| {
+        edges(ty)
+            .into_iter()
+            .any(|v| side * normal.dot(basis.through(u, v, width, height)) < 0.0)
     })
 }
 
