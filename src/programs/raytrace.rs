@@ -151,6 +151,10 @@ pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
     })
 }
 
+/// The bolt seeds of the figure's first `--seed`: chosen so that `--seed 0` has 425
+/// segments, near the paper's 417 (other seeds give 300 to 590).
+const FIGURE_BOLT_SEEDS: u64 = 27;
+
 /// The paper's figure: its scene, its camera and two strikes at the nearest primitive.
 pub fn paper_figure(seed: u32) -> anyhow::Result<(Scene, Camera, Vec<lightning::Bolt>)> {
     let scene = Scene::paper();
@@ -175,7 +179,7 @@ pub fn paper_figure(seed: u32) -> anyhow::Result<(Scene, Camera, Vec<lightning::
         };
         bolts.push(lightning::paper(
             &params,
-            u64::from(seed) * 2 + k as u64 + 11,
+            u64::from(seed) * 2 + k as u64 + FIGURE_BOLT_SEEDS,
         )?);
     }
     Ok((scene, camera, bolts))
