@@ -13,7 +13,7 @@ use frankenlab::render::shaders;
 use frankenlab::shell::context::{self, Validation};
 use gpu::{
     Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, FrameBuffer,
-    Frames, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp,
+    Frames, GpuError, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp,
     MemoryLocation, PassTimer, PipelineLayout, Readback, RenderTargets, Sampler, SamplerDesc,
     ShaderModule, ValidationLog, vk,
 };
@@ -457,6 +457,39 @@ fn frame_buffers_grow_and_retired_resources_wait_for_their_frames() {
     frames.wait_all().unwrap();
     assert_eq!(frames.retired_count(), 0);
     drop((data, frames));
+    gpu.assert_silent();
+}
+
+/// A frame buffer grows no further than one storage-buffer descriptor of the device
+/// may span: the most items that fit are written and bound without a validation
+/// message, one more is refused and nothing is written.
+#[test]
+fn frame_buffers_stop_at_the_devices_storage_range() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let most = u64::from(device.info().max_storage_buffer_range);
+    let mut data = FrameBuffer::<u32>::new(
+        device,
+        "as large as a descriptor spans",
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        16,
+    );
+    let fit = (most / 4) as usize;
+    assert!(matches!(
+        data.check(fit + 1),
+        Err(GpuError::TooLarge { bytes, .. }) if bytes == (fit as u64 + 1) * 4
+    ));
+    data.check(fit).unwrap();
+    // Filling the whole range on a GPU (4 GiB on many) would take too much memory.
+    if most <= 1 << 28 {
+        let items = vec![7u32; fit + 1];
+        assert!(data.write(0, &items).is_err());
+        assert!(data.get(0).is_none(), "nothing written");
+        let buffer = data.write(0, &items[..fit]).unwrap();
+        assert!(buffer.size() <= most);
+        let _bound = Fill::new(device, buffer);
+    }
+    drop(data);
     gpu.assert_silent();
 }
 

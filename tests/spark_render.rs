@@ -6,6 +6,7 @@ mod support;
 use frankenlab::logic::camera::Projection;
 use frankenlab::logic::detail::Detail;
 use frankenlab::programs::sparks::{self, Ex5a, Ex5b, Ex5c, OnOff, SparkKind, SparkShow};
+use frankenlab::render::spark_glow::Glowed;
 use frankenlab::render::{Frame, GpuSetup};
 use frankenlab::shell::{Program, Stage};
 use glam::{Vec3, Vec4Swizzles};
@@ -248,4 +249,58 @@ fn the_spark_lights_per_vertex_and_per_fragment_agree() {
         diff.mean,
         diff.outliers
     );
+}
+
+/// ex5b with the glow of a list far larger than the spark's: a million and a half
+/// segments at the eye, each reaching every tile.
+struct CrowdedGlow(Ex5b);
+
+const CROWD: usize = 1_500_000;
+
+impl Program for CrowdedGlow {
+    type Flags = <Ex5b as Program>::Flags;
+    type Gpu = <Ex5b as Program>::Gpu;
+    const NAME: &'static str = "ex5b-crowded-glow";
+    const ABOUT: &'static str = "ex5b with an oversized glow list";
+
+    fn new(flags: Self::Flags, seed: u64) -> anyhow::Result<Self> {
+        Ok(Self(Ex5b::new(flags, seed)?))
+    }
+
+    fn stage(&self) -> Stage {
+        self.0.stage()
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<Self::Gpu> {
+        self.0.build(setup)
+    }
+
+    fn update(&mut self, time: f64) {
+        self.0.update(time);
+    }
+
+    fn record(&mut self, gpu: &mut Self::Gpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        gpu.raster.record(frame, &self.0.show.scene)?;
+        let eye = frame.camera.eye;
+        let segment = raytrace::TraceSegment::new(eye + Vec3::X * 0.01, eye - Vec3::X * 0.01, 0.01);
+        let glowed = gpu.glow.record(frame, &vec![segment; CROWD])?;
+        let Glowed::LeftOut(why) = glowed else {
+            panic!("a glow list of {CROWD} segments in every tile was drawn");
+        };
+        assert!(why.contains("glow tile indices"), "{why}");
+        Ok(())
+    }
+}
+
+/// Tile lists longer than the device's storage buffers leave the glow out of the
+/// frame, with a warning: no error, and validation stays silent.
+#[test]
+fn a_glow_too_large_for_the_device_is_left_out_of_the_frame() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let options = support::headless(96, 64);
+    let plain = support::render(support::program::<Ex5b>(0), &options).remove(0);
+    let crowded = support::render(support::program::<CrowdedGlow>(0), &options).remove(0);
+    assert_eq!(crowded, plain, "the frame without the glow");
 }

@@ -18,7 +18,7 @@ use crate::logic::light::PointLight;
 use crate::logic::material::palette;
 use crate::logic::random::SplitMix64;
 use crate::logic::scene::{ObjectId, Scene};
-use crate::render::spark_glow::SparkGlow;
+use crate::render::spark_glow::{Glowed, SparkGlow};
 use crate::render::{Frame, GpuSetup, RasterPass};
 use crate::shell::{InputContext, Program, Stage};
 
@@ -314,6 +314,8 @@ pub trait SparkVariant {
 pub struct SparkProgram<V> {
     pub show: SparkShow,
     pub glow: bool,
+    /// Frames drawn without the glow because its lists did not fit (said once).
+    glow_left_out: u64,
     variant: PhantomData<V>,
 }
 
@@ -333,6 +335,7 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
         Ok(Self {
             show: SparkShow::new(V::KIND, seed)?,
             glow: flags.glow,
+            glow_left_out: 0,
             variant: PhantomData,
         })
     }
@@ -370,8 +373,16 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
 
     fn record(&mut self, gpu: &mut SparkGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         gpu.raster.record(frame, &self.show.scene)?;
-        if self.glow {
-            gpu.glow.record(frame, &self.show.trace_segments())?;
+        if self.glow
+            && let Glowed::LeftOut(why) = gpu.glow.record(frame, &self.show.trace_segments())?
+        {
+            self.glow_left_out += 1;
+            if self.glow_left_out == 1 {
+                crate::shell::stdout::note(format_args!(
+                    "{}: the glow is left out of this frame, and of later ones like it: {why}",
+                    V::NAME
+                ));
+            }
         }
         Ok(())
     }

@@ -2,7 +2,8 @@
 //! the raster pass, a compute pass reads the frame's depth and writes each pixel's
 //! channel and glow (only the segments binned into its tile, stopped at the depth)
 //! into a storage image, cleared first and computed only in the tiles a segment
-//! reaches; a full-screen pass then adds that image to the output.
+//! reaches; a full-screen pass then adds that image to the output. A frame whose
+//! lists one storage buffer of the device cannot hold is drawn without the glow.
 
 use std::sync::Arc;
 
@@ -35,6 +36,15 @@ struct GpuSegment {
 }
 
 const GLOW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+
+/// What `SparkGlow::record` did with a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Glowed {
+    Drawn,
+    /// Left out, for the reason given: lists too long for the device's storage
+    /// buffers (a spark of very many segments near the eye, in a very large frame).
+    LeftOut(String),
+}
 
 /// A frame slot's descriptor sets, rewritten each frame after its fence.
 struct Sets {
@@ -159,12 +169,12 @@ impl SparkGlow {
 
     /// Records the glow of `segments` over the frame, after the raster pass (the
     /// output in `ColorAttachment` use, the depth as the raster pass left it), as
-    /// passes "glow" and "composite".
+    /// passes "glow" and "composite"; or nothing, if its lists do not fit.
     pub fn record(
         &mut self,
         frame: &mut Frame<'_>,
         segments: &[TraceSegment],
-    ) -> anyhow::Result<()> {
+    ) -> anyhow::Result<Glowed> {
         let extent = frame.extent();
         if self
             .image
@@ -225,6 +235,15 @@ impl SparkGlow {
                 b: s.b.extend(s.reach).to_array(),
             })
             .collect();
+        let fits = [
+            self.segments.check(gpu_segments.len()),
+            self.offsets.check(tiles.offsets.len()),
+            self.indices.check(tiles.indices.len()),
+            self.active.check(active.len()),
+        ];
+        if let Some(too_large) = fits.into_iter().find_map(Result::err) {
+            return Ok(Glowed::LeftOut(too_large.to_string()));
+        }
         let pool = &self._pool;
         let set = sets.compute;
         let (uniform, storage) = (
@@ -310,6 +329,6 @@ impl SparkGlow {
             r.end_rendering();
         }
         frame.end_pass();
-        Ok(())
+        Ok(Glowed::Drawn)
     }
 }

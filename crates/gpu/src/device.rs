@@ -33,6 +33,8 @@ pub struct DeviceInfo {
     pub fragment_stores: bool,
     /// The most bytes one storage-buffer descriptor may span.
     pub max_storage_buffer_range: u32,
+    /// The most bytes one uniform-buffer descriptor may span.
+    pub max_uniform_buffer_range: u32,
 }
 
 /// The logical device, its one graphics+compute queue and the memory allocator.
@@ -435,6 +437,7 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         max_compute_workgroup_count: limits.max_compute_work_group_count,
         fragment_stores: core.fragment_stores_and_atomics != 0,
         max_storage_buffer_range: limits.max_storage_buffer_range,
+        max_uniform_buffer_range: limits.max_uniform_buffer_range,
     })
 }
 

@@ -27,6 +27,14 @@ pub enum GpuError {
     Window(#[from] raw_window_handle::HandleError),
     #[error("invalid SPIR-V: {0}")]
     Spirv(std::io::Error),
+    #[error(
+        "{what}: {bytes} bytes, more than one buffer descriptor of this device may span ({most} bytes)"
+    )]
+    TooLarge {
+        what: &'static str,
+        bytes: u64,
+        most: u64,
+    },
     #[error("{0}")]
     Invalid(String),
 }
