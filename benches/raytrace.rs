@@ -16,10 +16,10 @@
 use std::time::Instant;
 
 use clap::Parser;
-use frankenlab::programs::raytrace::{arrival, paper_figure};
+use frankenlab::programs::raytrace::paper_figure;
 use frankenlab::render::bolt_trace::BoltTracer;
 use frankenlab::shell::context::{Validation, create_instance};
-use raytrace::{Method, RenderParams, TraceSegment, segments_of};
+use raytrace::{Growth, Method, RenderParams, TraceSegment, segments_of};
 
 #[derive(Parser)]
 struct Args {
@@ -176,24 +176,10 @@ fn main() -> anyhow::Result<()> {
         println!("| {side}x{side} | {ms:.1} | {paper} |");
     }
 
-    let arrivals: Vec<Vec<f32>> = bolts.iter().map(arrival).collect();
-    let longest = arrivals.iter().flatten().fold(0.0f32, |a, &b| a.max(b));
+    let growth = Growth::new(&bolts, 45);
     let mut total = 0.0;
     for frame in 0..45u32 {
-        let reached = longest * (frame + 1) as f32 / 45.0;
-        let grown: Vec<lightning::Bolt> = bolts
-            .iter()
-            .zip(&arrivals)
-            .map(|(b, a)| lightning::Bolt {
-                segments: b
-                    .segments
-                    .iter()
-                    .zip(a)
-                    .filter(|(_, t)| **t <= reached * 1.0001)
-                    .map(|(s, _)| *s)
-                    .collect(),
-            })
-            .collect();
+        let grown = growth.frame(frame);
         let (ms, _) = gpu(
             &tracer,
             &params,

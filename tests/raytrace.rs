@@ -1,8 +1,8 @@
 //! `raytrace` on the real driver against the CPU reference: the compute pass matches
 //! it within 2/255 on 99.5% of pixels (channel and glow alone, and the full scene),
 //! tiled matches brute force, bolts crossing behind the camera and zero-length
-//! segments included; PNG and PPM hold the same pixels; bad input is refused with
-//! nothing written.
+//! segments included; PNG and PPM hold the same pixels; the growth animation grows
+//! to the still image; bad input is refused with nothing written.
 
 mod support;
 
@@ -312,6 +312,10 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
     let mut document: serde_json::Value = serde_json::from_slice(&printed.stdout).unwrap();
     document["segments"][0]["radius"] = serde_json::json!(1e39);
     std::fs::write(&nan, document.to_string()).unwrap();
+    let orphan = dir.join("orphan.json");
+    let mut document: serde_json::Value = serde_json::from_slice(&printed.stdout).unwrap();
+    document["segments"][3]["parent"] = serde_json::json!(999_999);
+    std::fs::write(&orphan, document.to_string()).unwrap();
     let truncated = dir.join("truncated.json");
     std::fs::write(&truncated, "{\"model\":\"spark\",\"params\":").unwrap();
     let target = dir.join("never.png");
@@ -328,6 +332,17 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
         (
             vec!["--bolt", nan.to_str().unwrap(), "--out", t],
             "not finite",
+        ),
+        (
+            vec![
+                "--bolt",
+                orphan.to_str().unwrap(),
+                "--animate",
+                "2",
+                "--out",
+                t,
+            ],
+            "not an earlier one",
         ),
         (
             vec!["--scene", "paper", "--size", "0x10", "--out", t],
@@ -360,6 +375,72 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
         );
         assert!(!target.exists(), "{args:?} wrote a file");
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--animate N` writes N frames of the bolt growing from its start to the still
+/// image, each with its `render_ms` line; with `--no-scene` no pixel ever darkens as
+/// segments are added. `--video` makes a video with ffmpeg, or says it cannot.
+#[test]
+fn the_growth_animation_grows_from_the_start_to_the_still_image() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = temp("growth");
+    let frames_dir = dir.join("frames");
+    let video = dir.join("growth.mp4");
+    let view = ["--scene", "paper", "--no-scene", "--size", "64x64"];
+    let mut args = view.to_vec();
+    let (frames_arg, video_arg) = (frames_dir.to_str().unwrap(), video.to_str().unwrap());
+    args.extend(["--animate", "4", "--out", frames_arg, "--video", video_arg]);
+    let out = raytrace_command(&args);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(stdout.matches("render_ms=").count(), 4, "{stdout}");
+    assert!(stdout.contains("4 frames in"), "{stdout}");
+    if stderr.contains("ffmpeg is not installed") {
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains(frames_arg),
+            "names the frames' folder: {stderr}"
+        );
+    } else {
+        assert_eq!(out.status.code(), Some(0), "{stderr}");
+        assert!(std::fs::metadata(&video).unwrap().len() > 0);
+    }
+    let frames: Vec<Vec<u8>> = (0..4)
+        .map(|f| {
+            let path = frames_dir.join(format!("raytrace-{f:04}.png"));
+            image::open(path).unwrap().to_rgb8().into_raw()
+        })
+        .collect();
+    for (f, pair) in frames.windows(2).enumerate() {
+        assert!(
+            pair[0].iter().zip(&pair[1]).all(|(a, b)| a <= b),
+            "frame {f} has a pixel brighter than frame {}",
+            f + 1
+        );
+    }
+    // The bolts start at the top of the view: the first frame is lit higher up.
+    let lit_row = |rgb: &[u8]| {
+        let rows: Vec<usize> = rgb
+            .chunks(3)
+            .enumerate()
+            .filter(|(_, p)| p[0] > 100)
+            .map(|(i, _)| i / 64)
+            .collect();
+        assert!(!rows.is_empty(), "something is lit");
+        rows.iter().sum::<usize>() as f64 / rows.len() as f64
+    };
+    assert!(lit_row(&frames[0]) + 5.0 < lit_row(&frames[3]));
+    let still = dir.join("still.png");
+    let mut args = view.to_vec();
+    args.extend(["--out", still.to_str().unwrap()]);
+    assert_eq!(raytrace_command(&args).status.code(), Some(0));
+    let still = image::open(still).unwrap().to_rgb8().into_raw();
+    assert!(still == frames[3], "the last frame is the still image");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

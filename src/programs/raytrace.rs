@@ -10,7 +10,7 @@ use anyhow::{Context, bail};
 use clap::Parser;
 use glam::Vec3;
 use lightning::{PaperParams, Target};
-use raytrace::{Camera, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
+use raytrace::{Camera, Growth, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
 
 use crate::programs::bolt::BoltDocument;
 use crate::render::bolt_trace::BoltTracer;
@@ -145,6 +145,12 @@ pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
                 path.display()
             );
         }
+        if let Some(parent) = s.parent.filter(|&p| p >= index) {
+            bail!(
+                "{}: segment {index} grows from segment {parent}, which is not an earlier one",
+                path.display()
+            );
+        }
     }
     Ok(lightning::Bolt {
         segments: document.segments,
@@ -192,21 +198,6 @@ pub fn nearest_point(primitives: &[Primitive], p: Vec3) -> Vec3 {
         .map(|q| q.closest_point(p))
         .min_by(|a, b| a.distance(p).total_cmp(&b.distance(p)))
         .unwrap_or(p - Vec3::Y)
-}
-
-/// The order segments appear in as the bolt grows: by path length from the bolt's
-/// start to each segment's far end.
-pub fn arrival(bolt: &lightning::Bolt) -> Vec<f32> {
-    let mut arrived = vec![0.0f32; bolt.segments.len()];
-    for (i, s) in bolt.segments.iter().enumerate() {
-        let before = match (s.parent, i) {
-            (Some(parent), _) => arrived[parent],
-            (None, 0) => 0.0,
-            (None, _) => arrived[i - 1],
-        };
-        arrived[i] = before + s.length();
-    }
-    arrived
 }
 
 enum Renderer {
@@ -374,8 +365,7 @@ fn animate(
 ) -> anyhow::Result<()> {
     let dir = &args.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let arrivals: Vec<Vec<f32>> = bolts.iter().map(arrival).collect();
-    let longest = arrivals.iter().flatten().fold(0.0f32, |a, &b| a.max(b));
+    let growth = Growth::new(bolts, frames);
     let bar = indicatif::ProgressBar::new(u64::from(frames));
     let mut total_ms = 0.0;
     for frame in 0..frames {
@@ -383,30 +373,19 @@ fn animate(
             bar.finish_and_clear();
             return Err(crate::shell::signals::Interrupted.into());
         }
-        let reached = longest * (frame + 1) as f32 / frames as f32;
-        let grown: Vec<lightning::Bolt> = bolts
-            .iter()
-            .zip(&arrivals)
-            .map(|(bolt, arrived)| lightning::Bolt {
-                segments: bolt
-                    .segments
-                    .iter()
-                    .zip(arrived)
-                    .filter(|(_, a)| **a <= reached * 1.0001)
-                    .map(|(s, _)| *s)
-                    .collect(),
-            })
-            .collect();
-        let segments = segments_of(&grown, floor);
+        let segments = segments_of(&growth.frame(frame), floor);
         let (rgb, ms) = renderer.render(params, &segments, method)?;
         total_ms += ms;
         let path = dir.join(format!("raytrace-{frame:04}.png"));
         files::write_rgb(&path, params.width, params.height, &rgb)?;
+        bar.suspend(|| stdout::say(format!("render_ms={ms:.3}")))?;
         bar.inc(1);
     }
     bar.finish_and_clear();
-    stdout::say(format!("render_ms={total_ms:.3}"))?;
-    stdout::say(format!("{} frames in {}", frames, dir.display()))?;
+    stdout::say(format!(
+        "{frames} frames in {} ({total_ms:.3} ms of rendering in all)",
+        dir.display()
+    ))?;
     if let Some(video) = &args.video {
         encode_video(dir, video)?;
         stdout::say(video.display())?;

@@ -27,6 +27,7 @@
 mod camera;
 mod cpu;
 mod formulas;
+mod growth;
 mod kd_order;
 mod light;
 mod packed_pool;
@@ -42,6 +43,7 @@ mod tone;
 pub use camera::{Camera, CameraError};
 pub use cpu::{Method, render};
 pub use formulas::{CUTOFF, channel, glow, glow_width, ray_segment, reach};
+pub use growth::{Growth, arrival};
 pub use light::{LightSampler, POOL, hash, unit_float};
 pub use packed_pool::PackedPool;
 pub use params::{RenderParams, TraceError};
