@@ -72,7 +72,7 @@ pub struct RaytraceArgs {
     /// Render on the CPU (the reference, all threads) instead of the GPU
     #[arg(long)]
     pub cpu: bool,
-    /// Threads of the CPU reference [default: all]
+    /// Threads of the CPU reference (0: all) [default: all]
     #[arg(long, value_name = "N", requires = "cpu")]
     pub threads: Option<usize>,
     /// Every pixel visits every segment (no tiles), for comparison
