@@ -320,6 +320,7 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
     std::fs::write(&truncated, "{\"model\":\"spark\",\"params\":").unwrap();
     let target = dir.join("never.png");
     let t = target.to_str().unwrap();
+    let (jpeg, frames) = (dir.join("never.jpg"), dir.join("never-frames"));
     for (args, expected) in [
         (
             vec!["--bolt", "/nonexistent/bolt.json", "--out", t],
@@ -364,6 +365,23 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
             "does not exist",
         ),
         (vec!["--scene", "moon", "--out", t], "unknown --scene"),
+        (
+            vec!["--scene", "paper", "--out", jpeg.to_str().unwrap()],
+            "neither FILE.png nor FILE.ppm",
+        ),
+        (
+            vec![
+                "--scene",
+                "paper",
+                "--animate",
+                "2",
+                "--out",
+                frames.to_str().unwrap(),
+                "--video",
+                "/nonexistent/folder/growth.mp4",
+            ],
+            "does not exist",
+        ),
         (vec!["--out", t], "nothing to render"),
     ] {
         let out = raytrace_command(&args);
@@ -373,7 +391,9 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
             err.contains(expected),
             "{args:?}: expected {expected:?} in {err}"
         );
-        assert!(!target.exists(), "{args:?} wrote a file");
+        for never in [&target, &jpeg, &frames] {
+            assert!(!never.exists(), "{args:?} wrote {}", never.display());
+        }
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -249,6 +249,14 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     });
     let segments = segments_of(&bolts, floor);
     params.validate(&segments).map_err(|e| BadInput(e.into()))?;
+    match (args.animate, &args.video) {
+        (None, _) => {
+            check_parent(&args.out)?;
+            check_format(&args.out)?;
+        }
+        (Some(_), Some(video)) => check_parent(video)?,
+        (Some(_), None) => {}
+    }
     let method = if args.brute_force {
         Method::BruteForce
     } else {
@@ -263,7 +271,6 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     };
     match args.animate {
         None => {
-            check_parent(&args.out)?;
             // An image written to stdout (`--out /dev/stdout`) is all that goes there:
             // the render_ms lines and the path go to stderr instead.
             let to_stdout = stdout::is_stdout(&args.out);
@@ -313,6 +320,20 @@ fn check_parent(path: &Path) -> anyhow::Result<()> {
         .into());
     }
     Ok(())
+}
+
+/// An image is a PNG, or a PPM when its name ends in `.ppm`; a name with no extension
+/// (`/dev/stdout`, a pipe) gets a PNG, and any other extension is refused.
+fn check_format(path: &Path) -> anyhow::Result<()> {
+    match path.extension().and_then(|e| e.to_str()) {
+        None => Ok(()),
+        Some(e) if e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("ppm") => Ok(()),
+        Some(_) => Err(BadInput(anyhow::anyhow!(
+            "{} is neither FILE.png nor FILE.ppm",
+            path.display()
+        ))
+        .into()),
+    }
 }
 
 fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::Bolt>)> {
