@@ -364,6 +364,17 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
             vec!["--scene", "paper", "--out", "/nonexistent/folder/x.png"],
             "does not exist",
         ),
+        (
+            vec![
+                "--bolt",
+                bolt.to_str().unwrap(),
+                "--animate",
+                "2",
+                "--out",
+                bolt.to_str().unwrap(),
+            ],
+            "not a folder for the frames",
+        ),
         (vec!["--scene", "moon", "--out", t], "unknown --scene"),
         (
             vec!["--scene", "paper", "--out", jpeg.to_str().unwrap()],

@@ -254,8 +254,18 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
             check_parent(&args.out)?;
             check_format(&args.out)?;
         }
-        (Some(_), Some(video)) => check_parent(video)?,
-        (Some(_), None) => {}
+        (Some(_), video) => {
+            if args.out.exists() && !args.out.is_dir() {
+                return Err(BadInput(anyhow::anyhow!(
+                    "{} is a file, not a folder for the frames",
+                    args.out.display()
+                ))
+                .into());
+            }
+            if let Some(video) = video {
+                check_parent(video)?;
+            }
+        }
     }
     let method = if args.brute_force {
         Method::BruteForce
