@@ -377,6 +377,10 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
         ),
         (vec!["--scene", "moon", "--out", t], "unknown --scene"),
         (
+            vec!["--scene", "paper", "--channel-color", "-1,0,0", "--out", t],
+            "colours are 0 or more",
+        ),
+        (
             vec!["--scene", "paper", "--out", jpeg.to_str().unwrap()],
             "neither FILE.png nor FILE.ppm",
         ),

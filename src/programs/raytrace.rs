@@ -24,6 +24,9 @@ strikes of the paper's model in its 3-D variant (fixed seeds) on a ground plane 
 spheres and a box, each aimed at the nearest primitive, seen from its own camera unless
 --camera is given.
 
+Every rendered image prints render_ms=<milliseconds>: the GPU time of its dispatches
+(timestamps), or the CPU time with --cpu.
+
 Exit codes: 0 success, 1 runtime error (no Vulkan, I/O), 2 bad input (arguments, bolt
 files, parameters).";
 
@@ -43,17 +46,20 @@ pub struct RaytraceArgs {
     /// Pinhole camera: eye, target, up and the vertical field of view in degrees
     #[arg(long, value_name = "EX,EY,EZ:TX,TY,TZ:UX,UY,UZ:FOVY", value_parser = camera, allow_hyphen_values = true)]
     pub camera: Option<Camera>,
+    /// The image's width and height in pixels
     #[arg(long, value_name = "WxH", default_value = "700x700")]
     pub size: Size,
-    #[arg(long, value_name = "R,G,B", value_parser = colour)]
+    /// The channel's colour, each part 0 or more (above 1 brightens) [default: 1,1,1]
+    #[arg(long, value_name = "R,G,B", value_parser = colour, allow_hyphen_values = true)]
     pub channel_color: Option<Vec3>,
-    #[arg(long, value_name = "R,G,B", value_parser = colour)]
+    /// The glow's colour, each part 0 or more [default: 0.55,0.5,1]
+    #[arg(long, value_name = "R,G,B", value_parser = colour, allow_hyphen_values = true)]
     pub glow_color: Option<Vec3>,
     /// Only the channel and glow, on black
     #[arg(long)]
     pub no_scene: bool,
-    /// A filmic tone curve of the exposed value instead of clamping
-    #[arg(long, value_name = "E")]
+    /// A filmic tone curve of the exposed value instead of clamping (E above 0)
+    #[arg(long, value_name = "E", allow_hyphen_values = true)]
     pub exposure: Option<f32>,
     /// sRGB-encode the output (else 8-bit linear, as the paper)
     #[arg(long)]
