@@ -447,3 +447,31 @@ fn encode_video(dir: &Path, video: &Path) -> anyhow::Result<()> {
         Err(e) => bail!("running ffmpeg: {e}"),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_help_gives_the_renderers_default_colours() {
+        let help = RaytraceArgs::command().render_long_help().to_string();
+        let camera = Camera {
+            eye: Vec3::Z,
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fovy_deg: 45.0,
+        };
+        let params = RenderParams::new(1, 1, camera);
+        for (name, c) in [
+            ("channel", params.channel_color),
+            ("glow", params.glow_color),
+        ] {
+            let default = format!("[default: {},{},{}]", c.x, c.y, c.z);
+            assert!(
+                help.contains(&default),
+                "the {name}'s {default} in:\n{help}"
+            );
+        }
+    }
+}
