@@ -258,7 +258,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     match (args.animate, &args.video) {
         (None, _) => {
             check_parent(&args.out)?;
-            check_format(&args.out)?;
+            files::rgb_format(&args.out).map_err(BadInput)?;
         }
         (Some(_), video) => {
             if args.out.exists() && !args.out.is_dir() {
@@ -336,20 +336,6 @@ fn check_parent(path: &Path) -> anyhow::Result<()> {
         .into());
     }
     Ok(())
-}
-
-/// An image is a PNG, or a PPM when its name ends in `.ppm`; a name with no extension
-/// (`/dev/stdout`, a pipe) gets a PNG, and any other extension is refused.
-fn check_format(path: &Path) -> anyhow::Result<()> {
-    match path.extension().and_then(|e| e.to_str()) {
-        None => Ok(()),
-        Some(e) if e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("ppm") => Ok(()),
-        Some(_) => Err(BadInput(anyhow::anyhow!(
-            "{} is neither FILE.png nor FILE.ppm",
-            path.display()
-        ))
-        .into()),
-    }
 }
 
 fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::Bolt>)> {

@@ -11,19 +11,34 @@ pub fn write_rgba(path: &Path, width: u32, height: u32, rgba: &[u8]) -> anyhow::
     write_pixels(path, width, height, rgba, image::ExtendedColorType::Rgba8)
 }
 
-/// As `write_rgba`, for tightly packed RGB8: a PNG, or a binary PPM when `path` ends
-/// in `.ppm`.
+/// What `write_rgb` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RgbFormat {
+    Png,
+    Ppm,
+}
+
+/// The format of `path` by its extension: `.png` or none (`/dev/stdout`, a pipe) is a
+/// PNG, `.ppm` a binary PPM, in any case; any other extension is an error.
+pub fn rgb_format(path: &Path) -> anyhow::Result<RgbFormat> {
+    match path.extension().and_then(|e| e.to_str()) {
+        None => Ok(RgbFormat::Png),
+        Some(e) if e.eq_ignore_ascii_case("png") => Ok(RgbFormat::Png),
+        Some(e) if e.eq_ignore_ascii_case("ppm") => Ok(RgbFormat::Ppm),
+        Some(_) => anyhow::bail!("{} is neither FILE.png nor FILE.ppm", path.display()),
+    }
+}
+
+/// As `write_rgba`, for tightly packed RGB8, in the format of `path` (`rgb_format`).
 pub fn write_rgb(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
-    let is_ppm = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("ppm"));
-    if is_ppm {
-        check_size(path, width, height, rgb, 3)?;
-        write_atomic(path, |w| {
-            Ok(w.write_all(&raytrace::ppm(width, height, rgb))?)
-        })
-    } else {
-        write_pixels(path, width, height, rgb, image::ExtendedColorType::Rgb8)
+    match rgb_format(path)? {
+        RgbFormat::Ppm => {
+            check_size(path, width, height, rgb, 3)?;
+            write_atomic(path, |w| {
+                Ok(w.write_all(&raytrace::ppm(width, height, rgb))?)
+            })
+        }
+        RgbFormat::Png => write_pixels(path, width, height, rgb, image::ExtendedColorType::Rgb8),
     }
 }
 
@@ -165,6 +180,24 @@ mod tests {
         // Pixels that do not fill the image are refused before any file is made.
         assert!(write_rgba(&dir.path().join("short.png"), 4, 4, &[0; 8]).is_err());
         assert!(leftovers(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn the_rgb_format_follows_the_extension_and_refuses_others() {
+        for (name, format) in [
+            ("a.png", RgbFormat::Png),
+            ("a.PNG", RgbFormat::Png),
+            ("/dev/stdout", RgbFormat::Png),
+            ("a.ppm", RgbFormat::Ppm),
+            ("a.Ppm", RgbFormat::Ppm),
+        ] {
+            assert_eq!(rgb_format(Path::new(name)).unwrap(), format, "{name}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let jpeg = dir.path().join("a.jpg");
+        assert!(rgb_format(&jpeg).is_err());
+        assert!(write_rgb(&jpeg, 1, 1, &[0, 0, 0]).is_err());
+        assert!(!jpeg.exists());
     }
 
     #[cfg(unix)]
