@@ -1,6 +1,8 @@
 //! The programs' command line: bad input gets a clear message and a non-zero exit,
 //! never a panic; a headless run writes its PNGs and prints where.
 
+mod support;
+
 use std::process::{Command, Output};
 
 fn ex1(args: &[&str]) -> Output {
@@ -134,13 +136,6 @@ fn no_vulkan_driver_is_a_clear_error() {
     assert!(!err.contains("panicked"), "{err}");
 }
 
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("frankenlab-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn pngs(dir: &std::path::Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -153,7 +148,7 @@ fn pngs(dir: &std::path::Path) -> Vec<String> {
 
 #[test]
 fn a_bad_script_line_is_named_and_nothing_is_rendered() {
-    let dir = temp_dir("bad-script");
+    let dir = support::temp_dir("bad-script");
     let script = dir.join("bad.txt");
     std::fs::write(&script, "# fine\n0.5 key F2\n1.0 key Q\n").unwrap();
     let out = ex1(&[
@@ -178,7 +173,7 @@ fn a_bad_script_line_is_named_and_nothing_is_rendered() {
 
 #[test]
 fn a_scripted_headless_run_takes_screenshots_and_stops_on_escape() {
-    let dir = temp_dir("script-run");
+    let dir = support::temp_dir("script-run");
     let script = dir.join("s.txt");
     std::fs::write(&script, "0.1 key F12\n0.25 key F12\n0.5 key Escape\n").unwrap();
     let out = ex1(&[

@@ -3,7 +3,9 @@
 //! no bolt has a non-finite number; a closed pipe ends a run quietly and a full
 //! device is an error; concurrent runs, full disks and Ctrl+C leave only whole PNGs.
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -47,13 +49,6 @@ fn vulkan_missing(out: &Output) -> bool {
     missing
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("frankenlab-hard-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// Every file in `dir`: each must be a whole PNG, and none a temporary.
 fn only_whole_pngs(dir: &Path) -> usize {
     let mut count = 0;
@@ -89,7 +84,7 @@ fn simulated_times_out_of_range_are_refused_with_the_range() {
 
 #[test]
 fn a_late_frame_costs_what_an_early_one_does() {
-    let dir = temp_dir("late");
+    let dir = support::temp_dir("hard-late");
     let out_dir = dir.to_str().unwrap();
     let frame = |at: &str| {
         run(
@@ -165,7 +160,7 @@ fn an_inverted_branch_range_is_refused_at_once_for_every_model() {
 
 #[test]
 fn a_closed_pipe_ends_the_run_quietly() {
-    let dir = temp_dir("pipe");
+    let dir = support::temp_dir("hard-pipe");
     let mut child = program("ex1")
         .args(["--headless", "--frames", "50", "--size", "32x32", "--out"])
         .arg(&dir)
@@ -209,7 +204,7 @@ fn a_full_stdout_is_an_error_not_a_panic() {
 /// `eprintln!` panicked (exit 101).
 #[test]
 fn a_full_stderr_loses_the_notes_and_the_run_goes_on() {
-    let dir = temp_dir("full-stderr");
+    let dir = support::temp_dir("hard-full-stderr");
     let out = program("ex1")
         .args(["--headless", "--size", "32x32", "--out"])
         .arg(&dir)
@@ -226,7 +221,7 @@ fn a_full_stderr_loses_the_notes_and_the_run_goes_on() {
 
 #[test]
 fn four_runs_into_one_folder_all_succeed() {
-    let dir = temp_dir("concurrent");
+    let dir = support::temp_dir("hard-concurrent");
     let children: Vec<_> = (0..4)
         .map(|seed| {
             program("ex1")
@@ -257,7 +252,7 @@ fn four_runs_into_one_folder_all_succeed() {
 
 #[test]
 fn a_full_disk_is_an_error_that_leaves_no_partial_file() {
-    let dir = temp_dir("full-disk");
+    let dir = support::temp_dir("hard-full-disk");
     // A file size limit stands in for a full disk: writes past 16 KiB fail with EFBIG
     // (SIGXFSZ ignored, as a full disk gives ENOSPC rather than a signal).
     let out = Command::new("bash")
@@ -282,7 +277,7 @@ fn a_full_disk_is_an_error_that_leaves_no_partial_file() {
 #[test]
 fn sigint_and_sigterm_stop_at_a_frame_boundary_with_whole_frames() {
     for signal in ["-INT", "-TERM"] {
-        let dir = temp_dir(&format!("signal{signal}"));
+        let dir = support::temp_dir(&format!("hard-signal{signal}"));
         let mut child = program("ex1")
             .args([
                 "--headless",
@@ -343,7 +338,7 @@ fn environment_values_outside_the_documented_ones_are_refused() {
 
 #[test]
 fn scripts_with_a_bom_run_and_hostile_lines_are_named_briefly() {
-    let dir = temp_dir("scripts");
+    let dir = support::temp_dir("hard-scripts");
     let bom = dir.join("bom.txt");
     std::fs::write(&bom, b"\xEF\xBB\xBF0 key F2 # \xFF comment\n").unwrap();
     let (out, _) = run(

@@ -6,7 +6,6 @@
 
 mod support;
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use frankenlab::programs::raytrace::paper_figure;
@@ -166,14 +165,6 @@ fn raytrace_command(args: &[&str]) -> Output {
         .unwrap()
 }
 
-fn temp(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("frankenlab-raytrace-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// `--shared-light` takes 4 samples a pixel unless told otherwise, on the GPU as on the
 /// CPU.
 #[test]
@@ -181,7 +172,7 @@ fn shared_light_from_the_command_line_takes_four_samples_on_both_renderers() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("shared");
+    let dir = support::temp_dir("raytrace-shared");
     let render = |name: &str, extra: &[&str]| -> Vec<u8> {
         let path = dir.join(name);
         let mut args = vec!["--scene", "paper", "--size", "90x61", "--shared-light"];
@@ -209,7 +200,7 @@ fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed_for_each_render() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("formats");
+    let dir = support::temp_dir("raytrace-formats");
     for (name, repeat) in [("figure.png", "1"), ("figure.ppm", "3")] {
         let path = dir.join(name);
         let out = raytrace_command(&[
@@ -281,7 +272,7 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("bad");
+    let dir = support::temp_dir("raytrace-bad");
     let bolt = dir.join("bolt.json");
     let printed = Command::new(env!("CARGO_BIN_EXE_bolt"))
         .args(["--model", "paper", "--seed", "4"])
@@ -421,7 +412,7 @@ fn the_growth_animation_grows_from_the_start_to_the_still_image() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("growth");
+    let dir = support::temp_dir("raytrace-growth");
     let frames_dir = dir.join("frames");
     let video = dir.join("growth.mp4");
     let view = ["--scene", "paper", "--no-scene", "--size", "64x64"];
@@ -544,7 +535,7 @@ fn ctrl_c_stops_repeated_renders_and_the_last_image_is_written() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("interrupt");
+    let dir = support::temp_dir("raytrace-interrupt");
     let path = dir.join("figure.png");
     let mut child = Command::new(env!("CARGO_BIN_EXE_raytrace"))
         .args([

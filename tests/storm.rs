@@ -3,7 +3,6 @@
 
 mod support;
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use frankenlab::programs::storm::Storm;
@@ -16,13 +15,6 @@ fn storm(args: &[&str]) -> Output {
         .env_remove("WAYLAND_DISPLAY")
         .output()
         .unwrap()
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("frankenlab-storm-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 fn white_share(image: &image::RgbaImage) -> f64 {
@@ -69,7 +61,7 @@ fn save_load_save_and_export() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("files");
+    let dir = support::temp_dir("storm-files");
     let first = dir.join("first.json");
     let second = dir.join("second.json");
     let obj = dir.join("cloud.obj");
@@ -155,7 +147,7 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
     if !support::vulkan_available() {
         return;
     }
-    let dir = temp("edit");
+    let dir = support::temp_dir("storm-edit");
     let saved = dir.join("edited.json");
     let script = dir.join("place.txt");
     std::fs::write(
@@ -245,7 +237,7 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
 
 #[test]
 fn hostile_cloud_files_and_modes_are_refused() {
-    let dir = temp("bad");
+    let dir = support::temp_dir("storm-bad");
     for (name, text) in [
         (
             "nan.json",

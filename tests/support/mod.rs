@@ -20,6 +20,15 @@ pub fn output_dir() -> PathBuf {
     dir
 }
 
+/// A fresh, empty folder for one test's files under the system's temporary folder,
+/// named `frankenlab-<name>-<process id>`.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("frankenlab-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 pub fn in_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0")
 }
