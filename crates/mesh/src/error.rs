@@ -9,6 +9,16 @@ pub enum MeshError {
         min: u32,
         value: u32,
     },
+    #[error("{name} must be at most {max}, got {value}")]
+    TooMany {
+        name: &'static str,
+        max: u32,
+        value: u32,
+    },
+    #[error("a path of {points} points has {} segments, but {radii} radii were given", points.saturating_sub(1))]
+    PathShape { points: usize, radii: usize },
+    #[error("segment {segment} of the path has no length, or a coordinate that is not finite")]
+    SegmentLength { segment: usize },
     #[error(
         "the angle range must satisfy start < end <= start + 360 degrees, got {start} to {end} radians"
     )]

@@ -1,5 +1,6 @@
 //! Triangle and line meshes for frankenlab's scenes, with no Vulkan in them:
-//! [`torus`], [`uv_sphere`], the parametric [`PartialCylinder`], [`plane`] and [`axes`].
+//! [`torus`], [`uv_sphere`], the parametric [`PartialCylinder`], [`plane`], [`cuboid`], [`axes`] and
+//! the [`tube`] swept along a polyline (lightning as geometry).
 //!
 //! Every triangle mesh is an indexed list of [`Vertex`] (position and unit normal),
 //! counter-clockwise when seen from outside, with no degenerate triangles; closed
@@ -12,17 +13,21 @@
 //! ```
 
 mod axes;
+mod cuboid;
 mod cylinder;
 mod error;
 mod mesh;
 mod plane;
 mod sphere;
 mod torus;
+mod tube;
 
 pub use axes::{LineVertex, axes};
+pub use cuboid::cuboid;
 pub use cylinder::{Axis, PartialCylinder};
 pub use error::MeshError;
 pub use mesh::{Mesh, Vertex};
 pub use plane::plane;
 pub use sphere::uv_sphere;
 pub use torus::torus;
+pub use tube::{MAX_MITRE_TURN_DEG, MAX_SIDES, STEP_RATIO, Tube, tube};

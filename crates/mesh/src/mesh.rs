@@ -77,8 +77,30 @@ impl Mesh {
                 .all(|(&(a, b), &n)| n == 1 && edges.get(&(b, a)) == Some(&1))
     }
 
+    /// The triangles `triangles` as a mesh of their own, with only the vertices they
+    /// use (in order of first use).
+    pub fn submesh(&self, triangles: std::ops::Range<usize>) -> Mesh {
+        let mut place: HashMap<u32, u32> = HashMap::new();
+        let mut out = Mesh::default();
+        for &i in &self.indices[3 * triangles.start..3 * triangles.end] {
+            let j = *place.entry(i).or_insert_with(|| {
+                out.vertices.push(self.vertices[i as usize]);
+                out.vertices.len() as u32 - 1
+            });
+            out.indices.push(j);
+        }
+        out
+    }
+
+    /// The smallest box that holds every vertex, as (min, max); `None` when empty.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let mut points = self.vertices.iter().map(|v| Vec3::from(v.position));
+        let first = points.next()?;
+        Some(points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+    }
+
     /// Appends `other`, shifting its indices.
-    pub(crate) fn append(&mut self, other: Mesh) {
+    pub fn append(&mut self, other: Mesh) {
         let base = self.vertices.len() as u32;
         self.vertices.extend(other.vertices);
         self.indices
