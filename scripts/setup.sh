@@ -49,3 +49,18 @@ if [ ! -f "$combined" ]; then
   mv "$combined.tmp" "$combined"
   echo "setup: merged shaderc into $combined"
 fi
+
+# The Khronos glTF validator, for the glTF export tests, from the npm registry (into
+# .tools/, pinned); skipped with a note when node and npm are not on this machine.
+validator_version="2.0.0-dev.3.10"
+if command -v npm >/dev/null 2>&1; then
+  installed="$root/.tools/node_modules/gltf-validator/package.json"
+  if ! grep -q "\"version\": \"$validator_version\"" "$installed" 2>/dev/null; then
+    echo "setup: installing gltf-validator $validator_version into .tools/"
+    mkdir -p "$root/.tools"
+    npm install --prefix "$root/.tools" --no-audit --no-fund --no-save --silent \
+      "gltf-validator@$validator_version"
+  fi
+else
+  echo "setup: npm not found; the glTF export tests will say that the validator did not run"
+fi

@@ -50,7 +50,8 @@ impl Mesh {
     }
 
     /// Whether the surface is closed and consistently wound: after welding vertices
-    /// at the same position (normals may differ across a crease), every directed edge
+    /// at exactly the same position (normals may differ across a crease; a mesh's
+    /// builders copy a shared position, never compute it twice), every directed edge
     /// appears exactly once and its reverse exactly once.
     pub fn is_watertight(&self) -> bool {
         let mut ids = HashMap::new();
@@ -58,7 +59,7 @@ impl Mesh {
             .vertices
             .iter()
             .map(|v| {
-                let key = v.position.map(|c| (c * 1.0e4).round() as i64);
+                let key = v.position.map(|c| (c + 0.0).to_bits());
                 let next = ids.len();
                 *ids.entry(key).or_insert(next)
             })
