@@ -2,6 +2,8 @@
 //! Its options are a clap struct; the document is serde's rendering of
 //! [`BoltDocument`], whose `params` are the model's own parameter struct.
 
+use std::path::{Path, PathBuf};
+
 use clap::{Parser, ValueEnum};
 use glam::Vec3;
 use lightning::{
@@ -20,6 +22,12 @@ JSON: {\"model\", \"seed\", \"params\", \"segments\": [{\"start\", \"end\", \"de
 model's parameters. --budget (default 1000000) caps the segments: a bolt that needs
 more is an error.
 
+glb and gltf: glTF 2.0 (binary, or JSON with the buffer inside) with the bolt as closed
+tubes in an emissive material (KHR_materials_emissive_strength); --sides, --glow-shell,
+--lines and --growth-animation shape it. Binary glTF is not written to a terminal: redirect
+stdout or give --out. --out FILE writes the file whole or not at all; without
+--format, its extension (.json, .obj, .glb, .gltf) picks the format.
+
 Exit codes: 0 success, 1 the bolt could not be written, 2 bad input.";
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -34,6 +42,41 @@ pub enum Model {
 pub enum Format {
     Json,
     Obj,
+    /// Binary glTF 2.0
+    Glb,
+    /// glTF 2.0 JSON with the buffer embedded
+    Gltf,
+}
+
+impl Format {
+    /// The format a file name's extension names, if any.
+    pub fn of_path(path: &Path) -> Option<Self> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        Self::value_variants().iter().copied().find(|f| {
+            f.to_possible_value()
+                .is_some_and(|v| v.get_name() == extension)
+        })
+    }
+
+    /// Whether the output is binary (never printed to a terminal).
+    pub fn is_binary(self) -> bool {
+        self == Self::Glb
+    }
+}
+
+/// What `bolt` could not do with its arguments: bad input, exit code 2.
+#[derive(Debug, thiserror::Error)]
+pub enum BoltError {
+    #[error(transparent)]
+    Lightning(#[from] lightning::LightningError),
+    #[error(transparent)]
+    Export(#[from] export::ExportError),
+    #[error("--format {format} does not match --out {path} (its extension names {named})")]
+    FormatMismatch {
+        format: String,
+        path: String,
+        named: String,
+    },
 }
 
 /// Control points `X,Y,Z:X,Y,Z:...`.
@@ -91,8 +134,14 @@ pub struct BoltArgs {
         allow_negative_numbers = true
     )]
     pub seed: u64,
-    #[arg(long, value_enum, default_value_t = Format::Json)]
-    pub format: Format,
+    /// The output's format [default: from --out's extension, or json]
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+    /// Write to FILE (whole or not at all) instead of stdout
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub gltf: crate::programs::gltf::GltfFlags,
 }
 
 /// A bolt as the JSON document `bolt` prints and `raytrace` reads:
@@ -260,19 +309,52 @@ impl BoltArgs {
         }
     }
 
-    /// The text to print: the JSON document or OBJ lines, ending in a newline.
-    pub fn text(&self) -> Result<String, lightning::LightningError> {
+    /// The format asked for: `--format`, else `--out`'s extension, else JSON; a
+    /// `--format` that `--out`'s extension contradicts is an error.
+    pub fn format(&self) -> Result<Format, BoltError> {
+        let named = self.out.as_deref().and_then(Format::of_path);
+        match (self.format, named) {
+            (Some(f), Some(n)) if f != n => Err(BoltError::FormatMismatch {
+                format: format!("{f:?}").to_lowercase(),
+                path: self
+                    .out
+                    .as_deref()
+                    .unwrap_or(Path::new(""))
+                    .display()
+                    .to_string(),
+                named: format!("{n:?}").to_lowercase(),
+            }),
+            (f, n) => Ok(f.or(n).unwrap_or(Format::Json)),
+        }
+    }
+
+    /// The bytes to write: the JSON document or OBJ lines (ending in a newline), or
+    /// the glTF export.
+    pub fn output(&self) -> Result<Vec<u8>, BoltError> {
+        let format = self.format()?;
         let document = self.generate()?;
-        Ok(match self.format {
-            Format::Obj => Bolt {
-                segments: document.segments,
-            }
-            .to_obj(),
+        let bolt = Bolt {
+            segments: document.segments.clone(),
+        };
+        Ok(match format {
+            Format::Obj => bolt.to_obj().into_bytes(),
             Format::Json => {
                 let mut text =
                     serde_json::to_string(&document).expect("a bolt document always serialises");
                 text.push('\n');
-                text
+                text.into_bytes()
+            }
+            Format::Glb | Format::Gltf => {
+                let style = self
+                    .gltf
+                    .style(raytrace::CHANNEL_COLOR, raytrace::GLOW_COLOR);
+                let mut scene = export::Export::new();
+                scene.bolt("bolt", &bolt, &style)?;
+                scene.finish(if format == Format::Glb {
+                    export::Format::Glb
+                } else {
+                    export::Format::Gltf
+                })?
             }
         })
     }
@@ -290,8 +372,8 @@ mod tests {
     fn the_document_reads_back_as_it_was_written() {
         for model in ["spark", "branching", "paper", "spline"] {
             let a = args(&["--model", model, "--seed", "3"]);
-            let text = a.text().unwrap();
-            let back: BoltDocument = serde_json::from_str(&text).unwrap();
+            let text = a.output().unwrap();
+            let back: BoltDocument = serde_json::from_slice(&text).unwrap();
             assert_eq!(back, a.generate().unwrap(), "{model}");
         }
     }
@@ -299,7 +381,7 @@ mod tests {
     #[test]
     fn params_keep_their_documented_names() {
         let json = |list: &[&str]| -> serde_json::Value {
-            serde_json::from_str(&args(list).text().unwrap()).unwrap()
+            serde_json::from_slice(&args(list).output().unwrap()).unwrap()
         };
         let doc = json(&["--model", "branching"]);
         for key in [
@@ -317,6 +399,25 @@ mod tests {
         assert_eq!(doc["params"]["mean_length"].to_string(), "0.1");
         let paper = json(&["--model", "paper", "--sphere", "0,-3,0,0.5"]);
         assert!(paper["params"]["target"]["nearest_sphere"].is_array());
+    }
+
+    #[test]
+    fn the_format_comes_from_the_flag_or_the_file_name() {
+        assert_eq!(args(&[]).format().unwrap(), Format::Json);
+        assert_eq!(args(&["--out", "x.GLB"]).format().unwrap(), Format::Glb);
+        assert_eq!(args(&["--out", "x.txt"]).format().unwrap(), Format::Json);
+        assert_eq!(
+            args(&["--format", "gltf", "--out", "x"]).format().unwrap(),
+            Format::Gltf
+        );
+        assert!(matches!(
+            args(&["--format", "glb", "--out", "x.obj"]).format(),
+            Err(BoltError::FormatMismatch { .. })
+        ));
+        let glb = args(&["--format", "glb", "--model", "branching"])
+            .output()
+            .unwrap();
+        assert_eq!(&glb[..4], b"glTF");
     }
 
     #[test]

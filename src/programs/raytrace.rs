@@ -13,6 +13,7 @@ use lightning::{PaperParams, Target};
 use raytrace::{Camera, Growth, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
 
 use crate::programs::bolt::BoltDocument;
+use crate::programs::gltf;
 use crate::render::bolt_trace::BoltTracer;
 use crate::shell::cli::Size;
 use crate::shell::context::{self, Validation};
@@ -96,8 +97,15 @@ pub struct RaytraceArgs {
           value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: u32,
     /// The image (FILE.png or FILE.ppm), or the folder of an animation
-    #[arg(long, value_name = "FILE|DIR")]
-    pub out: PathBuf,
+    #[arg(long, value_name = "FILE|DIR", required_unless_present = "export_gltf")]
+    pub out: Option<PathBuf>,
+    /// Write the scene's primitives, the bolts and the camera as glTF 2.0
+    /// (FILE.glb binary, FILE.gltf JSON), so the scene can be reopened in other tools;
+    /// without --out nothing is rendered
+    #[arg(long, value_name = "FILE")]
+    pub export_gltf: Option<PathBuf>,
+    #[command(flatten)]
+    pub gltf: crate::programs::gltf::GltfFlags,
 }
 
 fn numbers(text: &str, count: usize, what: &str) -> Result<Vec<f32>, String> {
@@ -255,16 +263,21 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     });
     let segments = segments_of(&bolts, floor);
     params.validate(&segments).map_err(|e| BadInput(e.into()))?;
-    match (args.animate, &args.video) {
-        (None, _) => {
-            check_parent(&args.out)?;
-            files::rgb_format(&args.out).map_err(BadInput)?;
+    if let Some(path) = &args.export_gltf {
+        check_parent(path)?;
+        gltf::format_of(path).map_err(BadInput)?;
+    }
+    match (args.animate, &args.video, &args.out) {
+        (_, _, None) => {}
+        (None, _, Some(out)) => {
+            check_parent(out)?;
+            files::rgb_format(out).map_err(BadInput)?;
         }
-        (Some(_), video) => {
-            if args.out.exists() && !args.out.is_dir() {
+        (Some(_), video, Some(out)) => {
+            if out.exists() && !out.is_dir() {
                 return Err(BadInput(anyhow::anyhow!(
                     "{} is a file, not a folder for the frames",
-                    args.out.display()
+                    out.display()
                 ))
                 .into());
             }
@@ -273,6 +286,17 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
             }
         }
     }
+    if let Some(path) = &args.export_gltf {
+        export_gltf(path, args, &params, &bolts)?;
+        let line = path.display().to_string();
+        match &args.out {
+            Some(out) if stdout::is_stdout(out) => stdout::note(line),
+            _ => stdout::say(line)?,
+        }
+    }
+    let Some(out) = &args.out else {
+        return Ok(());
+    };
     let method = if args.brute_force {
         Method::BruteForce
     } else {
@@ -289,7 +313,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         None => {
             // An image written to stdout (`--out /dev/stdout`) is all that goes there:
             // the render_ms lines and the path go to stderr instead.
-            let to_stdout = stdout::is_stdout(&args.out);
+            let to_stdout = stdout::is_stdout(out);
             let report = |line: String| {
                 if to_stdout {
                     stdout::note(line);
@@ -308,13 +332,20 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
                     break;
                 }
             }
-            files::write_rgb(&args.out, params.width, params.height, &rgb)?;
-            report(args.out.display().to_string())?;
+            files::write_rgb(out, params.width, params.height, &rgb)?;
+            report(out.display().to_string())?;
             if crate::shell::signals::stop_requested() {
                 return Err(crate::shell::signals::Interrupted.into());
             }
         }
-        Some(frames) => animate(args, &renderer, &params, &bolts, floor, method, frames)?,
+        Some(frames) => {
+            let animation = Animation {
+                dir: out,
+                frames,
+                video: args.video.as_deref(),
+            };
+            animate(animation, &renderer, &params, &bolts, floor, method)?;
+        }
     }
     if let Renderer::Gpu(_, device) = &renderer {
         let log = device.instance().validation_log().clone();
@@ -322,6 +353,31 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         crate::shell::run::check_validation(&log)?;
     }
     Ok(())
+}
+
+/// The scene (unless --no-scene), the bolts and the camera as glTF.
+fn export_gltf(
+    path: &Path,
+    args: &RaytraceArgs,
+    params: &RenderParams,
+    bolts: &[lightning::Bolt],
+) -> anyhow::Result<()> {
+    let mut scene = export::Export::new();
+    for (k, primitive) in params.scene.iter().flat_map(|s| &s.primitives).enumerate() {
+        let kind = match primitive {
+            Primitive::Sphere { .. } => "sphere",
+            Primitive::Plane { .. } => "plane",
+            Primitive::Box { .. } => "box",
+        };
+        scene.primitive(&format!("{kind} {}", k + 1), primitive)?;
+    }
+    let style = args.gltf.style(params.channel_color, params.glow_color);
+    for (k, bolt) in bolts.iter().enumerate() {
+        scene.bolt(&format!("bolt {}", k + 1), bolt, &style)?;
+    }
+    let aspect = params.width as f32 / params.height as f32;
+    scene.camera("camera", &params.camera, aspect)?;
+    gltf::write(path, scene)
 }
 
 fn check_parent(path: &Path) -> anyhow::Result<()> {
@@ -377,16 +433,21 @@ fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::
     Ok((params, bolts))
 }
 
+/// Where a growth animation goes: its frames' folder, their number and the video.
+struct Animation<'a> {
+    dir: &'a Path,
+    frames: u32,
+    video: Option<&'a Path>,
+}
+
 fn animate(
-    args: &RaytraceArgs,
+    Animation { dir, frames, video }: Animation<'_>,
     renderer: &Renderer,
     params: &RenderParams,
     bolts: &[lightning::Bolt],
     floor: Option<f32>,
     method: Method,
-    frames: u32,
 ) -> anyhow::Result<()> {
-    let dir = &args.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let growth = Growth::new(bolts, frames);
     let bar = indicatif::ProgressBar::new(u64::from(frames));
@@ -409,7 +470,7 @@ fn animate(
         "{frames} frames in {} ({total_ms:.3} ms of rendering in all)",
         dir.display()
     ))?;
-    if let Some(video) = &args.video {
+    if let Some(video) = video {
         encode_video(dir, video)?;
         stdout::say(video.display())?;
     }

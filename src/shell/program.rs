@@ -58,6 +58,13 @@ pub trait Program: Sized {
     /// before anything is rendered (exit code 2).
     fn new(flags: Self::Flags, seed: u64) -> anyhow::Result<Self>;
 
+    /// Writes the files the flags asked for (exports, saves) once the program is
+    /// built, before the first frame; a failure is a runtime error (exit code 1), not
+    /// bad input.
+    fn write_outputs(&self) -> anyhow::Result<()> {
+        Ok(())
+    }
+
     /// Where the camera controls start.
     fn stage(&self) -> Stage;
 

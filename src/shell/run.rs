@@ -46,6 +46,7 @@ pub fn run<P: Program>() -> ExitCode {
             signals::install();
             P::new(flags, common.seed).map_err(|e| BadParameters(e).into())
         })
+        .and_then(|program| program.write_outputs().map(|()| program))
         .and_then(|program| run_program(program, &common));
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -42,8 +42,8 @@ impl Default for BoltStyle {
     fn default() -> Self {
         Self {
             sides: 8,
-            channel_color: Vec3::ONE,
-            glow_color: Vec3::new(0.55, 0.5, 1.0),
+            channel_color: raytrace::CHANNEL_COLOR,
+            glow_color: raytrace::GLOW_COLOR,
             emissive_strength: 10.0,
             glow_shell: false,
             lines: false,
@@ -130,11 +130,13 @@ fn emissive_material(
             ..Default::default()
         },
         emissive_factor: json::material::EmissiveFactor(factor),
-        extensions: (strength != 1.0).then(|| json::extensions::material::Material {
-            emissive_strength: Some(json::extensions::material::EmissiveStrength {
+        extensions: (strength != 1.0).then(|| {
+            // Built from the default: other gltf-json features add fields.
+            let mut extensions = json::extensions::material::Material::default();
+            extensions.emissive_strength = Some(json::extensions::material::EmissiveStrength {
                 emissive_strength: json::extensions::material::EmissiveStrengthFactor(strength),
-            }),
-            ..Default::default()
+            });
+            extensions
         }),
         ..Default::default()
     }

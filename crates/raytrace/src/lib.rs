@@ -46,7 +46,7 @@ pub use formulas::{CUTOFF, channel, glow, glow_width, ray_segment, reach};
 pub use growth::{Growth, arrival};
 pub use light::{LightSampler, POOL, hash, unit_float};
 pub use packed_pool::PackedPool;
-pub use params::{RenderParams, TraceError};
+pub use params::{CHANNEL_COLOR, GLOW_COLOR, RenderParams, TraceError};
 pub use quad::{quad_slot, same_surface, shared_light};
 pub use scene::{Hit, Primitive, Scene};
 pub use seen_tiles::seen_tiles;

@@ -4,6 +4,11 @@ use crate::camera::{Camera, CameraError};
 use crate::scene::Scene;
 use crate::segments::TraceSegment;
 
+/// The channel's colour unless told: white.
+pub const CHANNEL_COLOR: Vec3 = Vec3::new(1.0, 1.0, 1.0);
+/// The glow's colour unless told: a pale violet.
+pub const GLOW_COLOR: Vec3 = Vec3::new(0.55, 0.5, 1.0);
+
 /// Everything one image needs besides the segments.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderParams {
@@ -63,8 +68,8 @@ impl RenderParams {
             width,
             height,
             camera,
-            channel_color: Vec3::new(1.0, 1.0, 1.0),
-            glow_color: Vec3::new(0.55, 0.5, 1.0),
+            channel_color: CHANNEL_COLOR,
+            glow_color: GLOW_COLOR,
             scene: None,
             light_color: Vec3::new(0.8, 0.82, 1.0),
             light_power: 1.5,

@@ -64,6 +64,15 @@ pub struct StormFlags {
     /// window saves there too and F9 loads [default for F5 and F9: storm-cloud.json]
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
+    /// A bolt among the clouds (the JSON of `bolt`), drawn as lines; repeatable
+    #[arg(long = "bolt", value_name = "FILE")]
+    pub bolts: Vec<PathBuf>,
+    /// Write the clouds (after growth) and the bolts as one glTF 2.0 scene with named
+    /// nodes: FILE.glb binary, FILE.gltf JSON
+    #[arg(long, value_name = "FILE")]
+    pub export_gltf: Option<PathBuf>,
+    #[command(flatten)]
+    pub gltf: crate::programs::gltf::GltfFlags,
 }
 
 /// The built-in cumulus: a flat base of large balls and a few on top.
@@ -101,6 +110,31 @@ pub fn to_mesh(cloud: &CloudMesh) -> mesh::Mesh {
     }
 }
 
+/// The files storm writes once it is built (after `--grow`).
+#[derive(Clone, Debug, Default, PartialEq)]
+struct StormOutputs {
+    obj: Option<PathBuf>,
+    save: Option<PathBuf>,
+    gltf: Option<(PathBuf, export::BoltStyle)>,
+}
+
+/// A bolt's segments as line vertices.
+fn bolt_lines(bolts: &[lightning::Bolt]) -> Vec<mesh::LineVertex> {
+    let color = BOLT_LINE_COLOR.to_array();
+    bolts
+        .iter()
+        .flat_map(|b| &b.segments)
+        .flat_map(|s| [s.start, s.end])
+        .map(|p| mesh::LineVertex {
+            position: p.to_array(),
+            color,
+        })
+        .collect()
+}
+
+/// The colour `--bolt` bolts are drawn in: the channel's white, a little violet.
+const BOLT_LINE_COLOR: Vec3 = Vec3::new(0.9, 0.85, 1.0);
+
 /// Cursor travel, in pixels, under which a left press and release is a click (a
 /// longer one is the camera's drag).
 const CLICK_SLOP: f32 = 4.0;
@@ -108,6 +142,11 @@ const CLICK_SLOP: f32 = 4.0;
 pub struct Storm {
     scene: Scene,
     editor: Editor,
+    /// The bolts given with `--bolt`, and the lines that draw them.
+    bolts: Vec<lightning::Bolt>,
+    bolt_lines: Vec<mesh::LineVertex>,
+    /// Written once the program is built: `--export-obj`, `--save`, `--export-gltf`.
+    outputs: StormOutputs,
     /// Each cloud's mesh as one scene mesh per non-empty chunk, so that an edit
     /// uploads only the chunks it re-meshed.
     parts: Vec<Vec<Option<MeshId>>>,
@@ -216,6 +255,24 @@ impl Storm {
             .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
             .map(|ball| selection_rings(ball.center, ball.radius))
             .unwrap_or_default();
+        self.scene.lines.extend_from_slice(&self.bolt_lines);
+    }
+
+    /// The bolts given with `--bolt`.
+    pub fn bolts(&self) -> &[lightning::Bolt] {
+        &self.bolts
+    }
+
+    /// The clouds and the bolts as one glTF scene: nodes "cloud 1", ..., "bolt 1", ...
+    pub fn to_gltf(&self, style: &export::BoltStyle) -> anyhow::Result<export::Export> {
+        let mut scene = export::Export::new();
+        for (k, mesher) in self.editor.meshers().iter().enumerate() {
+            scene.cloud(&format!("cloud {}", k + 1), &mesher.mesh())?;
+        }
+        for (k, bolt) in self.bolts.iter().enumerate() {
+            scene.bolt(&format!("bolt {}", k + 1), bolt, style)?;
+        }
+        Ok(scene)
     }
 
     fn ray(&self, context: &InputContext) -> (Vec3, Vec3, Vec3) {
@@ -396,6 +453,18 @@ impl Program for Storm {
                 .map(|p| Cloud::load(p).map_err(anyhow::Error::from))
                 .collect::<anyhow::Result<_>>()?
         };
+        let bolts = flags
+            .bolts
+            .iter()
+            .map(|p| crate::programs::raytrace::load_bolt(p))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        if let Some(path) = &flags.export_gltf {
+            crate::programs::gltf::format_of(path)?;
+        }
+        let style = flags
+            .gltf
+            .style(raytrace::CHANNEL_COLOR, raytrace::GLOW_COLOR);
+        style.validate()?;
         let mut extent = 1.0f32;
         let mut scene = Scene::new(SphericalCamera::new(0.3, 0.25, 10.0));
         scene.clear_color = Vec3::new(0.32, 0.48, 0.72);
@@ -421,6 +490,13 @@ impl Program for Storm {
         let mut storm = Self {
             scene,
             editor: Editor::new(&clouds, seed)?,
+            bolt_lines: bolt_lines(&bolts),
+            bolts,
+            outputs: StormOutputs {
+                obj: flags.export_obj.clone(),
+                save: flags.save.clone(),
+                gltf: flags.export_gltf.clone().map(|path| (path, style)),
+            },
             parts: Vec::new(),
             save_path: flags
                 .save
@@ -434,15 +510,22 @@ impl Program for Storm {
             storm.editor.grow_round(GROWTH)?;
         }
         storm.refresh();
-        if let Some(path) = &flags.export_obj {
-            let obj = storm.mesh().to_obj();
+        Ok(storm)
+    }
+
+    fn write_outputs(&self) -> anyhow::Result<()> {
+        if let Some(path) = &self.outputs.obj {
+            let obj = self.mesh().to_obj();
             crate::shell::files::write_bytes(path, obj.as_bytes())
                 .with_context(|| format!("exporting {}", path.display()))?;
         }
-        if let Some(path) = &flags.save {
-            storm.save(path)?;
+        if let Some(path) = &self.outputs.save {
+            self.save(path)?;
         }
-        Ok(storm)
+        if let Some((path, style)) = &self.outputs.gltf {
+            crate::programs::gltf::write(path, self.to_gltf(style)?)?;
+        }
+        Ok(())
     }
 
     fn stage(&self) -> Stage {
