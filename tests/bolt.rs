@@ -190,3 +190,127 @@ fn bad_input_is_an_error_with_nothing_on_stdout() {
         assert!(!err.contains("panicked"));
     }
 }
+
+/// The names of a glTF scene's top nodes and of all its nodes.
+fn gltf_names(bytes: &[u8]) -> (Vec<String>, Vec<String>) {
+    let gltf = gltf::Gltf::from_slice(bytes).expect("a glTF document");
+    let top = gltf
+        .default_scene()
+        .unwrap()
+        .nodes()
+        .map(|n| n.name().unwrap().to_owned())
+        .collect();
+    let all = gltf.nodes().map(|n| n.name().unwrap().to_owned()).collect();
+    (top, all)
+}
+
+#[test]
+fn glb_and_gltf_are_the_bolts_tubes() {
+    let args = ["--model", "branching", "--seed", "3"];
+    let glb = bolt(&[&args[..], &["--format", "glb"]].concat());
+    assert_eq!(
+        glb.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&glb.stderr)
+    );
+    // The same bolt, exported in-process from its JSON, gives the same bytes.
+    let doc = json(&args);
+    let bolt_of_json: lightning::Bolt = serde_json::from_value(serde_json::json!({
+        "segments": doc["segments"]
+    }))
+    .unwrap();
+    let mut export = export::Export::new();
+    export
+        .bolt("bolt", &bolt_of_json, &export::BoltStyle::default())
+        .unwrap();
+    assert_eq!(glb.stdout, export.finish(export::Format::Glb).unwrap());
+    let (top, all) = gltf_names(&glb.stdout);
+    assert_eq!(top, ["bolt"]);
+    assert_eq!(all, ["bolt channel", "bolt"]);
+
+    let dir = std::env::temp_dir().join(format!("frankenlab-bolt-gltf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("b.gltf");
+    let out = bolt(
+        &[
+            &args[..],
+            &[
+                "--glow-shell",
+                "--lines",
+                "--growth-animation",
+                "2",
+                "--out",
+                file.to_str().unwrap(),
+            ],
+        ]
+        .concat(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+    let text = std::fs::read(&file).unwrap();
+    assert_eq!(text[0], b'{', "JSON glTF from the .gltf extension");
+    let gltf = gltf::Gltf::from_slice(&text).unwrap();
+    assert_eq!(gltf.animations().count(), 1);
+    assert!(gltf.nodes().any(|n| n.name() == Some("bolt lines")));
+    assert!(gltf.nodes().any(|n| n.name() == Some("bolt glow 0")));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_gltf_requests_are_refused_and_write_nothing() {
+    let dir = std::env::temp_dir().join(format!("frankenlab-bolt-gltf-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj = dir.join("x.obj");
+    let glb = dir.join("x.glb");
+    for (args, code) in [
+        (vec!["--format", "glb", "--out", obj.to_str().unwrap()], 2),
+        (
+            vec![
+                "--format",
+                "glb",
+                "--sides",
+                "2",
+                "--out",
+                glb.to_str().unwrap(),
+            ],
+            2,
+        ),
+        (
+            vec![
+                "--format",
+                "glb",
+                "--sides",
+                "65",
+                "--out",
+                glb.to_str().unwrap(),
+            ],
+            2,
+        ),
+        (
+            vec!["--growth-animation", "-1", "--out", glb.to_str().unwrap()],
+            2,
+        ),
+        (vec!["--out", "/nonexistent-folder/x.glb"], 1),
+    ] {
+        let out = bolt(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+        assert!(
+            err.starts_with("bolt: ") || err.starts_with("error: "),
+            "{err}"
+        );
+        assert!(out.stdout.is_empty());
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -567,3 +567,60 @@ fn ctrl_c_stops_repeated_renders_and_the_last_image_is_written() {
     assert_eq!((image.width(), image.height()), (64, 64));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--export-gltf` without `--out` writes the paper's scene, its bolts and camera as
+/// glTF, renders nothing and needs no GPU.
+#[test]
+fn the_paper_figure_exports_to_gltf_without_rendering() {
+    let dir = support::temp_dir("raytrace-gltf");
+    let path = dir.join("paper.glb");
+    let out = raytrace_command(&["--scene", "paper", "--export-gltf", path.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("render_ms"));
+    let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let top: Vec<&str> = gltf
+        .default_scene()
+        .unwrap()
+        .nodes()
+        .map(|n| n.name().unwrap())
+        .collect();
+    assert_eq!(
+        top,
+        [
+            "plane 1", "sphere 2", "sphere 3", "box 4", "bolt 1", "bolt 2", "camera"
+        ]
+    );
+    // The figure's own bolts, as the export crate makes them.
+    let (_, camera, bolts) = paper_figure(0).unwrap();
+    let mut want = export::Export::new();
+    for (k, bolt) in bolts.iter().enumerate() {
+        want.bolt(
+            &format!("bolt {}", k + 1),
+            bolt,
+            &export::BoltStyle::default(),
+        )
+        .unwrap();
+    }
+    let want = gltf::Gltf::from_slice(&want.finish(export::Format::Glb).unwrap()).unwrap();
+    let triangles = |g: &gltf::Gltf, name: &str| -> usize {
+        g.nodes()
+            .filter(|n| n.name() == Some(name))
+            .filter_map(|n| n.mesh())
+            .map(|m| m.primitives().next().unwrap().indices().unwrap().count())
+            .sum()
+    };
+    for name in ["bolt 1 channel", "bolt 2 channel"] {
+        assert_eq!(triangles(&gltf, name), triangles(&want, name), "{name}");
+        assert!(triangles(&gltf, name) > 0);
+    }
+    let eye = gltf.nodes().find(|n| n.camera().is_some()).unwrap();
+    assert_eq!(eye.transform().decomposed().0, camera.eye.to_array());
+
+    // A name that is not .glb or .gltf is bad input, and nothing is written.
+    let bad = dir.join("paper.obj");
+    let out = raytrace_command(&["--scene", "paper", "--export-gltf", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!bad.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

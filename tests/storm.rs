@@ -295,3 +295,114 @@ fn hostile_cloud_files_and_modes_are_refused() {
     assert_eq!(pngs, 0, "nothing rendered");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--export-gltf` writes the clouds and `--bolt` bolts as one scene of named nodes;
+/// a write that fails is a runtime error (exit 1), a bad name bad input (exit 2), and
+/// neither leaves a file or renders a frame.
+#[test]
+fn clouds_and_bolts_export_to_one_gltf_scene() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("storm-gltf");
+    let bolt = dir.join("strike.json");
+    let made = Command::new(env!("CARGO_BIN_EXE_bolt"))
+        .args([
+            "--model",
+            "paper",
+            "--start",
+            "0,-0.5,0",
+            "--end",
+            "0.4,-4,0.2",
+        ])
+        .args(["--seed", "2", "--out", bolt.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(made.status.code(), Some(0));
+    let path = dir.join("storm.glb");
+    let out = storm(&[
+        "--headless",
+        "--size",
+        "96x64",
+        "--bolt",
+        bolt.to_str().unwrap(),
+        "--bolt",
+        bolt.to_str().unwrap(),
+        "--export-gltf",
+        path.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let top: Vec<&str> = gltf
+        .default_scene()
+        .unwrap()
+        .nodes()
+        .map(|n| n.name().unwrap())
+        .collect();
+    assert_eq!(top, ["cloud 1", "bolt 1", "bolt 2"]);
+    let cloud = gltf.nodes().find(|n| n.name() == Some("cloud 1")).unwrap();
+    let triangles = cloud
+        .mesh()
+        .unwrap()
+        .primitives()
+        .next()
+        .unwrap()
+        .indices()
+        .unwrap()
+        .count()
+        / 3;
+    let default = support::program::<Storm>(0);
+    assert_eq!(triangles, default.mesh().triangle_count());
+    // The bolts are drawn among the clouds: the frame differs from the bolt-less one
+    // where their near-white lines are.
+    let plain = dir.join("plain");
+    let out = storm(&[
+        "--headless",
+        "--size",
+        "96x64",
+        "--out",
+        plain.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let frame = image::open(dir.join("storm-0000.png")).unwrap().to_rgba8();
+    let without = image::open(plain.join("storm-0000.png"))
+        .unwrap()
+        .to_rgba8();
+    let drawn: Vec<_> = frame
+        .pixels()
+        .zip(without.pixels())
+        .filter(|(a, b)| a != b)
+        .map(|(a, _)| *a)
+        .collect();
+    assert!(drawn.len() > 20, "{} pixels show the bolts", drawn.len());
+    assert!(drawn.iter().all(|p| p[2] > 150), "the lines are pale");
+
+    let frames = dir.join("frames");
+    // A full device or a folder in the way cannot be written (exit 1); a name that is
+    // not .glb or .gltf is bad input (exit 2).
+    std::fs::create_dir(dir.join("folder.glb")).unwrap();
+    for (target, code) in [("/dev/full", 1), ("folder.glb", 1), ("storm.obj", 2)] {
+        let target = dir.join(target).to_str().unwrap().to_owned();
+        let out = storm(&[
+            "--headless",
+            "--size",
+            "32x24",
+            "--export-gltf",
+            &target,
+            "--out",
+            frames.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{target}: {err}");
+        assert!(!frames.exists(), "{target}: no frame rendered");
+    }
+    assert!(!dir.join("storm.obj").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

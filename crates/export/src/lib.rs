@@ -58,7 +58,9 @@ pub enum ExportError {
     Style(String),
     #[error("encoding the glTF binary: {0}")]
     Encode(String),
-    #[error("{0}: an export is named .glb (binary glTF) or .gltf (JSON with the buffer inside)")]
+    #[error(
+        "{0}: an export is named .glb (binary glTF) or .gltf (JSON with the buffer inside), or has no extension (binary)"
+    )]
     Extension(String),
 }
 
@@ -72,9 +74,11 @@ pub enum Format {
 }
 
 impl Format {
-    /// The format a file name asks for by its extension.
+    /// The format a file name asks for by its extension; a name with none (a device
+    /// such as `/dev/stdout`, a pipe) gets binary glTF.
     pub fn of_path(path: &Path) -> Result<Self, ExportError> {
         match path.extension().and_then(|e| e.to_str()) {
+            None => Ok(Self::Glb),
             Some(e) if e.eq_ignore_ascii_case("glb") => Ok(Self::Glb),
             Some(e) if e.eq_ignore_ascii_case("gltf") => Ok(Self::Gltf),
             _ => Err(ExportError::Extension(path.display().to_string())),

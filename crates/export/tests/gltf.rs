@@ -377,6 +377,8 @@ fn bad_input_is_an_error() {
     ));
     assert!(Format::of_path(Path::new("x.obj")).is_err());
     assert_eq!(Format::of_path(Path::new("x.GLB")), Ok(Format::Glb));
+    assert_eq!(Format::of_path(Path::new("x.gltf")), Ok(Format::Gltf));
+    assert_eq!(Format::of_path(Path::new("/dev/stdout")), Ok(Format::Glb));
 }
 
 #[test]
