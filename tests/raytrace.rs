@@ -579,12 +579,7 @@ fn the_paper_figure_exports_to_gltf_without_rendering() {
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(!String::from_utf8_lossy(&out.stdout).contains("render_ms"));
     let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    let top: Vec<&str> = gltf
-        .default_scene()
-        .unwrap()
-        .nodes()
-        .map(|n| n.name().unwrap())
-        .collect();
+    let top = support::gltf_top_names(&gltf);
     assert_eq!(
         top,
         [
@@ -622,5 +617,30 @@ fn the_paper_figure_exports_to_gltf_without_rendering() {
     let out = raytrace_command(&["--scene", "paper", "--export-gltf", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(!bad.exists());
+    // So is a bolt file whose tubes would pass the export's buffer budget: refused
+    // before any tube is built.
+    let long = dir.join("long.json");
+    let made = Command::new(env!("CARGO_BIN_EXE_bolt"))
+        .args(["--model", "spark", "--mean-length", "1e-5", "--seed", "1"])
+        .args(["--out", long.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(made.status.code(), Some(0));
+    let huge = dir.join("huge.glb");
+    let out = raytrace_command(&[
+        "--bolt",
+        long.to_str().unwrap(),
+        "--sides",
+        "64",
+        "--glow-shell",
+        "--growth-animation",
+        "1",
+        "--export-gltf",
+        huge.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("past the limit"), "{stderr}");
+    assert!(!huge.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

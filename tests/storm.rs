@@ -340,12 +340,7 @@ fn clouds_and_bolts_export_to_one_gltf_scene() {
         String::from_utf8_lossy(&out.stderr)
     );
     let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    let top: Vec<&str> = gltf
-        .default_scene()
-        .unwrap()
-        .nodes()
-        .map(|n| n.name().unwrap())
-        .collect();
+    let top = support::gltf_top_names(&gltf);
     assert_eq!(top, ["cloud 1", "bolt 1", "bolt 2"]);
     let cloud = gltf.nodes().find(|n| n.name() == Some("cloud 1")).unwrap();
     let triangles = cloud

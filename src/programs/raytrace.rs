@@ -266,6 +266,8 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.export_gltf {
         check_parent(path)?;
         gltf::format_of(path).map_err(BadInput)?;
+        let style = args.gltf.style(params.channel_color, params.glow_color);
+        export::check_bolts(&bolts, &style).map_err(|e| BadInput(e.into()))?;
     }
     match (args.animate, &args.video, &args.out) {
         (_, _, None) => {}

@@ -122,3 +122,12 @@ pub fn program<P: Program>(seed: u64) -> P {
         .expect("default flags");
     P::new(flags, seed).expect("program")
 }
+
+/// The names of a glTF file's top nodes (its default scene's).
+pub fn gltf_top_names(gltf: &gltf::Gltf) -> Vec<String> {
+    gltf.default_scene()
+        .expect("a default scene")
+        .nodes()
+        .map(|n| n.name().unwrap_or_default().to_owned())
+        .collect()
+}

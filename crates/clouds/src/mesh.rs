@@ -13,6 +13,19 @@ pub struct CloudMesh {
 }
 
 impl CloudMesh {
+    /// The mesh crate's indexed vertex list (for renderers and exporters).
+    pub fn to_mesh(&self) -> ::mesh::Mesh {
+        ::mesh::Mesh {
+            vertices: self
+                .positions
+                .iter()
+                .zip(&self.normals)
+                .map(|(p, n)| ::mesh::Vertex::new(*p, *n))
+                .collect(),
+            indices: self.indices.clone(),
+        }
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

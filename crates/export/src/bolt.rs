@@ -95,6 +95,33 @@ impl BoltStyle {
     }
 }
 
+/// Whether `bolts` can be exported together in `style`: the style's values, every
+/// segment's numbers, and the size of their buffers (at most [`MAX_BUFFER_BYTES`]),
+/// all checked before anything is built.
+pub fn check_bolts(bolts: &[Bolt], style: &BoltStyle) -> Result<(), ExportError> {
+    style.validate()?;
+    let mut estimate = 0usize;
+    for bolt in bolts {
+        for (segment, s) in bolt.segments.iter().enumerate() {
+            if !(s.start.is_finite() && s.end.is_finite() && s.radius.is_finite() && s.radius > 0.0)
+            {
+                return Err(ExportError::Segment {
+                    segment,
+                    reason: "a number that is not finite, or a radius of 0 or less".to_owned(),
+                });
+            }
+        }
+        estimate = estimate.saturating_add(style.estimate(bolt));
+    }
+    if estimate > MAX_BUFFER_BYTES {
+        return Err(ExportError::TooLarge {
+            bytes: estimate,
+            max: MAX_BUFFER_BYTES,
+        });
+    }
+    Ok(())
+}
+
 /// The colour as an emissive factor (in [0, 1]) and the strength that restores a
 /// colour brighter than 1.
 fn emission(color: Vec3, strength: f32) -> ([f32; 3], f32) {
@@ -178,22 +205,7 @@ pub fn add_bolt(
     bolt: &Bolt,
     style: &BoltStyle,
 ) -> Result<Option<NodeId>, ExportError> {
-    style.validate()?;
-    for (segment, s) in bolt.segments.iter().enumerate() {
-        if !(s.start.is_finite() && s.end.is_finite() && s.radius.is_finite() && s.radius > 0.0) {
-            return Err(ExportError::Segment {
-                segment,
-                reason: "a number that is not finite, or a radius of 0 or less".to_owned(),
-            });
-        }
-    }
-    let estimate = style.estimate(bolt);
-    if estimate > MAX_BUFFER_BYTES {
-        return Err(ExportError::TooLarge {
-            bytes: estimate,
-            max: MAX_BUFFER_BYTES,
-        });
-    }
+    check_bolts(std::slice::from_ref(bolt), style)?;
     let (tube, pieces) = tubes(bolt, style.sides, |r| r)?;
     if pieces.is_empty() {
         return Ok(None);

@@ -33,7 +33,7 @@ mod scene;
 
 use std::path::Path;
 
-pub use bolt::{BoltStyle, GLOW_ALPHA, MAX_SIDES};
+pub use bolt::{BoltStyle, GLOW_ALPHA, MAX_SIDES, check_bolts};
 pub use chains::{Chain, SPAN_WIDTHS, chains};
 pub use document::EMISSIVE_STRENGTH;
 pub use scene::{CLOUD_WHITE, PLANE_SIZE};

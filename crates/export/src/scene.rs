@@ -50,16 +50,7 @@ pub fn add_cloud(
     if cloud.indices.is_empty() {
         return Ok(None);
     }
-    let mesh = mesh::Mesh {
-        vertices: cloud
-            .positions
-            .iter()
-            .zip(&cloud.normals)
-            .map(|(p, n)| mesh::Vertex::new(*p, *n))
-            .collect(),
-        indices: cloud.indices.clone(),
-    };
-    mesh_node(doc, name, &mesh, CLOUD_WHITE).map(Some)
+    mesh_node(doc, name, &cloud.to_mesh(), CLOUD_WHITE).map(Some)
 }
 
 /// One of the renderer's primitives in its albedo; a plane is a square of side

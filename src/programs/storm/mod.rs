@@ -97,19 +97,6 @@ pub fn default_cloud(seed: u64) -> Cloud {
     cloud
 }
 
-/// A cloud mesh as the raster pass takes it.
-pub fn to_mesh(cloud: &CloudMesh) -> mesh::Mesh {
-    mesh::Mesh {
-        vertices: cloud
-            .positions
-            .iter()
-            .zip(&cloud.normals)
-            .map(|(p, n)| mesh::Vertex::new(*p, *n))
-            .collect(),
-        indices: cloud.indices.clone(),
-    }
-}
-
 /// The files storm writes once it is built (after `--grow`).
 #[derive(Clone, Debug, Default, PartialEq)]
 struct StormOutputs {
@@ -238,10 +225,10 @@ impl Storm {
                         parts[c] = None;
                     }
                     (Some(id), false) => {
-                        self.scene.replace_mesh(id, to_mesh(&part));
+                        self.scene.replace_mesh(id, part.to_mesh());
                     }
                     (None, false) => {
-                        let id = self.scene.add_mesh(to_mesh(&part));
+                        let id = self.scene.add_mesh(part.to_mesh());
                         self.scene.add(id, Mat4::IDENTITY, CLOUD_WHITE);
                         parts[c] = Some(id);
                     }
@@ -464,7 +451,9 @@ impl Program for Storm {
         let style = flags
             .gltf
             .style(raytrace::CHANNEL_COLOR, raytrace::GLOW_COLOR);
-        style.validate()?;
+        if flags.export_gltf.is_some() {
+            export::check_bolts(&bolts, &style)?;
+        }
         let mut extent = 1.0f32;
         let mut scene = Scene::new(SphericalCamera::new(0.3, 0.25, 10.0));
         scene.clear_color = Vec3::new(0.32, 0.48, 0.72);
