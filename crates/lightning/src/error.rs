@@ -47,6 +47,14 @@ pub enum LightningError {
     BranchRangeOrder { min: usize, max: usize },
     #[error("the bolt came out with a non-finite coordinate (parameters too extreme)")]
     NonFiniteGeometry,
+    #[error("{what} is outside the grid's box")]
+    DbmOutside { what: &'static str },
+    #[error("{0}")]
+    DbmStart(String),
+    #[error("the target cannot be reached: obstacles wall it off from the start")]
+    DbmUnreachable,
+    #[error("the pattern grew to {cells} cells without reaching the target")]
+    DbmCap { cells: usize },
 }
 
 /// The largest coordinate, length or radius a bolt's parameters may have: the

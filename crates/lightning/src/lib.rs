@@ -1,12 +1,14 @@
 //! Procedural lightning as geometry, with no Vulkan in it.
 //!
-//! Four models, each a function of its parameters and a seed; the same parameters
+//! Five models, each a function of its parameters and a seed; the same parameters
 //! and seed give the same bolt, bit for bit (libm trigonometry, a PCG generator):
 //!
 //! - [`spark()`](spark()): a targeted random walk between two points (frankenlab's ex5a);
 //! - [`branching()`](branching()): the spark with recursive branches (ex5b);
 //! - [`paper()`](paper()): Atkinson and Chamberlain's branch model with Table 1's values;
-//! - [`spline()`](spline()): a bolt that follows a 3-D B-spline (the "Modeling Project").
+//! - [`spline()`](spline()): a bolt that follows a 3-D B-spline (the "Modeling Project");
+//! - [`dbm::dbm()`]: the dielectric breakdown model, grown on a 3-D grid around
+//!   obstacles towards any target (physically based; see [`dbm`]).
 //!
 //! A [`Bolt`] is a list of [`Segment`]s (start, end, depth, radius): the main channel
 //! first, in order, then the branches. Parameters are checked into a
@@ -41,6 +43,7 @@
 
 pub mod branching;
 pub mod bspline;
+pub mod dbm;
 mod error;
 pub mod geometry;
 pub mod paper;
