@@ -314,3 +314,60 @@ fn bad_gltf_requests_are_refused_and_write_nothing() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn dbm_bolts_grow_around_obstacles_to_their_target_and_bad_scenes_exit_2() {
+    let args = [
+        "--model",
+        "dbm",
+        "--start",
+        "0,2,0",
+        "--grid",
+        "32",
+        "--obstacle",
+        "sphere:0,1,0,0.4",
+        "--seed",
+        "4",
+    ];
+    let doc = json(&args);
+    assert_eq!(doc["model"], "dbm");
+    assert_eq!(doc["params"]["grid"], 32);
+    let segments = doc["segments"].as_array().unwrap();
+    assert_eq!(point(&segments[0]["start"]), [0.0, 2.0, 0.0]);
+    let main: Vec<&Value> = segments.iter().take_while(|s| s["depth"] == 0).collect();
+    assert_eq!(point(&main.last().unwrap()["end"])[1], 0.0, "on the ground");
+    for s in segments {
+        for end in ["start", "end"] {
+            let [x, y, z] = point(&s[end]);
+            let d = (x * x + (y - 1.0) * (y - 1.0) + z * z).sqrt();
+            assert!(d > 0.4, "outside the obstacle: {d}");
+        }
+    }
+    assert_eq!(doc, json(&args), "the same seed, the same bolt");
+    for bad in [
+        vec!["--model", "dbm", "--grid", "300"],
+        vec!["--model", "dbm", "--eta", "-1"],
+        vec!["--model", "dbm", "--target", "cone:1,2"],
+        vec![
+            "--model",
+            "dbm",
+            "--start",
+            "0,1,0",
+            "--obstacle",
+            "sphere:0,1,0,0.5",
+        ],
+        vec![
+            "--model",
+            "dbm",
+            "--start",
+            "0,2,0",
+            "--obstacle",
+            "box:-9,0.5,-9,9,0.8,9",
+        ],
+    ] {
+        let out = bolt(&bad);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert!(out.stdout.is_empty());
+        assert!(!out.stderr.is_empty());
+    }
+}

@@ -644,3 +644,37 @@ fn the_paper_figure_exports_to_gltf_without_rendering() {
     assert!(!huge.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--scene paper --model dbm`: each strike grows to the primitive nearest its start
+/// and around the other spheres and the box (no GPU needed to check the bolts).
+#[test]
+fn the_paper_figure_grown_by_dbm_strikes_its_targets_around_the_rest() {
+    use frankenlab::programs::raytrace::{FigureModel, figure};
+    let (scene, _, bolts) = figure(0, FigureModel::Dbm).unwrap();
+    assert_eq!(bolts.len(), 2);
+    for bolt in &bolts {
+        let end = bolt.main_channel().last().unwrap().end;
+        let struck = scene
+            .primitives
+            .iter()
+            .filter(|p| p.closest_point(end).distance(end) < 1e-3)
+            .count();
+        assert_eq!(struck, 1, "ends on one primitive: {end}");
+        for s in &bolt.segments {
+            for k in 0..=4 {
+                let p = s.start.lerp(s.end, k as f32 / 4.0);
+                let inside = scene.primitives.iter().any(|q| match *q {
+                    raytrace::Primitive::Sphere { centre, radius, .. } => {
+                        p.distance(centre) < radius - 1e-3
+                    }
+                    raytrace::Primitive::Box { min, max, .. } => {
+                        p.cmpgt(min + 1e-3).all() && p.cmplt(max - 1e-3).all()
+                    }
+                    raytrace::Primitive::Plane { .. } => p.y < -1e-3,
+                });
+                assert!(!inside, "{p} is inside a primitive");
+            }
+        }
+    }
+    assert_eq!(bolts, figure(0, FigureModel::Dbm).unwrap().2, "seeded");
+}

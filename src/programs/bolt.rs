@@ -15,7 +15,9 @@ const AFTER_HELP: &str = "\
 Defaults: model spark from 0,0,0 to 1,0,0 with max angle 60 and mean length 0.01;
 branching adds mean length 0.1, branch probability 0.1, max branch angle 20 and mean
 branch length 0.5; paper uses Table 1 from 0,2,0 to 0,-2,0 (or the nearest --sphere);
-spline follows --control (order 3, resolution 64).
+spline follows --control (order 3, resolution 64); dbm grows from --start (default
+0,4,0) on a --grid of 64 cells to --target (default the ground at y 0) around any
+--obstacle, with --eta 2 and the fslg solver (see docs/DBM.md).
 
 JSON: {\"model\", \"seed\", \"params\", \"segments\": [{\"start\", \"end\", \"depth\",
 \"radius\", \"parent\"}]} with the main channel first and in order; \"params\" holds the
@@ -36,6 +38,8 @@ pub enum Model {
     Branching,
     Paper,
     Spline,
+    /// The dielectric breakdown model: grown on a grid around obstacles
+    Dbm,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -142,6 +146,8 @@ pub struct BoltArgs {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub gltf: crate::programs::gltf::GltfFlags,
+    #[command(flatten)]
+    pub dbm: crate::programs::dbm_flags::DbmFlags,
 }
 
 /// A bolt as the JSON document `bolt` prints and `raytrace` reads:
@@ -162,6 +168,7 @@ pub enum ModelParams {
     Branching(BranchingParams),
     Paper(PaperParams),
     Spline(SplineParams),
+    Dbm(lightning::dbm::DbmParams),
 }
 
 fn number<T: std::str::FromStr>(text: &str) -> Result<T, String> {
@@ -264,6 +271,15 @@ impl BoltArgs {
                     ..d
                 };
                 (lightning::spline(&p, self.seed)?, ModelParams::Spline(p))
+            }
+            Model::Dbm => {
+                let p = self.dbm.params(self.start, self.radius);
+                let grown = lightning::dbm::dbm(&p, self.seed)?;
+                let budget = self.budget.unwrap_or(lightning::DEFAULT_BUDGET);
+                if grown.bolt.segments.len() > budget {
+                    return Err(lightning::LightningError::BudgetExceeded { budget });
+                }
+                (grown.bolt, ModelParams::Dbm(p))
             }
         };
         Ok(BoltDocument {

@@ -10,6 +10,7 @@
 //! - the metaball clouds of `storm` are [`storm`].
 
 pub mod bolt;
+pub mod dbm_flags;
 pub mod gltf;
 pub mod raytrace;
 pub mod sparks;

@@ -9,6 +9,7 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Parser;
 use glam::Vec3;
+use lightning::dbm::{DbmParams, Shape, Start};
 use lightning::{PaperParams, Target};
 use raytrace::{Camera, Growth, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
 
@@ -44,6 +45,10 @@ pub struct RaytraceArgs {
     /// A built-in scene: `paper`
     #[arg(long, value_name = "NAME")]
     pub scene: Option<String>,
+    /// The model of --scene paper's two strikes: the paper's, or the dielectric
+    /// breakdown model grown around the scene's other primitives
+    #[arg(long, value_enum, default_value_t = FigureModel::Paper, requires = "scene")]
+    pub model: FigureModel,
     /// Pinhole camera: eye, target, up and the vertical field of view in degrees
     #[arg(long, value_name = "EX,EY,EZ:TX,TY,TZ:UX,UY,UZ:FOVY", value_parser = camera, allow_hyphen_values = true)]
     pub camera: Option<Camera>,
@@ -171,12 +176,72 @@ pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
     })
 }
 
+/// Where the figure's two strikes start.
+const FIGURE_STARTS: [Vec3; 2] = [Vec3::new(-1.3, 5.0, 0.2), Vec3::new(1.1, 5.0, -0.5)];
+
 /// The bolt seeds of the figure's first `--seed`: chosen so that `--seed 0` has 425
 /// segments, near the paper's 417 (other seeds give 300 to 590).
 const FIGURE_BOLT_SEEDS: u64 = 27;
 
+/// Which model grows the figure's strikes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FigureModel {
+    Paper,
+    Dbm,
+}
+
+/// The grid of the figure's DBM strikes, cells along the longest side.
+pub const FIGURE_DBM_GRID: u32 = 96;
+
 /// The paper's figure: its scene, its camera and two strikes at the nearest primitive.
 pub fn paper_figure(seed: u32) -> anyhow::Result<(Scene, Camera, Vec<lightning::Bolt>)> {
+    figure(seed, FigureModel::Paper)
+}
+
+/// The paper's figure with its strikes grown by `model`. With DBM, each strike's
+/// target is the primitive nearest its start, and the spheres and the box it does not
+/// strike are obstacles it grows around.
+pub fn figure(
+    seed: u32,
+    model: FigureModel,
+) -> anyhow::Result<(Scene, Camera, Vec<lightning::Bolt>)> {
+    if model == FigureModel::Dbm {
+        let (scene, camera, _) = figure(seed, FigureModel::Paper)?;
+        let mut bolts = Vec::new();
+        for (k, start) in FIGURE_STARTS.into_iter().enumerate() {
+            let nearest = scene
+                .primitives
+                .iter()
+                .min_by(|a, b| {
+                    a.closest_point(start)
+                        .distance(start)
+                        .total_cmp(&b.closest_point(start).distance(start))
+                })
+                .expect("the figure has primitives");
+            let shape = |p: &Primitive| match *p {
+                Primitive::Sphere { centre, radius, .. } => Shape::Sphere { centre, radius },
+                Primitive::Plane { offset, .. } => Shape::Ground { y: offset },
+                Primitive::Box { min, max, .. } => Shape::Box { min, max },
+            };
+            let params = DbmParams {
+                start: Start::Point(start),
+                target: shape(nearest),
+                obstacles: scene
+                    .primitives
+                    .iter()
+                    .filter(|p| *p != nearest && !matches!(p, Primitive::Plane { .. }))
+                    .map(shape)
+                    .collect(),
+                grid: FIGURE_DBM_GRID,
+                eta: 2.5,
+                radius: 0.04,
+                ..DbmParams::default()
+            };
+            let seed = u64::from(seed) * 2 + k as u64;
+            bolts.push(lightning::dbm::dbm(&params, seed)?.bolt);
+        }
+        return Ok((scene, camera, bolts));
+    }
     let scene = Scene::paper();
     let camera = Camera {
         eye: Vec3::new(0.0, 2.4, 8.5),
@@ -185,10 +250,7 @@ pub fn paper_figure(seed: u32) -> anyhow::Result<(Scene, Camera, Vec<lightning::
         fovy_deg: 45.0,
     };
     let mut bolts = Vec::new();
-    for (k, start) in [Vec3::new(-1.3, 5.0, 0.2), Vec3::new(1.1, 5.0, -0.5)]
-        .into_iter()
-        .enumerate()
-    {
+    for (k, start) in FIGURE_STARTS.into_iter().enumerate() {
         let target = nearest_point(&scene.primitives, start);
         let params = PaperParams {
             start,
@@ -399,7 +461,7 @@ fn check_parent(path: &Path) -> anyhow::Result<()> {
 fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::Bolt>)> {
     let (scene, default_camera, mut bolts) = match args.scene.as_deref() {
         Some("paper") => {
-            let (scene, camera, bolts) = paper_figure(args.seed)?;
+            let (scene, camera, bolts) = figure(args.seed, args.model)?;
             (Some(scene), Some(camera), bolts)
         }
         Some(other) => bail!("unknown --scene {other:?} (known: paper)"),

@@ -115,10 +115,25 @@ pub enum SparkKind {
     Blinking,
 }
 
+/// Which model grows the sparks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SparkModel {
+    /// The exercises' random walks (the targeted spark, the branching spark)
+    Walk,
+    /// The dielectric breakdown model: from one sphere to the other on a grid of
+    /// [`DBM_GRID`] cells (ex5a keeps the main channel only)
+    Dbm,
+}
+
+/// The grid of ex5's DBM sparks, cells along the longest side.
+pub const DBM_GRID: u32 = 40;
+
 pub struct SparkShow {
     kind: SparkKind,
     pub spark: SparkParams,
     pub branching: BranchingParams,
+    /// The DBM's parameters when the sparks use it.
+    pub dbm: Option<lightning::dbm::DbmParams>,
     seed: u64,
     pub scene: Scene,
     posts: Vec<ObjectId>,
@@ -131,6 +146,10 @@ pub struct SparkShow {
 
 impl SparkShow {
     pub fn new(kind: SparkKind, seed: u64) -> anyhow::Result<Self> {
+        Self::with_model(kind, SparkModel::Walk, seed)
+    }
+
+    pub fn with_model(kind: SparkKind, model: SparkModel, seed: u64) -> anyhow::Result<Self> {
         let (start, end) = spark_ends();
         let spark = SparkParams {
             start,
@@ -165,10 +184,33 @@ impl SparkShow {
             ));
             scene.add(sphere, Mat4::from_translation(centre), palette::PEWTER);
         }
+        let dbm = (model == SparkModel::Dbm).then(|| {
+            let [_, far] = sphere_centres();
+            lightning::dbm::DbmParams {
+                start: lightning::dbm::Start::Point(start),
+                target: lightning::dbm::Shape::Sphere {
+                    centre: far,
+                    radius: SPHERE_RADIUS,
+                },
+                grid: DBM_GRID,
+                eta: 2.5,
+                radius: spark.radius,
+                min_branch_cells: if kind == SparkKind::Single {
+                    usize::MAX
+                } else {
+                    3
+                },
+                ..lightning::dbm::DbmParams::default()
+            }
+        });
+        if let Some(params) = &dbm {
+            params.validate()?;
+        }
         Ok(Self {
             kind,
             spark,
             branching,
+            dbm,
             seed,
             scene,
             posts,
@@ -197,6 +239,9 @@ impl SparkShow {
         };
         let seed =
             SplitMix64::new(self.seed ^ number.wrapping_mul(0x9E37_79B9_7F4A_7C15)).next_u64();
+        if let Some(params) = &self.dbm {
+            return Ok(Some(lightning::dbm::dbm(params, seed)?.bolt));
+        }
         Ok(Some(match self.kind {
             SparkKind::Single => lightning::spark(&self.spark, seed)?,
             SparkKind::Branching | SparkKind::Blinking => {
@@ -299,6 +344,9 @@ pub struct SparkFlags {
     /// Start with the compute glow on (G toggles it)
     #[arg(long)]
     pub glow: bool,
+    /// What grows the sparks
+    #[arg(long, value_enum, default_value_t = SparkModel::Walk)]
+    pub model: SparkModel,
 }
 
 /// What sets ex5a, ex5b and ex5c apart: name, summary and spark.
@@ -333,7 +381,7 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
 
     fn new(flags: SparkFlags, seed: u64) -> anyhow::Result<Self> {
         Ok(Self {
-            show: SparkShow::new(V::KIND, seed)?,
+            show: SparkShow::with_model(V::KIND, flags.model, seed)?,
             glow: flags.glow,
             glow_left_out: 0,
             variant: PhantomData,
@@ -506,5 +554,30 @@ mod tests {
         let (a, b) = spark_ends();
         assert_eq!(bolt.segments[0].start, a);
         assert_eq!(bolt.segments.last().unwrap().end, b);
+    }
+
+    #[test]
+    fn dbm_sparks_run_from_sphere_to_sphere() {
+        let [_, far] = sphere_centres();
+        let (start, _) = spark_ends();
+        for kind in [SparkKind::Single, SparkKind::Branching] {
+            let show = SparkShow::with_model(kind, SparkModel::Dbm, 5).unwrap();
+            let bolt = show.bolt_at(0.1).unwrap().unwrap();
+            let main = bolt.main_channel();
+            assert_eq!(main[0].start, start);
+            let end = main.last().unwrap().end;
+            assert!(
+                (end.distance(far) - SPHERE_RADIUS).abs() < 1e-4,
+                "{kind:?}: {end}"
+            );
+            if kind == SparkKind::Single {
+                assert_eq!(bolt.segments.len(), main.len(), "ex5a keeps one channel");
+            }
+            assert_eq!(
+                Some(bolt),
+                show.bolt_at(0.2).unwrap(),
+                "one spark a quarter second"
+            );
+        }
     }
 }
