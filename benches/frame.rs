@@ -9,7 +9,7 @@
 //! Markdown table for docs/PERFORMANCE.md.
 
 use clap::Parser;
-use frankenlab::programs::sparks::{self, Ex5b, SparkFlags, SparkGpu};
+use frankenlab::programs::sparks::{self, Ex5b, SparkFlags, SparkGpu, SparkModel};
 use frankenlab::programs::tower_show::Ex4;
 use frankenlab::programs::towers::Ex1;
 use frankenlab::render::{Frame, GpuSetup, RasterPass};
@@ -80,7 +80,13 @@ impl Program for HugeSpark {
     const ABOUT: &'static str = "ex5b with a 100,000-segment spark";
 
     fn new(_flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
-        let mut program = Ex5b::new(SparkFlags { glow: false }, seed)?;
+        let mut program = Ex5b::new(
+            SparkFlags {
+                glow: false,
+                model: SparkModel::Walk,
+            },
+            seed,
+        )?;
         let (a, b) = sparks::spark_ends();
         let params = lightning::SparkParams {
             start: a,
