@@ -258,13 +258,34 @@ pub fn normalize_power(values: &mut [f64], eta: f32) {
     }
 }
 
-/// x^eta for x in [0, 1], with the common integer powers done by multiplication.
+/// x^eta for x in [0, 1]: integer and half-integer powers up to 10 by
+/// multiplication (and one square root), others by libm's pow (the same bits on
+/// every platform). The growth loop takes this once a candidate a step.
 pub fn power(x: f64, eta: f32) -> f64 {
-    match eta {
-        1.0 => x,
-        2.0 => x * x,
-        3.0 => x * x * x,
-        4.0 => (x * x) * (x * x),
-        e => x.powf(f64::from(e)),
+    let twice = 2.0 * eta;
+    if twice == twice.round() && (0.0..=20.0).contains(&twice) {
+        let whole = eta.floor() as u32;
+        let mut out = if twice as u32 % 2 == 1 { x.sqrt() } else { 1.0 };
+        for _ in 0..whole {
+            out *= x;
+        }
+        out
+    } else {
+        libm::pow(x, f64::from(eta))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn powers_by_multiplication_match_pow() {
+        for eta in [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 3.7, 10.0] {
+            for x in [0.0, 0.1, 0.5, 0.93, 1.0] {
+                let want = libm::pow(x, f64::from(eta));
+                assert!((power(x, eta) - want).abs() < 1e-12, "{x}^{eta}");
+            }
+        }
     }
 }

@@ -2,8 +2,9 @@
 
 use glam::Vec3;
 
-/// A metaball field (the clouds crate's Wyvill field, kept here so that the lightning
-/// crate needs no other): the inside is where the sum reaches `threshold`.
+/// A metaball field (the clouds crate's modified Wyvill profile, kept here so that
+/// the lightning crate needs no other): the inside is where the sum reaches
+/// `threshold`.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Field {
@@ -13,7 +14,8 @@ pub struct Field {
 }
 
 impl Field {
-    /// The Wyvill field: sum over balls of (1 - (d/r)^2)^3 inside each ball's radius.
+    /// The modified Wyvill field: sum over balls of (1 - (d/r)^2)^3 within each ball's
+    /// radius.
     pub fn value(&self, p: Vec3) -> f32 {
         self.balls
             .iter()
