@@ -2,6 +2,7 @@
 //! change, every user's bolt for that seed changed (a new generator, a new order of
 //! random draws); that is a breaking change to document, not a test to bless quietly.
 
+use lightning::dbm::{DbmParams, Shape, Solver, Start, dbm};
 use lightning::{
     Bolt, BranchingParams, PaperParams, SparkParams, SplineParams, branching, paper, spark, spline,
 };
@@ -42,6 +43,11 @@ fn known_bolts() {
         ),
         ("paper", paper(&PaperParams::default(), 42).unwrap()),
         ("spline", spline(&SplineParams::default(), 42).unwrap()),
+        ("dbm fslg", dbm(&dbm_scene(Solver::Fslg), 42).unwrap().bolt),
+        (
+            "dbm laplace",
+            dbm(&dbm_scene(Solver::Laplace), 42).unwrap().bolt,
+        ),
     ]
     .map(|(name, bolt)| (name, bolt.segments.len(), checksum(&bolt)));
     for f in &figures {
@@ -50,9 +56,25 @@ fn known_bolts() {
     assert_eq!(figures, KNOWN);
 }
 
-const KNOWN: [(&str, usize, u64); 4] = [
+/// A small DBM scene: a strike to the ground around a sphere.
+fn dbm_scene(solver: Solver) -> DbmParams {
+    DbmParams {
+        start: Start::Point(glam::Vec3::new(0.0, 2.0, 0.0)),
+        obstacles: vec![Shape::Sphere {
+            centre: glam::Vec3::new(0.2, 1.0, 0.0),
+            radius: 0.3,
+        }],
+        grid: 24,
+        solver,
+        ..DbmParams::default()
+    }
+}
+
+const KNOWN: [(&str, usize, u64); 6] = [
     ("spark", 9, 10248758084885674642),
     ("branching", 21, 5969012441283329891),
     ("paper", 506, 5724628946977918676),
     ("spline", 120, 6114184701855443330),
+    ("dbm fslg", 83, 16826794573842460608),
+    ("dbm laplace", 61, 9017496141314380808),
 ];
