@@ -22,16 +22,16 @@ pub struct DbmFlags {
     /// dbm: the growth exponent (0 to 10; higher is straighter)
     #[arg(long, value_name = "E", default_value_t = DbmParams::default().eta, allow_hyphen_values = true)]
     pub eta: f32,
-    /// dbm: what the bolt strikes: ground[:Y], point:X,Y,Z, sphere:X,Y,Z,R or
-    /// box:X0,Y0,Z0,X1,Y1,Z1
+    /// dbm: what the bolt strikes: `ground` or `ground:Y`, `point:X,Y,Z`,
+    /// `sphere:X,Y,Z,R` or `box:X0,Y0,Z0,X1,Y1,Z1`
     #[arg(long, value_name = "SHAPE", default_value = "ground", value_parser = shape, allow_hyphen_values = true)]
     pub target: Shape,
     /// dbm: a solid the bolt grows around: sphere:X,Y,Z,R or box:X0,Y0,Z0,X1,Y1,Z1;
     /// repeatable
     #[arg(long = "obstacle", value_name = "SHAPE", value_parser = shape, allow_hyphen_values = true)]
     pub obstacles: Vec<Shape>,
-    /// dbm: a point of raised potential, X,Y,Z[,STRENGTH[,RADIUS]] (strength 1.5 and
-    /// radius 0.1 unless given); repeatable
+    /// dbm: a point of raised potential, `X,Y,Z`, `X,Y,Z,STRENGTH` or
+    /// `X,Y,Z,STRENGTH,RADIUS` (strength 1.5 and radius 0.1 unless given); repeatable
     #[arg(long = "attractor", value_name = "X,Y,Z[,S[,R]]", value_parser = attractor, allow_hyphen_values = true)]
     pub attractors: Vec<Attractor>,
     /// dbm: how the potential is found
@@ -53,7 +53,7 @@ fn numbers(text: &str) -> Result<Vec<f32>, String> {
         .collect()
 }
 
-/// `ground[:Y]`, `point:X,Y,Z`, `sphere:X,Y,Z,R` or `box:X0,Y0,Z0,X1,Y1,Z1`.
+/// `ground`, `ground:Y`, `point:X,Y,Z`, `sphere:X,Y,Z,R` or `box:X0,Y0,Z0,X1,Y1,Z1`.
 pub fn shape(text: &str) -> Result<Shape, String> {
     let (kind, rest) = text.split_once(':').unwrap_or((text, ""));
     let v = if rest.is_empty() {
