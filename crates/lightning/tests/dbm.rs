@@ -126,33 +126,35 @@ fn no_segment_enters_an_obstacle_even_a_curved_one_in_the_way() {
 
 #[test]
 fn an_attractor_pulls_the_strike_towards_it() {
-    let strike_x = |attractors: Vec<Attractor>| -> f32 {
-        (0..6)
+    let rod = Vec3::new(1.2, 0.6, 0.0);
+    // The mean distance, over 16 seeds, from where the strike ends to the rod.
+    let miss = |attractors: Vec<Attractor>| -> f32 {
+        (0..16)
             .map(|seed| {
                 let params = DbmParams {
                     attractors: attractors.clone(),
                     ..open(28)
                 };
-                dbm(&params, seed)
+                let end = dbm(&params, seed)
                     .unwrap()
                     .bolt
                     .main_channel()
                     .last()
                     .unwrap()
-                    .end
-                    .x
+                    .end;
+                end.distance(rod)
             })
             .sum::<f32>()
-            / 6.0
+            / 16.0
     };
-    let free = strike_x(Vec::new());
-    let rod = Vec3::new(1.2, 0.6, 0.0);
-    let pulled = strike_x(vec![Attractor {
+    let free = miss(Vec::new());
+    let pulled = miss(vec![Attractor {
         at: rod,
         radius: 0.1,
         strength: 2.0,
     }]);
-    assert!(pulled > free + 0.5, "mean strike x {pulled} against {free}");
+    eprintln!("mean miss {pulled} against {free}");
+    assert!(pulled < 0.7 * free, "mean miss {pulled} against {free}");
 }
 
 /// Mean over seeds of (pattern cells, branches per main-channel segment, box-counting

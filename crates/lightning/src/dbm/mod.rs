@@ -87,8 +87,10 @@ pub enum Start {
     Inside(Shape),
 }
 
-/// A point of raised potential: the target's potential near it is at least
-/// `strength` times that of a sphere of `radius` there (a conductor at `strength`).
+/// A point of raised potential: it adds `strength` times the potential of a sphere of
+/// `radius` there, strength x rho / (rho + d) with rho the radius (at least a cell),
+/// to the target's potential (in the Laplace solve its cells are held at that raised
+/// value). A strike that reaches it ends there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Attractor {
@@ -343,7 +345,7 @@ pub fn dbm(params: &DbmParams, seed: u64) -> Result<Grown> {
                 a.strength * a.radius.max(h)
                     / (a.radius.max(h) + (p.distance(a.at) - a.radius).max(0.0))
             })
-            .fold(own, f32::max)
+            .fold(own, |t, a| t + a)
     };
     let ground = match target {
         Shape::Ground { y } => Some(*y),
