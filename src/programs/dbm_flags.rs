@@ -16,7 +16,7 @@ pub enum SolverName {
 /// `bolt --model dbm`'s own options.
 #[derive(clap::Args, Clone, Debug, PartialEq)]
 pub struct DbmFlags {
-    /// dbm: cells along the grid's longest side (4 to 256)
+    /// dbm: cells along the grid's longest side (4 to 256; 128 with the Laplace solve)
     #[arg(long, value_name = "N", default_value_t = DbmParams::default().grid)]
     pub grid: u32,
     /// dbm: the growth exponent (0 to 10; higher is straighter)

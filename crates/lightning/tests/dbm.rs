@@ -235,6 +235,11 @@ fn bad_scenes_are_refused() {
             ..open(32)
         },
         DbmParams {
+            grid: 129,
+            solver: Solver::Laplace,
+            ..open(32)
+        },
+        DbmParams {
             eta: -1.0,
             ..open(32)
         },

@@ -64,8 +64,14 @@ pub use shape::{Field, Shape};
 pub const OBSTACLE_MARGIN: f32 = 1.5;
 /// The most cells along the grid's longest side.
 pub const MAX_GRID: u32 = 256;
+/// The most for the Laplace solve, whose every solve visits every cell: at 128 a
+/// strike takes up to minutes (docs/DBM.md).
+pub const MAX_LAPLACE_GRID: u32 = 128;
 /// The largest eta.
 pub const MAX_ETA: f32 = 10.0;
+/// The pattern's cells at which growth gives up unless told otherwise. FSLG's cost
+/// grows as the square of the pattern: 20,000 cells take about a minute on one core.
+pub const MAX_CELLS: usize = 20_000;
 
 /// How the potential is found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -122,7 +128,8 @@ pub struct DbmParams {
     pub min_branch_cells: usize,
     /// How far a cell's point moves within its cell, as a share of the cell (0 to 0.45).
     pub jitter: f32,
-    /// The most cells the pattern may grow to before giving up.
+    /// The most cells the pattern may grow to before giving up ([`MAX_CELLS`] by
+    /// default).
     pub max_cells: usize,
 }
 
@@ -141,7 +148,7 @@ impl Default for DbmParams {
             radius: 0.02,
             min_branch_cells: 3,
             jitter: 0.3,
-            max_cells: 200_000,
+            max_cells: MAX_CELLS,
         }
     }
 }
@@ -185,6 +192,13 @@ impl DbmParams {
             return Err(LightningError::TooMany {
                 name: "grid",
                 max: MAX_GRID as usize,
+                value: self.grid as usize,
+            });
+        }
+        if self.solver == Solver::Laplace && self.grid > MAX_LAPLACE_GRID {
+            return Err(LightningError::TooMany {
+                name: "grid with the Laplace solve",
+                max: MAX_LAPLACE_GRID as usize,
                 value: self.grid as usize,
             });
         }
