@@ -167,12 +167,12 @@ impl Shape {
             }
             Self::Sphere { centre, radius } => {
                 point(*centre)?;
-                positive(what, *radius)?;
+                positive("a sphere's radius", *radius)?;
             }
             Self::Box { min, max } => {
                 point(*min)?;
                 point(*max)?;
-                positive(what, (*max - *min).min_element())?;
+                positive("a box's shortest side", (*max - *min).min_element())?;
             }
             Self::Point { at } => point(*at)?,
             Self::Field(f) => {
@@ -181,9 +181,9 @@ impl Shape {
                 }
                 for &(c, r) in &f.balls {
                     point(c)?;
-                    positive(what, r)?;
+                    positive("a field ball's radius", r)?;
                 }
-                positive(what, f.threshold)?;
+                positive("a field's threshold", f.threshold)?;
             }
         }
         Ok(())
