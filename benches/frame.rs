@@ -57,14 +57,14 @@ impl Program for ClearOnly {
     }
 
     fn record(&mut self, _pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
-        frame.begin_pass("clear");
+        frame.begin_pass("clear")?;
         frame.recorder.begin_rendering(
             frame.targets,
             frame.output,
             LoadOp::Clear([0.02, 0.02, 0.03, 1.0]),
-        );
-        frame.recorder.end_rendering();
-        frame.end_pass();
+        )?;
+        frame.recorder.end_rendering()?;
+        frame.end_pass()?;
         Ok(())
     }
 }

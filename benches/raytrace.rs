@@ -99,7 +99,12 @@ fn cpu(
 fn main() -> anyhow::Result<()> {
     let args = Args::parse();
     let instance = create_instance(Vec::new(), Validation::Off)?;
-    let device = gpu::Device::new(&instance, None)?;
+    let device = gpu::Device::new(
+        &instance,
+        None,
+        &gpu::DeviceChoice::Best,
+        &BoltTracer::REQUIREMENTS,
+    )?;
     let tracer = BoltTracer::new(&device)?;
     let (scene, camera, bolts) = paper_figure(0)?;
     let segments = segments_of(&bolts, Some(0.0));

@@ -248,3 +248,36 @@ fn benchmark_prints_its_table_and_summary_line() {
     assert!(values[0] > 0.0 && values[2] > 0.0, "{last}");
     assert!(!err.contains("validation"), "{err}");
 }
+
+/// `FRANKENLAB_DEVICE` is an index or a name (whole, or its first words): digits
+/// that merely occur in the device's name pick nothing, and a choice that matches
+/// no device is bad input naming the devices there are.
+#[test]
+fn the_device_is_chosen_by_index_or_name_and_a_bad_choice_exits_2() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("device-choice");
+    let run = |value: &str| {
+        Command::new(env!("CARGO_BIN_EXE_ex1"))
+            .args(["--headless", "--size", "16x16", "--out"])
+            .arg(&dir)
+            .env("FRANKENLAB_DEVICE", value)
+            .env("FRANKENLAB_VALIDATION", "1")
+            .output()
+            .unwrap()
+    };
+    for good in ["0", "llvmpipe", "LLVMPIPE"] {
+        let out = run(good);
+        assert_eq!(out.status.code(), Some(0), "{good}: {}", stderr(&out));
+    }
+    for bad in ["15", "99", "llvm", "pipe"] {
+        let out = run(bad);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("FRANKENLAB_DEVICE") && err.contains("0: llvmpipe"),
+            "{bad}: {err}"
+        );
+    }
+}

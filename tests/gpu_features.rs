@@ -14,8 +14,8 @@ use frankenlab::shell::context::{self, Validation};
 use gpu::{
     Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, FrameBuffer,
     Frames, GpuError, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp,
-    MemoryLocation, PassTimer, PipelineLayout, Readback, RenderTargets, Sampler, SamplerDesc,
-    ShaderModule, ValidationLog, vk,
+    MemoryLocation, PassTimer, PipelineLayout, Readback, RenderTargets, Requirements, Sampler,
+    SamplerDesc, ShaderModule, ValidationLog, vk,
 };
 
 struct Gpu {
@@ -25,12 +25,25 @@ struct Gpu {
 
 impl Gpu {
     fn new() -> Option<Self> {
+        Self::with(&Requirements::NONE)
+    }
+
+    /// A validated device with `needs`, or `None` (after a note) where the driver
+    /// lacks them outside CI.
+    fn with(needs: &Requirements) -> Option<Self> {
         if !support::vulkan_available() {
             return None;
         }
         let instance = context::create_instance(Vec::new(), Validation::Required).unwrap();
         let log = instance.validation_log().clone();
-        let device = Device::new(&instance, None).unwrap();
+        let device = match Device::new(&instance, None, &gpu::DeviceChoice::Best, needs) {
+            Ok(device) => device,
+            Err(e @ GpuError::Unsupported { .. }) if !support::in_ci() => {
+                eprintln!("skipping: {e}");
+                return None;
+            }
+            Err(e) => panic!("{e}"),
+        };
         Some(Self { device, log })
     }
 
@@ -84,11 +97,11 @@ impl Fill {
         }
     }
 
-    fn dispatch(&self, r: &gpu::Recorder<'_>, mode: u32) {
+    fn dispatch(&self, r: &gpu::Recorder<'_>, mode: u32) -> gpu::Result<()> {
         r.bind_compute_pipeline(&self.pipeline);
         r.bind_compute_set(&self.layout, 0, self.set);
-        r.push_constants(&self.layout, &[COUNT, 3, mode]);
-        r.dispatch(COUNT / 64, 1, 1);
+        r.push_constants(&self.layout, &[COUNT, 3, mode])?;
+        r.dispatch(COUNT / 64, 1, 1)
     }
 }
 
@@ -124,12 +137,13 @@ fn compute_writes_reach_a_later_dispatch_and_the_host_through_barriers() {
     let fill = Fill::new(device, &values);
     device
         .immediate_submit(|r| {
-            fill.dispatch(r, 0);
+            fill.dispatch(r, 0)?;
             r.buffer_barrier(&values, Access::ComputeWrite, Access::ComputeWrite);
-            fill.dispatch(r, 1);
+            fill.dispatch(r, 1)?;
             r.buffer_barrier(&values, Access::ComputeWrite, Access::TransferRead);
-            r.copy_buffer(&values, &host, u64::from(COUNT) * 4);
+            r.copy_buffer(&values, &host, u64::from(COUNT) * 4)?;
             r.memory_barrier(Access::TransferWrite, Access::HostRead);
+            Ok(())
         })
         .unwrap();
     let expected: Vec<u32> = (0..COUNT).map(|i| (i * 3 + 1) * 2).collect();
@@ -154,8 +168,9 @@ fn synchronization_validation_reports_a_missing_barrier() {
     let fill = Fill::new(device, &values);
     device
         .immediate_submit(|r| {
-            fill.dispatch(r, 0);
-            r.copy_buffer(&values, &host, u64::from(COUNT) * 4);
+            fill.dispatch(r, 0)?;
+            r.copy_buffer(&values, &host, u64::from(COUNT) * 4)?;
+            Ok(())
         })
         .unwrap();
     drop((fill, values, host));
@@ -238,9 +253,10 @@ fn images_upload_in_2d_and_3d_and_read_through_samplers() {
         .immediate_submit(|r| {
             r.bind_compute_pipeline(&pipeline);
             r.bind_compute_set(&layout, 0, set);
-            r.push_constants(&layout, &[fw, fh, 0, 0, 3u32, 2, 2, 0]);
-            r.dispatch(1, 1, 1);
+            r.push_constants(&layout, &[fw, fh, 0, 0, 3u32, 2, 2, 0])?;
+            r.dispatch(1, 1, 1)?;
             r.memory_barrier(Access::ComputeWrite, Access::HostRead);
+            Ok(())
         })
         .unwrap();
     let read: &[f32] = bytemuck::cast_slice(out.mapped().unwrap());
@@ -255,11 +271,12 @@ fn images_upload_in_2d_and_3d_and_read_through_samplers() {
 
 #[test]
 fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
-    let Some(gpu) = Gpu::new() else { return };
+    let needs = Requirements {
+        features: gpu::Features::of(&[gpu::Feature::FragmentStoresAndAtomics]),
+        limits: gpu::Limits::NONE,
+    };
+    let Some(gpu) = Gpu::with(&needs) else { return };
     let device = &gpu.device;
-    if !device.info().fragment_stores {
-        return eprintln!("skipping: the device has no fragmentStoresAndAtomics");
-    }
     let format = vk::Format::R8G8B8A8_UNORM;
     let size = 8u32;
     let extent = vk::Extent2D {
@@ -333,19 +350,20 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
                 ImageUse::Undefined,
                 ImageUse::FragmentStorage,
             );
-            r.begin_rendering(&targets, output.handle(), LoadOp::Clear([0.0; 4]));
+            r.begin_rendering(&targets, output.handle(), LoadOp::Clear([0.0; 4]))?;
             r.bind_graphics_pipeline(&pipeline);
             r.bind_graphics_set(&layout, 0, set);
-            r.draw(3, 0);
-            r.end_render(output.handle(), ImageUse::CopySource);
+            r.draw(3, 0)?;
+            r.end_render(output.handle(), ImageUse::CopySource)?;
             r.transition(
                 written.handle(),
                 ImageUse::FragmentStorage,
                 ImageUse::CopySource,
             );
-            colour_back.record_copy(r, output.handle());
-            written_back.record_copy(r, written.handle());
+            colour_back.record_copy(r, output.handle())?;
+            written_back.record_copy(r, written.handle())?;
             r.memory_barrier(Access::TransferWrite, Access::HostRead);
+            Ok(())
         })
         .unwrap();
     let colours = colour_back.rgba8();
@@ -393,18 +411,19 @@ fn a_load_pass_keeps_what_the_clear_pass_drew() {
                 &targets,
                 output.handle(),
                 LoadOp::Clear([1.0, 0.0, 0.0, 1.0]),
-            );
-            r.end_rendering();
+            )?;
+            r.end_rendering()?;
             r.begin_rendering(
                 &targets,
                 output.handle(),
                 LoadOp::Load {
                     output_from: ImageUse::ColorAttachment,
                 },
-            );
-            r.end_render(output.handle(), ImageUse::CopySource);
-            back.record_copy(r, output.handle());
+            )?;
+            r.end_render(output.handle(), ImageUse::CopySource)?;
+            back.record_copy(r, output.handle())?;
             r.memory_barrier(Access::TransferWrite, Access::HostRead);
+            Ok(())
         })
         .unwrap();
     assert!(back.rgba8().chunks(4).all(|p| p == [255, 0, 0, 255]));
@@ -413,7 +432,7 @@ fn a_load_pass_keeps_what_the_clear_pass_drew() {
 }
 
 #[test]
-fn frame_buffers_grow_and_retired_resources_wait_for_their_frames() {
+fn frame_buffers_grow_and_dropped_resources_wait_for_their_frames() {
     let Some(gpu) = Gpu::new() else { return };
     let device = &gpu.device;
     let mut frames = Frames::new(device).unwrap();
@@ -423,7 +442,7 @@ fn frame_buffers_grow_and_retired_resources_wait_for_their_frames() {
         vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC,
         16,
     );
-    let mut most_retired = 0;
+    let mut most_pending = 0;
     for frame in 0..12u32 {
         let slot = frames.index();
         frames.wait().unwrap();
@@ -432,7 +451,7 @@ fn frame_buffers_grow_and_retired_resources_wait_for_their_frames() {
         data.write(slot, &items).unwrap();
         let (buffer, len) = data.get(slot).unwrap();
         assert_eq!(len, items.len());
-        // A buffer the frame copies into, replaced every frame: retired, not dropped.
+        // A buffer the frame copies into, dropped every frame while the frame is open.
         let copy = Buffer::new(
             device,
             "replaced every frame",
@@ -443,20 +462,166 @@ fn frame_buffers_grow_and_retired_resources_wait_for_their_frames() {
         .unwrap();
         {
             let r = frames.record().unwrap();
-            r.copy_buffer(buffer, &copy, bytes);
+            r.copy_buffer(buffer, &copy, bytes).unwrap();
         }
-        frames.retire(copy);
+        drop(copy);
         frames.submit(false, None).unwrap();
-        most_retired = most_retired.max(frames.retired_count());
+        most_pending = most_pending.max(device.pending_releases());
     }
+    // Each buffer is two objects (the buffer and its memory); the frame buffers that
+    // grew wait too.
     assert!(
-        (1..=gpu::FRAMES_IN_FLIGHT + 1).contains(&most_retired),
-        "retired buffers go once their frames are done: at most {most_retired} waited"
+        (2..=4 * (gpu::FRAMES_IN_FLIGHT + 1)).contains(&most_pending),
+        "dropped buffers go once their frames are done: at most {most_pending} waited"
     );
     assert!(data.capacities().iter().all(|&c| c >= 11_001 * 4), "grown");
     frames.wait_all().unwrap();
-    assert_eq!(frames.retired_count(), 0);
+    assert_eq!(device.pending_releases(), 0);
     drop((data, frames));
+    gpu.assert_silent();
+}
+
+/// Safe code drops a buffer that a frame in flight reads: nothing is destroyed under
+/// the GPU (validation and synchronization validation stay silent), and the memory
+/// is freed once that frame has finished.
+#[test]
+fn a_buffer_dropped_while_a_frame_reads_it_is_freed_after_that_frame() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let mut frames = Frames::new(device).unwrap();
+    const BYTES: u64 = 8 << 20;
+    let target = Buffer::new(
+        device,
+        "target",
+        BYTES,
+        vk::BufferUsageFlags::TRANSFER_DST,
+        MemoryLocation::GpuOnly,
+    )
+    .unwrap();
+    let before = device.allocated_bytes();
+    let source = Buffer::new(
+        device,
+        "read in flight",
+        BYTES,
+        vk::BufferUsageFlags::TRANSFER_SRC,
+        MemoryLocation::GpuOnly,
+    )
+    .unwrap();
+    assert!(device.allocated_bytes() >= before + BYTES);
+    frames.wait().unwrap();
+    {
+        let r = frames.record().unwrap();
+        r.copy_buffer(&source, &target, BYTES).unwrap();
+    }
+    // Dropped while the frame that reads it is still being recorded ...
+    drop(source);
+    frames.submit(false, None).unwrap();
+    // ... and while it runs: an upload in between must not free it either.
+    let upload = Buffer::with_data(
+        device,
+        "upload",
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        &[1u32],
+    );
+    drop(upload.unwrap());
+    assert!(
+        device.pending_releases() >= 2,
+        "the buffer and its memory wait"
+    );
+    assert!(
+        device.allocated_bytes() >= before + BYTES,
+        "its memory is still allocated while the frame may run"
+    );
+    frames.wait_all().unwrap();
+    assert_eq!(device.pending_releases(), 0, "destroyed after the frame");
+    assert_eq!(device.allocated_bytes(), before, "and its memory freed");
+    drop((target, frames));
+    gpu.assert_silent();
+}
+
+/// Every check that used to be the caller's obligation is an error value now.
+#[test]
+fn recorder_misuse_is_an_error_not_a_command() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let small = Buffer::new(
+        device,
+        "small",
+        64,
+        vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST,
+        MemoryLocation::GpuOnly,
+    )
+    .unwrap();
+    let large = Buffer::new(
+        device,
+        "large",
+        256,
+        vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST,
+        MemoryLocation::GpuOnly,
+    )
+    .unwrap();
+    let values = storage_buffer(device);
+    let fill = Fill::new(device, &values);
+    let queries = gpu::TimestampQueries::new(device, 2).unwrap();
+    let extent = vk::Extent2D {
+        width: 8,
+        height: 8,
+    };
+    let targets = RenderTargets::new(
+        device,
+        extent,
+        vk::Format::R8G8B8A8_UNORM,
+        vk::SampleCountFlags::TYPE_1,
+    )
+    .unwrap();
+    let output = Image::new(
+        device,
+        "output",
+        ImageDesc::new_2d(
+            8,
+            8,
+            vk::Format::R8G8B8A8_UNORM,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT,
+        ),
+    )
+    .unwrap();
+    let message = |e: GpuError| match e {
+        GpuError::Invalid(m) => m,
+        other => panic!("not an Invalid error: {other}"),
+    };
+    device
+        .immediate_submit(|r| {
+            let copy = r.copy_buffer(&large, &small, 256).unwrap_err();
+            assert!(message(copy).contains("256 bytes"));
+            r.copy_buffer(&small, &large, 64).unwrap();
+
+            let dispatch = r.dispatch(1, 1, 1).unwrap_err();
+            assert!(message(dispatch).contains("no compute pipeline"));
+
+            let push = r.push_constants(&fill.layout, &[0u32; 4]).unwrap_err();
+            assert!(message(push).contains("16 bytes of push constants"));
+
+            if let Some(q) = &queries {
+                let stamp = r.write_timestamp(q, 2).unwrap_err();
+                assert!(message(stamp).contains("timestamp 2 of a pool of 2"));
+            }
+
+            let draw = r.draw(3, 0).unwrap_err();
+            assert!(message(draw).contains("outside rendering"));
+            r.begin_rendering(&targets, output.handle(), LoadOp::Clear([0.0; 4]))?;
+            let draw = r.draw(3, 0).unwrap_err();
+            assert!(message(draw).contains("no graphics pipeline"));
+            let inside = r.dispatch(1, 1, 1).unwrap_err();
+            assert!(message(inside).contains("inside rendering"));
+            let again = r
+                .begin_rendering(&targets, output.handle(), LoadOp::Clear([0.0; 4]))
+                .unwrap_err();
+            assert!(message(again).contains("inside rendering"));
+            // Left open: the recorder ends it.
+            Ok(())
+        })
+        .unwrap();
+    drop((small, large, fill, values, queries, targets, output));
     gpu.assert_silent();
 }
 
@@ -509,13 +674,13 @@ fn named_passes_are_timed_in_order() {
     timer.begin_frame(slot);
     {
         let r = frames.record().unwrap();
-        timer.begin(&r, slot, "first");
-        fill.dispatch(&r, 0);
-        timer.end(&r, slot);
+        timer.begin(&r, slot, "first").unwrap();
+        fill.dispatch(&r, 0).unwrap();
+        timer.end(&r, slot).unwrap();
         r.buffer_barrier(&values, Access::ComputeWrite, Access::ComputeWrite);
-        timer.begin(&r, slot, "second");
-        fill.dispatch(&r, 1);
-        timer.end(&r, slot);
+        timer.begin(&r, slot, "second").unwrap();
+        fill.dispatch(&r, 1).unwrap();
+        timer.end(&r, slot).unwrap();
     }
     frames.submit(false, None).unwrap();
     frames.wait_all().unwrap();

@@ -38,7 +38,13 @@ impl Gpu {
             return None;
         }
         let instance = create_instance(Vec::new(), Validation::Required).unwrap();
-        let device = gpu::Device::new(&instance, None).unwrap();
+        let device = gpu::Device::new(
+            &instance,
+            None,
+            &gpu::DeviceChoice::Best,
+            &BoltTracer::REQUIREMENTS,
+        )
+        .unwrap();
         Some(Self {
             tracer: BoltTracer::new(&device).unwrap(),
             device,

@@ -1,5 +1,6 @@
 //! The program interface: meshes added and replaced while running are drawn and the
-//! old ones retired without a device wait; a program sees input before the camera;
+//! old ones destroyed after their frames without a device wait; a program declares
+//! what it needs from the device, and a device without it is refused by name; a program sees input before the camera;
 //! programs declare their own flags; a frame can record compute work before the
 //! raster pass and a pass after it that loads the raster output, each timed by name.
 
@@ -119,7 +120,7 @@ fn meshes_added_replaced_and_removed_while_running_are_drawn_as_they_are() {
 
     let mut retired = Vec::new();
     support::animate(support::program::<Growing>(0), SIZE, SIZE, 8, 4.0, |h| {
-        retired.push(h.frame_loop.retired_count());
+        retired.push(h.frame_loop.pending_releases());
     });
     assert!(
         retired.iter().any(|&r| r > 0),
@@ -291,25 +292,25 @@ impl Program for Passes {
 
     fn record(&mut self, gpu: &mut PassesGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         let r = frame.recorder;
-        frame.begin_pass("compute");
+        frame.begin_pass("compute")?;
         // The previous frame's dispatch wrote the same buffer.
         r.buffer_barrier(&gpu.values, Access::ComputeWrite, Access::ComputeWrite);
         r.bind_compute_pipeline(&gpu.pipeline);
         r.bind_compute_set(&gpu.layout, 0, gpu.set);
-        r.push_constants(&gpu.layout, &[256u32, 3, 0]);
-        r.dispatch(4, 1, 1);
-        frame.end_pass();
+        r.push_constants(&gpu.layout, &[256u32, 3, 0])?;
+        r.dispatch(4, 1, 1)?;
+        frame.end_pass()?;
         gpu.raster.record(frame, &self.inner.scene)?;
-        frame.begin_pass("overlay");
+        frame.begin_pass("overlay")?;
         r.begin_rendering(
             frame.targets,
             frame.output,
             LoadOp::Load {
                 output_from: gpu::ImageUse::ColorAttachment,
             },
-        );
-        r.end_rendering();
-        frame.end_pass();
+        )?;
+        r.end_rendering()?;
+        frame.end_pass()?;
         Ok(())
     }
 }
@@ -346,4 +347,82 @@ fn compute_before_and_a_load_pass_after_the_raster_pass_are_timed_by_name() {
     let log = bench.headless().validation_log();
     drop(bench);
     assert_eq!(log.count(), 0, "{:#?}", log.messages());
+}
+
+/// Asks the device for more shared memory and push constants than any has, and for
+/// subgroup votes (which ex1 does not need).
+struct Greedy(Growing);
+
+impl Program for Greedy {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "greedy";
+    const ABOUT: &'static str = "needs more than any device has";
+    const REQUIREMENTS: gpu::Requirements = RasterPass::REQUIREMENTS.and(gpu::Requirements {
+        features: gpu::Features::of(&[gpu::Feature::ComputeSubgroupVote]),
+        limits: gpu::Limits {
+            max_compute_shared_memory: u32::MAX,
+            max_push_constants_size: u32::MAX,
+            ..gpu::Limits::NONE
+        },
+    });
+
+    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        Growing::new(flags, seed).map(Self)
+    }
+
+    fn stage(&self) -> Stage {
+        self.0.stage()
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.0.build(setup)
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.0.record(pass, frame)
+    }
+}
+
+#[test]
+fn a_device_that_lacks_what_a_program_needs_is_refused_naming_all_of_it() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let common = support::headless(SIZE, SIZE);
+    let error = frankenlab::shell::run::run_program(support::program::<Greedy>(0), &common)
+        .expect_err("no device has u32::MAX bytes of shared memory");
+    let message = format!("{error:#}");
+    assert!(message.starts_with("greedy cannot run on "), "{message}");
+    assert!(message.contains("maxComputeSharedMemorySize of at least 4294967295"));
+    assert!(message.contains("maxPushConstantsSize of at least 4294967295"));
+    assert_eq!(frankenlab::shell::run::exit_code(&error), 2);
+}
+
+/// The exercises ask for no subgroup operations (only raytrace's tiles use them), so
+/// they run on a device without them.
+#[test]
+fn only_the_raytracer_needs_subgroup_votes() {
+    use frankenlab::render::bolt_trace::BoltTracer;
+    let vote = gpu::Feature::ComputeSubgroupVote;
+    assert!(
+        !frankenlab::programs::towers::Ex1::REQUIREMENTS
+            .features
+            .contains(vote)
+    );
+    assert!(!Ex2::REQUIREMENTS.features.contains(vote));
+    assert!(BoltTracer::REQUIREMENTS.features.contains(vote));
+    let no_subgroups = gpu::Offer {
+        features: gpu::Features::of(&[gpu::Feature::FillModeNonSolid]),
+        ..gpu::Offer::default()
+    };
+    assert!(
+        frankenlab::programs::towers::Ex1::REQUIREMENTS
+            .missing(&no_subgroups)
+            .is_empty()
+    );
+    assert_eq!(
+        BoltTracer::REQUIREMENTS.missing(&no_subgroups),
+        ["subgroup basic and vote operations in compute"]
+    );
 }

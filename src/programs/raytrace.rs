@@ -370,7 +370,8 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         Renderer::Cpu(args.threads)
     } else {
         let instance = context::create_instance(Vec::new(), Validation::from_env()?)?;
-        let device = gpu::Device::new(&instance, None)?;
+        let device =
+            context::create_device(&instance, None, "raytrace", &BoltTracer::REQUIREMENTS)?;
         Renderer::Gpu(BoltTracer::new(&device)?, device)
     };
     match args.animate {

@@ -155,6 +155,13 @@ fn light_pool(sampler: &LightSampler) -> Vec<u32> {
 }
 
 impl BoltTracer {
+    /// The tile shader waits on subgroup barriers and asks whether its subgroup is
+    /// one row of the workgroup (`subgroupAllEqual`).
+    pub const REQUIREMENTS: gpu::Requirements = gpu::Requirements {
+        features: gpu::Features::of(&[gpu::Feature::ComputeSubgroupVote]),
+        limits: gpu::Limits::NONE,
+    };
+
     /// Builds the pipeline for the paper's scene and runs it once on a tiny image:
     /// lavapipe compiles a shader on its first dispatch, and that is kept out of the
     /// timed renders (other scenes' pipelines are made and warmed on first use).
@@ -457,19 +464,20 @@ impl BoltTracer {
         }
         self.device.immediate_submit(|r| {
             if let Some(q) = &timestamps {
-                r.write_timestamp(q, 0);
+                r.write_timestamp(q, 0)?;
             }
             for (first, count, pipeline) in &dispatches {
                 r.bind_compute_pipeline(pipeline);
                 r.bind_compute_set(&self.layout, 0, set);
-                r.push_constants(&self.layout, &[*first, *count]);
+                r.push_constants(&self.layout, &[*first, *count])?;
                 let rows = count.div_ceil(MAX_GROUPS);
-                r.dispatch(count.div_ceil(rows), rows, 1);
+                r.dispatch(count.div_ceil(rows), rows, 1)?;
             }
             if let Some(q) = &timestamps {
-                r.write_timestamp(q, 1);
+                r.write_timestamp(q, 1)?;
             }
             r.memory_barrier(Access::ComputeWrite, Access::HostRead);
+            Ok(())
         })?;
         let gpu_ms = match &timestamps {
             Some(q) => q.elapsed_ns(0)?.map(|ns| ns / 1e6),

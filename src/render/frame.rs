@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
-use gpu::{Device, Frames, ImageHandle, PassTimer, Recorder, RenderTargets, vk};
+use gpu::{Device, ImageHandle, PassTimer, Recorder, RenderTargets, vk};
 
 use crate::logic::camera::{CameraView, SphericalCamera};
 use crate::logic::detail::Detail;
@@ -37,7 +37,6 @@ pub struct Frame<'a> {
     /// The movable light's own spherical camera (its position is the eye).
     pub light: SphericalCamera,
     pub view: ViewOptions,
-    pub(crate) frames: &'a Frames,
     pub(crate) timer: &'a mut PassTimer,
 }
 
@@ -52,17 +51,11 @@ impl Frame<'_> {
     }
 
     /// Starts timing pass `name` on the GPU (the benchmark reports it per pass).
-    pub fn begin_pass(&mut self, name: &'static str) {
-        self.timer.begin(self.recorder, self.slot, name);
+    pub fn begin_pass(&mut self, name: &'static str) -> gpu::Result<()> {
+        self.timer.begin(self.recorder, self.slot, name)
     }
 
-    pub fn end_pass(&mut self) {
-        self.timer.end(self.recorder, self.slot);
-    }
-
-    /// Keeps a resource that this frame replaced alive until no frame in flight can
-    /// use it, then drops it (no device wait).
-    pub fn retire(&self, resource: impl std::any::Any + Send) {
-        self.frames.retire(resource);
+    pub fn end_pass(&mut self) -> gpu::Result<()> {
+        self.timer.end(self.recorder, self.slot)
     }
 }

@@ -61,12 +61,12 @@ impl GpuMesh {
         })
     }
 
-    pub fn draw(&self, recorder: &Recorder<'_>) {
+    pub fn draw(&self, recorder: &Recorder<'_>) -> gpu::Result<()> {
         if self.index_count == 0 {
-            return;
+            return Ok(());
         }
-        recorder.bind_vertex_buffer(&self.vertices);
-        recorder.bind_index_buffer(&self.indices);
-        recorder.draw_indexed(self.index_count, 0);
+        recorder.bind_vertex_buffer(&self.vertices)?;
+        recorder.bind_index_buffer(&self.indices)?;
+        recorder.draw_indexed(self.index_count, 0)
     }
 }

@@ -1,8 +1,8 @@
 //! The raster pass: draws a `Scene` (its visible objects lit by the three lights,
 //! the frame's line vertices, and the axes and light markers as the view asks) into
 //! the frame's output. Pipelines are built once; the scene's meshes are mirrored on
-//! the GPU and re-uploaded when added or replaced, the old buffers retired to the
-//! frame slots' deletion queue.
+//! the GPU and re-uploaded when added or replaced; the old buffers are dropped, and the
+//! device destroys them once their frames are done.
 
 use std::sync::Arc;
 
@@ -109,6 +109,12 @@ pub struct RasterPass {
 }
 
 impl RasterPass {
+    /// Wireframe views draw lines of polygons.
+    pub const REQUIREMENTS: gpu::Requirements = gpu::Requirements {
+        features: gpu::Features::of(&[gpu::Feature::FillModeNonSolid]),
+        limits: gpu::Limits::NONE,
+    };
+
     /// Uploads `scene`'s meshes and builds the pipelines for `setup`'s targets.
     pub fn new(setup: &GpuSetup<'_>, scene: &Scene) -> gpu::Result<Self> {
         let device = setup.device;
@@ -202,20 +208,10 @@ impl RasterPass {
     }
 
     /// Brings the GPU meshes in line with `scene`: uploads new and replaced meshes,
-    /// and retires the buffers of replaced and removed ones to the frame.
-    fn sync_meshes(&mut self, frame: &Frame<'_>, scene: &Scene) -> gpu::Result<()> {
-        // Removed meshes first: a new mesh may reuse a removed one's slot, and
-        // `SecondaryMap::insert` would drop the old buffers, still in flight, at once.
-        let gone: Vec<MeshId> = self
-            .meshes
-            .keys()
-            .filter(|id| scene.mesh(*id).is_none())
-            .collect();
-        for id in gone {
-            if let Some((_, old)) = self.meshes.remove(id) {
-                frame.retire(old);
-            }
-        }
+    /// and drops the buffers of replaced and removed ones (the device destroys them
+    /// once the frames in flight are done with them).
+    fn sync_meshes(&mut self, scene: &Scene) -> gpu::Result<()> {
+        self.meshes.retain(|id, _| scene.mesh(id).is_some());
         for (id, entry) in scene.meshes() {
             if self
                 .meshes
@@ -225,9 +221,7 @@ impl RasterPass {
                 continue;
             }
             let fresh = GpuMesh::mapped(&self.device, entry.at(self.detail))?;
-            if let Some((_, old)) = self.meshes.insert(id, (entry.version, fresh)) {
-                frame.retire(old);
-            }
+            self.meshes.insert(id, (entry.version, fresh));
         }
         Ok(())
     }
@@ -250,7 +244,7 @@ impl RasterPass {
         scene: &Scene,
         load: LoadOp,
     ) -> gpu::Result<()> {
-        self.sync_meshes(frame, scene)?;
+        self.sync_meshes(scene)?;
         let mut lights = scene.lights;
         lights.movable = frame.light;
         let lights = lights.all();
@@ -270,24 +264,24 @@ impl RasterPass {
             self.lines.write(slot, &scene.lines)?;
             self.lines.get(slot)
         };
-        frame.begin_pass("raster");
+        frame.begin_pass("raster")?;
         let recorder = frame.recorder;
         let view = frame.view;
-        recorder.begin_rendering(frame.targets, frame.output, load);
+        recorder.begin_rendering(frame.targets, frame.output, load)?;
         recorder.bind_graphics_set(&self.layout, 0, self.sets[slot]);
 
         if view.outline {
             // A flat fill in each object's own colour, its edges drawn over it.
             recorder.bind_graphics_pipeline(&self.lit.plain.fill);
-            self.draw_objects(recorder, scene, |m| Material::emissive(outline_fill(m)));
+            self.draw_objects(recorder, scene, |m| Material::emissive(outline_fill(m)))?;
             recorder.bind_graphics_pipeline(&self.lit.edges);
-            self.draw_objects(recorder, scene, |m| Material::emissive(outline_edge(m)));
+            self.draw_objects(recorder, scene, |m| Material::emissive(outline_edge(m)))?;
         } else {
             recorder.bind_graphics_pipeline(
                 self.lit
                     .get(view.polygon_mode, !scene.spark_lights.is_empty()),
             );
-            self.draw_objects(recorder, scene, |m| *m);
+            self.draw_objects(recorder, scene, |m| *m)?;
         }
         if view.light_markers {
             recorder.bind_graphics_pipeline(&self.lit.plain.fill);
@@ -296,8 +290,8 @@ impl RasterPass {
                 recorder.push_constants(
                     &self.layout,
                     &DrawPush::new(Mat4::from_translation(light.position), &marker),
-                );
-                self.marker.draw(recorder);
+                )?;
+                self.marker.draw(recorder)?;
             }
         }
         if let Some((buffer, count)) = lines {
@@ -305,21 +299,21 @@ impl RasterPass {
             recorder.push_constants(
                 &self.layout,
                 &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
-            );
-            recorder.bind_vertex_buffer(buffer);
-            recorder.draw(count as u32, 0);
+            )?;
+            recorder.bind_vertex_buffer(buffer)?;
+            recorder.draw(count as u32, 0)?;
         }
         if view.axes {
             recorder.bind_graphics_pipeline(&self.line_pipeline);
             recorder.push_constants(
                 &self.layout,
                 &DrawPush::new(AXES_LIFT, &Material::emissive(Vec3::ONE)),
-            );
-            recorder.bind_vertex_buffer(&self.axes);
-            recorder.draw(self.axes_vertex_count, 0);
+            )?;
+            recorder.bind_vertex_buffer(&self.axes)?;
+            recorder.draw(self.axes_vertex_count, 0)?;
         }
-        recorder.end_rendering();
-        frame.end_pass();
+        recorder.end_rendering()?;
+        frame.end_pass()?;
         Ok(())
     }
 
@@ -328,7 +322,7 @@ impl RasterPass {
         recorder: &Recorder<'_>,
         scene: &Scene,
         material: impl Fn(&Material) -> Material,
-    ) {
+    ) -> gpu::Result<()> {
         for object in scene.visible_objects() {
             let Some((_, mesh)) = self.meshes.get(object.mesh) else {
                 continue;
@@ -336,9 +330,10 @@ impl RasterPass {
             recorder.push_constants(
                 &self.layout,
                 &DrawPush::new(object.transform, &material(&object.material)),
-            );
-            mesh.draw(recorder);
+            )?;
+            mesh.draw(recorder)?;
         }
+        Ok(())
     }
 }
 

@@ -190,9 +190,7 @@ impl SparkGlow {
                     | vk::ImageUsageFlags::TRANSFER_DST,
             );
             let fresh = Image::new(&self.device, "spark glow", desc)?;
-            if let Some((old, _)) = self.image.replace((fresh, false)) {
-                frame.retire(old);
-            }
+            self.image = Some((fresh, false));
         }
         let (image, used) = self.image.as_mut().expect("made above");
         let glow = image.handle();
@@ -287,7 +285,7 @@ impl SparkGlow {
         );
 
         let r = frame.recorder;
-        frame.begin_pass("glow");
+        frame.begin_pass("glow")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
         let before = if *used {
             ImageUse::ShaderRead
@@ -298,16 +296,16 @@ impl SparkGlow {
         if !active.is_empty() {
             r.bind_compute_pipeline(&self.compute);
             r.bind_compute_set(&self.compute_layout, 0, set);
-            r.dispatch(active.len() as u32, 1, 1);
+            r.dispatch(active.len() as u32, 1, 1)?;
         }
         r.transition(glow, ImageUse::General, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
-        frame.end_pass();
+        frame.end_pass()?;
         *used = true;
 
         // Only the span is composited (on lavapipe a full-screen pass costs several
         // milliseconds).
-        frame.begin_pass("composite");
+        frame.begin_pass("composite")?;
         if let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) {
             r.begin_rendering(
                 frame.targets,
@@ -315,20 +313,20 @@ impl SparkGlow {
                 LoadOp::Load {
                     output_from: ImageUse::ColorAttachment,
                 },
-            );
+            )?;
             r.set_scissor(vk::Rect2D {
                 offset: vk::Offset2D {
                     x: x as i32,
                     y: y as i32,
                 },
                 extent: vk::Extent2D { width, height },
-            });
+            })?;
             r.bind_graphics_pipeline(&self.composite);
             r.bind_graphics_set(&self.composite_layout, 0, sets.composite);
-            r.draw(3, 0);
-            r.end_rendering();
+            r.draw(3, 0)?;
+            r.end_rendering()?;
         }
-        frame.end_pass();
+        frame.end_pass()?;
         Ok(Glowed::Drawn)
     }
 }

@@ -3,13 +3,68 @@
 use std::ffi::CStr;
 use std::sync::Arc;
 
-use gpu::{Device, GpuError, Instance, InstanceDesc, vk};
+use gpu::{Device, DeviceChoice, GpuError, Instance, InstanceDesc, Requirements, Surface, vk};
 
 use crate::logic::detail::Detail;
 
 /// `FRANKENLAB_VALIDATION=1` requires the validation layer, `0` turns it off; unset,
 /// debug builds use it when it is installed.
 pub const VALIDATION_ENV: &str = "FRANKENLAB_VALIDATION";
+
+/// `FRANKENLAB_DEVICE` picks the device: a number is its index in the driver's list,
+/// anything else its name, whole or its first words ("llvmpipe"), ignoring case.
+pub const DEVICE_ENV: &str = "FRANKENLAB_DEVICE";
+
+/// `FRANKENLAB_DEVICE` names no device: exit code 2.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{DEVICE_ENV}={value:?}: no Vulkan device has {wanted}; devices: {available}")]
+pub struct NoSuchDevice {
+    pub value: String,
+    pub wanted: String,
+    pub available: String,
+}
+
+/// The device lacks what the program needs: exit code 2, naming all of it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{program} cannot run on {device:?}: it lacks {missing}")]
+pub struct DeviceLacks {
+    pub program: String,
+    pub device: String,
+    pub missing: String,
+}
+
+/// The device choice of `FRANKENLAB_DEVICE`, or the best device when it is unset.
+pub fn device_choice() -> DeviceChoice {
+    match std::env::var(DEVICE_ENV) {
+        Ok(value) if !value.trim().is_empty() => DeviceChoice::parse(&value),
+        _ => DeviceChoice::Best,
+    }
+}
+
+/// The device for `program`, which needs `needs`, presenting to `surface` if given.
+pub fn create_device(
+    instance: &Arc<Instance>,
+    surface: Option<&Surface>,
+    program: &str,
+    needs: &Requirements,
+) -> anyhow::Result<Arc<Device>> {
+    match Device::new(instance, surface, &device_choice(), needs) {
+        Ok(device) => Ok(device),
+        Err(GpuError::Unsupported { name, missing }) => Err(DeviceLacks {
+            program: program.to_string(),
+            device: name,
+            missing,
+        }
+        .into()),
+        Err(GpuError::DeviceNotFound { wanted, available }) => Err(NoSuchDevice {
+            value: std::env::var(DEVICE_ENV).unwrap_or_default(),
+            wanted,
+            available,
+        }
+        .into()),
+        Err(e) => Err(e.into()),
+    }
+}
 
 /// `FRANKENLAB_MSAA=1|2|4` sets the MSAA sample count (capped by the device).
 pub const MSAA_ENV: &str = "FRANKENLAB_MSAA";

@@ -1,6 +1,6 @@
 //! The one frame loop, over an [`Output`]: an offscreen image read back to memory, or a
-//! window's swapchain. Per frame: wait on the frame slot (which also drops resources
-//! retired two frames ago and collects the slot's last frame: its pixels and pass
+//! window's swapchain. Per frame: wait on the frame slot (which also destroys resources
+//! whose frames are done and collects the slot's last frame: its pixels and pass
 //! times), acquire the output image, let the program record, move the output on to
 //! its readback or presentation, submit, and present.
 
@@ -139,9 +139,9 @@ impl<P: Program> FrameLoop<P> {
         self.timer.enabled()
     }
 
-    /// Resources replaced while running and not yet dropped.
-    pub fn retired_count(&self) -> usize {
-        self.frames.retired_count()
+    /// Resources dropped while running and not yet destroyed (their frames run).
+    pub fn pending_releases(&self) -> usize {
+        self.device.pending_releases()
     }
 
     /// Records and submits one frame of `program` into `output`, read back to memory
@@ -183,7 +183,6 @@ impl<P: Program> FrameLoop<P> {
                 camera: view.camera,
                 light: view.light,
                 view: view.view,
-                frames: &self.frames,
                 timer: &mut self.timer,
             };
             program.record(&mut self.gpu, &mut frame)?;
@@ -191,7 +190,7 @@ impl<P: Program> FrameLoop<P> {
             match self.slots[slot].readback.as_ref().filter(|_| readback) {
                 Some(copy) => {
                     recorder.transition(image, ImageUse::ColorAttachment, ImageUse::CopySource);
-                    copy.record_copy(&recorder, image);
+                    copy.record_copy(&recorder, image)?;
                     if last != ImageUse::CopySource {
                         recorder.transition(image, ImageUse::CopySource, last);
                     }

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use gpu::{Device, ValidationLog, vk};
+use gpu::{ValidationLog, vk};
 
 use crate::logic::input::{AppCommand, Script};
 use crate::shell::cli::Common;
@@ -38,7 +38,7 @@ impl<P: Program> Headless<P> {
     ) -> anyhow::Result<Self> {
         let instance = context::create_instance(Vec::new(), validation)?;
         let log = instance.validation_log().clone();
-        let device = Device::new(&instance, None)?;
+        let device = context::create_device(&instance, None, P::NAME, &P::REQUIREMENTS)?;
         let settings = Settings::choose(&device, samples)?;
         crate::shell::stdout::note(format_args!("{}: {}", P::NAME, settings.describe(&device)));
         let extent = vk::Extent2D {

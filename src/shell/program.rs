@@ -53,6 +53,10 @@ pub trait Program: Sized {
     const NAME: &'static str;
     /// One line for `--help`.
     const ABOUT: &'static str;
+    /// What the program needs from the device beyond the base: by default the
+    /// raster pass's (every program draws with it). A device that lacks any of it is
+    /// refused, naming the program and everything missing (exit code 2).
+    const REQUIREMENTS: gpu::Requirements = crate::render::RasterPass::REQUIREMENTS;
 
     /// The program's state for `flags` and `seed`. Bad parameters are errors here,
     /// before anything is rendered (exit code 2).

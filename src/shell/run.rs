@@ -3,7 +3,8 @@
 //!
 //! Exit codes: 0 success (also when stdout's reader went away: `| head`), 1 runtime
 //! error (no Vulkan, no display, I/O, a full disk), 2 bad input (arguments, script
-//! files, parameters, environment variables), 3 the validation layer reported
+//! files, parameters, environment variables, a device that lacks what the program
+//! needs), 3 the validation layer reported
 //! something, 130 interrupted by SIGINT or SIGTERM (the frames finished by then are
 //! written whole).
 
@@ -69,10 +70,16 @@ fn init_logging() {
     }
 }
 
-fn exit_code(e: &anyhow::Error) -> u8 {
+/// The exit code of an error that ended a run (see the module's list).
+pub fn exit_code(e: &anyhow::Error) -> u8 {
     if e.is::<ValidationFailed>() {
         3
-    } else if e.is::<ScriptError>() || e.is::<BadParameters>() || e.is::<EnvError>() {
+    } else if e.is::<ScriptError>()
+        || e.is::<BadParameters>()
+        || e.is::<EnvError>()
+        || e.is::<context::NoSuchDevice>()
+        || e.is::<context::DeviceLacks>()
+    {
         2
     } else if e.is::<signals::Interrupted>() {
         130

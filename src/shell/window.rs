@@ -434,7 +434,7 @@ impl<P: Program> WindowState<P> {
         )?;
         let log = instance.validation_log().clone();
         let surface = Surface::new(&instance, window.as_ref())?;
-        let device = Device::new(&instance, Some(&surface))?;
+        let device = context::create_device(&instance, Some(&surface), P::NAME, &P::REQUIREMENTS)?;
         let mut output = SwapchainOutput {
             swapchain: None,
             surface,

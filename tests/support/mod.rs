@@ -36,8 +36,9 @@ pub fn in_ci() -> bool {
 /// Whether a Vulkan driver is reachable. Outside CI a missing driver skips the test
 /// (returns false after saying so); in CI it fails it.
 pub fn vulkan_available() -> bool {
-    let probe = gpu::Instance::new(&gpu::InstanceDesc::default())
-        .and_then(|i| gpu::Device::new(&i, None).map(|_| ()));
+    let probe = gpu::Instance::new(&gpu::InstanceDesc::default()).and_then(|i| {
+        gpu::Device::new(&i, None, &gpu::DeviceChoice::Best, &gpu::Requirements::NONE).map(|_| ())
+    });
     match probe {
         Ok(()) => true,
         Err(e) if in_ci() => panic!("CI=true and no usable Vulkan device: {e}"),

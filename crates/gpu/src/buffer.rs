@@ -4,6 +4,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 
+use crate::release::Raw;
 use crate::{Device, GpuError, Result};
 
 /// A buffer and its memory. Host-visible buffers stay mapped for their whole life.
@@ -12,6 +13,7 @@ pub struct Buffer {
     pub(crate) raw: vk::Buffer,
     allocation: Option<Allocation>,
     size: u64,
+    usage: vk::BufferUsageFlags,
 }
 
 impl Buffer {
@@ -64,6 +66,7 @@ impl Buffer {
             raw,
             allocation: Some(allocation),
             size,
+            usage,
         })
     }
 
@@ -99,6 +102,10 @@ impl Buffer {
         self.size
     }
 
+    pub fn usage(&self) -> vk::BufferUsageFlags {
+        self.usage
+    }
+
     /// Writes into a host-visible buffer. The caller makes sure the GPU is not reading
     /// this range (frame slots do so by waiting on their fence first).
     pub fn write<T: bytemuck::Pod>(&mut self, offset: u64, data: &[T]) -> Result<()> {
@@ -132,10 +139,9 @@ impl Buffer {
 
 impl Drop for Buffer {
     fn drop(&mut self) {
-        // SAFETY: owners make sure the GPU is done with the buffer before dropping it.
-        unsafe { self.device.raw.destroy_buffer(self.raw, None) };
+        self.device.release(Raw::Buffer(self.raw));
         if let Some(allocation) = self.allocation.take() {
-            let _ = self.device.allocator().free(allocation);
+            self.device.release(Raw::Memory(allocation));
         }
     }
 }

@@ -2,6 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::release::Raw;
 use crate::{Buffer, Device, ImageHandle, ImageUse, Result, Sampler};
 
 /// A descriptor set layout from `(binding, type, stages)` triples.
@@ -37,12 +38,7 @@ impl DescriptorSetLayout {
 
 impl Drop for DescriptorSetLayout {
     fn drop(&mut self) {
-        // SAFETY: pipelines built from it are gone or keep their own reference.
-        unsafe {
-            self.device
-                .raw
-                .destroy_descriptor_set_layout(self.raw, None)
-        };
+        self.device.release(Raw::DescriptorSetLayout(self.raw));
     }
 }
 
@@ -160,7 +156,6 @@ impl DescriptorPool {
 
 impl Drop for DescriptorPool {
     fn drop(&mut self) {
-        // SAFETY: the sets are no longer used by the GPU; destroying the pool frees them.
-        unsafe { self.device.raw.destroy_descriptor_pool(self.raw, None) };
+        self.device.release(Raw::DescriptorPool(self.raw));
     }
 }

@@ -4,11 +4,56 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
+use crate::release::{Raw, Releases};
+use crate::requirements::{Feature, FeatureChain, Features, Limits, Offer, Requirements};
 use crate::{GpuError, Instance, Result};
 
-/// The environment variable that picks a device by index or by part of its name
-/// (for example `FRANKENLAB_DEVICE=llvmpipe`).
-pub const DEVICE_ENV: &str = "FRANKENLAB_DEVICE";
+/// Which device to use: the best that meets the program's needs (discrete, then
+/// integrated, virtual, CPU), or one named by index or name.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum DeviceChoice {
+    #[default]
+    Best,
+    /// The index in the driver's list of Vulkan 1.3 devices.
+    Index(usize),
+    /// A device whose name is this (ignoring case), or begins with it followed by a
+    /// space or a parenthesis: "llvmpipe" is "llvmpipe (LLVM 15.0.6, 256 bits)".
+    Name(String),
+}
+
+impl std::fmt::Display for DeviceChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Best => write!(f, "any device"),
+            Self::Index(i) => write!(f, "index {i}"),
+            Self::Name(name) => write!(f, "the name {name:?}"),
+        }
+    }
+}
+
+impl DeviceChoice {
+    /// A number is an index, anything else a name.
+    pub fn parse(value: &str) -> Self {
+        match value.trim().parse() {
+            Ok(index) => Self::Index(index),
+            Err(_) => Self::Name(value.trim().to_string()),
+        }
+    }
+
+    pub fn matches(&self, index: usize, name: &str) -> bool {
+        match self {
+            Self::Best => true,
+            Self::Index(i) => *i == index,
+            Self::Name(wanted) => {
+                let (name, wanted) = (name.to_lowercase(), wanted.to_lowercase());
+                name == wanted
+                    || name
+                        .strip_prefix(&wanted)
+                        .is_some_and(|rest| rest.starts_with([' ', '(']))
+            }
+        }
+    }
+}
 
 /// What the chosen physical device is and offers.
 #[derive(Clone, Debug)]
@@ -29,8 +74,8 @@ pub struct DeviceInfo {
     pub max_compute_workgroup_invocations: u32,
     /// The most workgroups one dispatch may have along x, y and z.
     pub max_compute_workgroup_count: [u32; 3],
-    /// Fragment shaders may write storage images and buffers (enabled when offered).
-    pub fragment_stores: bool,
+    /// The optional features enabled (what the program asked for).
+    pub enabled: Features,
     /// The most bytes one storage-buffer descriptor may span.
     pub max_storage_buffer_range: u32,
     /// The most bytes one uniform-buffer descriptor may span.
@@ -47,6 +92,9 @@ pub struct Device {
     queue: Mutex<vk::Queue>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     upload_pool: Mutex<vk::CommandPool>,
+    /// Signalled with each submission's serial as it finishes.
+    timeline: vk::Semaphore,
+    releases: Mutex<Releases<Raw>>,
     info: DeviceInfo,
 }
 
@@ -58,41 +106,68 @@ struct Candidate {
 }
 
 impl Device {
-    /// Picks a device (the `FRANKENLAB_DEVICE` choice, else discrete, integrated,
-    /// virtual, CPU in that order) with a queue family for graphics and compute that
-    /// can also present to `surface` when one is given.
-    pub fn new(instance: &Arc<Instance>, surface: Option<&crate::Surface>) -> Result<Arc<Self>> {
+    /// Creates the device `choice` names, or the best one, with a queue family for
+    /// graphics and compute that can also present to `surface` when one is given,
+    /// and with the base features and what `needs` asks for enabled. A device that
+    /// lacks any of it is refused with every missing feature and limit named.
+    pub fn new(
+        instance: &Arc<Instance>,
+        surface: Option<&crate::Surface>,
+        choice: &DeviceChoice,
+        needs: &Requirements,
+    ) -> Result<Arc<Self>> {
         let candidates = candidates(instance, surface)?;
-        let wanted = std::env::var(DEVICE_ENV).ok().filter(|w| !w.is_empty());
-        let chosen = match &wanted {
-            Some(wanted) => candidates
+        let listed = || {
+            candidates
                 .iter()
                 .enumerate()
-                .find(|(i, c)| {
-                    wanted.parse::<usize>() == Ok(*i)
-                        || c.name.to_lowercase().contains(&wanted.to_lowercase())
-                })
-                .map(|(_, c)| c)
-                .ok_or_else(|| GpuError::DeviceNotFound {
-                    wanted: wanted.clone(),
-                    available: candidates
-                        .iter()
-                        .enumerate()
-                        .map(|(i, c)| format!("{i}: {}", c.name))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                })?,
-            None => candidates
-                .iter()
-                .filter(|c| c.queue_family.is_some())
-                .min_by_key(|c| kind_rank(c.kind))
-                .ok_or(GpuError::NoDevice)?,
+                .map(|(i, c)| format!("{i}: {}", c.name))
+                .collect::<Vec<_>>()
+                .join(", ")
         };
-        let queue_family = chosen.queue_family.ok_or_else(|| GpuError::Unsupported {
-            name: chosen.name.clone(),
-            missing: "a queue family with graphics, compute and present".into(),
-        })?;
-        Self::create(instance, chosen, queue_family, surface.is_some())
+        let mut chosen: Vec<&Candidate> = candidates
+            .iter()
+            .enumerate()
+            .filter(|(i, c)| choice.matches(*i, &c.name))
+            .map(|(_, c)| c)
+            .collect();
+        if chosen.is_empty() {
+            return Err(GpuError::DeviceNotFound {
+                wanted: choice.to_string(),
+                available: listed(),
+            });
+        }
+        chosen.sort_by_key(|c| (c.queue_family.is_none(), kind_rank(c.kind)));
+        // The best that meets every need; else the best's refusal.
+        let mut refusal = None;
+        for candidate in chosen {
+            let attempt = candidate
+                .queue_family
+                .ok_or_else(|| GpuError::Unsupported {
+                    name: candidate.name.clone(),
+                    missing: "a queue family with graphics, compute and present".into(),
+                })
+                .and_then(|family| {
+                    let info = device_info(instance, candidate, family, needs)?;
+                    Ok((family, info))
+                });
+            match attempt {
+                Ok((family, info)) => {
+                    return Self::create(
+                        instance,
+                        candidate,
+                        family,
+                        surface.is_some(),
+                        needs,
+                        info,
+                    );
+                }
+                Err(e) => {
+                    refusal.get_or_insert(e);
+                }
+            }
+        }
+        Err(refusal.unwrap_or(GpuError::NoDevice))
     }
 
     fn create(
@@ -100,8 +175,9 @@ impl Device {
         chosen: &Candidate,
         queue_family: u32,
         presents: bool,
+        needs: &Requirements,
+        info: DeviceInfo,
     ) -> Result<Arc<Self>> {
-        let info = device_info(instance, chosen, queue_family)?;
         let priorities = [1.0];
         let queue_info = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
@@ -116,20 +192,13 @@ impl Device {
         // Swapchains only for windows: a headless instance has no surface extension.
         let extensions: &[*const i8] = if presents { &extensions } else { &[] };
 
-        let core = vk::PhysicalDeviceFeatures::default()
-            .fill_mode_non_solid(true)
-            .fragment_stores_and_atomics(info.fragment_stores);
-        let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
-            .dynamic_rendering(true)
-            .synchronization2(true)
-            .maintenance4(true);
-        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().host_query_reset(true);
+        let mut enable = FeatureChain::enabling(needs.features);
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_extension_names(extensions)
-            .enabled_features(&core)
-            .push_next(&mut v12)
-            .push_next(&mut v13);
+            .enabled_features(&enable.core)
+            .push_next(&mut enable.v12)
+            .push_next(&mut enable.v13);
         // SAFETY: the physical device came from this instance; features were checked.
         let raw = unsafe {
             instance
@@ -162,6 +231,12 @@ impl Device {
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
         // SAFETY: valid device.
         let upload_pool = unsafe { raw.create_command_pool(&pool_info, None)? };
+        let mut timeline_info = vk::SemaphoreTypeCreateInfo::default()
+            .semaphore_type(vk::SemaphoreType::TIMELINE)
+            .initial_value(0);
+        let timeline_create = vk::SemaphoreCreateInfo::default().push_next(&mut timeline_info);
+        // SAFETY: valid device with timeline semaphores enabled.
+        let timeline = unsafe { raw.create_semaphore(&timeline_create, None)? };
 
         Ok(Arc::new(Self {
             instance: instance.clone(),
@@ -171,6 +246,8 @@ impl Device {
             queue: Mutex::new(queue),
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             upload_pool: Mutex::new(upload_pool),
+            timeline,
+            releases: Mutex::default(),
             info,
         }))
     }
@@ -194,17 +271,128 @@ impl Device {
     /// Waits until the device has finished all submitted work (start-up, resize and
     /// shutdown only; never per frame).
     pub fn wait_idle(&self) -> Result<()> {
-        // SAFETY: valid device; the queue lock serialises against submits.
-        let _queue = self.queue();
-        unsafe { self.raw.device_wait_idle()? };
+        {
+            let _queue = self.queue();
+            // SAFETY: valid device; the queue lock serialises against submits.
+            unsafe { self.raw.device_wait_idle()? };
+        }
+        self.collect()
+    }
+
+    fn releases(&self) -> MutexGuard<'_, Releases<Raw>> {
+        self.releases.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Destroys `raw` once no submission that may use it is unfinished.
+    pub(crate) fn release(&self, raw: Raw) {
+        self.releases().release(raw);
+    }
+
+    /// A command buffer began recording: what is released now may be named in it.
+    pub(crate) fn begin_recording(&self) {
+        self.releases().begin_recording();
+    }
+
+    /// A command buffer that began recording will not be submitted.
+    pub(crate) fn abandon_recording(&self) {
+        self.releases().abandon_recording();
+    }
+
+    /// Submits one recorded command buffer, waiting on `waits` and signalling
+    /// `signals`, `fence` and the timeline with the submission's serial; then
+    /// destroys what earlier submissions have finished with. Returns the serial.
+    pub(crate) fn submit(
+        &self,
+        cmd: vk::CommandBuffer,
+        waits: &[vk::SemaphoreSubmitInfo<'_>],
+        signals: &[vk::SemaphoreSubmitInfo<'_>],
+        fence: vk::Fence,
+    ) -> Result<u64> {
+        let serial = {
+            let mut releases = self.releases();
+            let serial = releases.next_serial();
+            let mut all_signals = signals.to_vec();
+            all_signals.push(
+                vk::SemaphoreSubmitInfo::default()
+                    .semaphore(self.timeline)
+                    .value(serial)
+                    .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS),
+            );
+            let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+            let submit = vk::SubmitInfo2::default()
+                .command_buffer_infos(&cmds)
+                .wait_semaphore_infos(waits)
+                .signal_semaphore_infos(&all_signals);
+            let queue = self.queue();
+            // SAFETY: the command buffer is complete; the queue is locked, and serials
+            // rise in submission order because the release lock is held too.
+            let result = unsafe { self.raw.queue_submit2(*queue, &[submit], fence) };
+            match result {
+                Ok(()) => releases.submitted(),
+                Err(e) => {
+                    releases.abandon_recording();
+                    return Err(e.into());
+                }
+            }
+            serial
+        };
+        self.collect()?;
+        Ok(serial)
+    }
+
+    /// Destroys every released object whose submissions have all finished.
+    pub(crate) fn collect(&self) -> Result<()> {
+        // SAFETY: the timeline semaphore belongs to this device.
+        let finished = unsafe { self.raw.get_semaphore_counter_value(self.timeline)? };
+        let done = self.releases().take_finished(finished);
+        done.into_iter().for_each(|raw| self.destroy(raw));
         Ok(())
+    }
+
+    /// Released objects not yet destroyed.
+    pub fn pending_releases(&self) -> usize {
+        self.releases().len()
+    }
+
+    /// Bytes of device memory allocated to live (or released, not yet destroyed) objects.
+    pub fn allocated_bytes(&self) -> u64 {
+        self.allocator().generate_report().total_allocated_bytes
+    }
+
+    /// The serial of the last submission.
+    pub fn submitted_serial(&self) -> u64 {
+        self.releases().submitted_serial()
+    }
+
+    fn destroy(&self, raw: Raw) {
+        let d = &self.raw;
+        // SAFETY: every submission that may use the object has finished (the release
+        // queue's rule), and the object was created on this device.
+        unsafe {
+            match raw {
+                Raw::Buffer(b) => d.destroy_buffer(b, None),
+                Raw::Image(i) => d.destroy_image(i, None),
+                Raw::ImageView(v) => d.destroy_image_view(v, None),
+                Raw::Memory(a) => {
+                    let _ = self.allocator().free(a);
+                }
+                Raw::Pipeline(p) => d.destroy_pipeline(p, None),
+                Raw::PipelineLayout(l) => d.destroy_pipeline_layout(l, None),
+                Raw::DescriptorSetLayout(l) => d.destroy_descriptor_set_layout(l, None),
+                Raw::DescriptorPool(p) => d.destroy_descriptor_pool(p, None),
+                Raw::QueryPool(q) => d.destroy_query_pool(q, None),
+                Raw::Sampler(s) => d.destroy_sampler(s, None),
+                Raw::Fence(f) => d.destroy_fence(f, None),
+                Raw::Semaphore(s) => d.destroy_semaphore(s, None),
+            }
+        }
     }
 
     /// Records `record` into a one-off command buffer, submits it and waits for it.
     /// For uploads and readbacks, not for frames.
     pub fn immediate_submit(
         self: &Arc<Self>,
-        record: impl FnOnce(&crate::Recorder<'_>),
+        record: impl FnOnce(&crate::Recorder<'_>) -> Result<()>,
     ) -> Result<()> {
         let pool = self.upload_pool.lock().unwrap_or_else(|p| p.into_inner());
         let alloc_info = vk::CommandBufferAllocateInfo::default()
@@ -213,24 +401,25 @@ impl Device {
             .command_buffer_count(1);
         // SAFETY: the pool belongs to this device and is locked.
         let cmd = unsafe { self.raw.allocate_command_buffers(&alloc_info)?[0] };
+        self.begin_recording();
+        let mut submitted = false;
         let result = (|| {
             let begin = vk::CommandBufferBeginInfo::default()
                 .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             // SAFETY: freshly allocated command buffer.
             unsafe { self.raw.begin_command_buffer(cmd, &begin)? };
-            record(&crate::Recorder::new(self, cmd));
+            // The recorder ends a rendering left open when it goes, before the end.
+            record(&crate::Recorder::new(self, cmd))?;
             // SAFETY: recording began above.
             unsafe { self.raw.end_command_buffer(cmd)? };
             let fence = crate::Fence::new(self, false)?;
-            let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
-            let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmds)];
-            {
-                let queue = self.queue();
-                // SAFETY: the command buffer is complete; the queue is locked.
-                unsafe { self.raw.queue_submit2(*queue, &submit, fence.raw)? };
-            }
+            submitted = true;
+            self.submit(cmd, &[], &[], fence.raw)?;
             fence.wait()
         })();
+        if !submitted {
+            self.abandon_recording();
+        }
         // SAFETY: the fence wait finished (or submit failed), so the buffer is idle.
         unsafe { self.raw.free_command_buffers(*pool, &[cmd]) };
         result
@@ -248,6 +437,9 @@ impl Drop for Device {
                 .map(|p| *p)
                 .unwrap_or_else(|p| *p.into_inner());
             self.raw.destroy_command_pool(pool, None);
+            let released = self.releases().take_all();
+            released.into_iter().for_each(|raw| self.destroy(raw));
+            self.raw.destroy_semaphore(self.timeline, None);
             self.report_leaked_allocations();
             ManuallyDrop::drop(&mut self.allocator);
             self.raw.destroy_device(None);
@@ -350,21 +542,25 @@ fn supports_extension(
         .any(|e| e.extension_name_as_c_str() == Ok(name)))
 }
 
-fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Result<DeviceInfo> {
-    let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
-    let mut v12 = vk::PhysicalDeviceVulkan12Features::default();
-    let core = {
+fn device_info(
+    instance: &Instance,
+    chosen: &Candidate,
+    queue_family: u32,
+    needs: &Requirements,
+) -> Result<DeviceInfo> {
+    let mut chain = FeatureChain::default();
+    {
         let mut features = vk::PhysicalDeviceFeatures2::default()
-            .push_next(&mut v12)
-            .push_next(&mut v13);
+            .push_next(&mut chain.v12)
+            .push_next(&mut chain.v13);
         // SAFETY: plain query.
         unsafe {
             instance
                 .raw
                 .get_physical_device_features2(chosen.physical, &mut features)
         };
-        features.features
-    };
+        chain.core = features.features;
+    }
     // SAFETY: plain queries.
     let (props, families) = unsafe {
         (
@@ -374,24 +570,6 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
                 .get_physical_device_queue_family_properties(chosen.physical),
         )
     };
-    let mut missing = Vec::new();
-    if v13.dynamic_rendering == 0 {
-        missing.push("dynamicRendering");
-    }
-    if v13.synchronization2 == 0 {
-        missing.push("synchronization2");
-    }
-    if v13.maintenance4 == 0 {
-        missing.push("maintenance4");
-    }
-    if v12.host_query_reset == 0 {
-        missing.push("hostQueryReset");
-    }
-    if core.fill_mode_non_solid == 0 {
-        missing.push("fillModeNonSolid");
-    }
-    // raytrace's compute shader waits on subgroup barriers and asks whether its
-    // subgroup is one row of the workgroup (subgroupAllEqual).
     let mut subgroups = vk::PhysicalDeviceSubgroupProperties::default();
     {
         let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroups);
@@ -402,21 +580,33 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
                 .get_physical_device_properties2(chosen.physical, &mut props2)
         };
     }
-    let needed = vk::SubgroupFeatureFlags::BASIC | vk::SubgroupFeatureFlags::VOTE;
-    if !subgroups
+    let (base_missing, mut features) = chain.offered();
+    let vote = vk::SubgroupFeatureFlags::BASIC | vk::SubgroupFeatureFlags::VOTE;
+    if subgroups
         .supported_stages
         .contains(vk::ShaderStageFlags::COMPUTE)
-        || !subgroups.supported_operations.contains(needed)
+        && subgroups.supported_operations.contains(vote)
     {
-        missing.push("subgroup basic and vote operations in compute shaders");
+        features = features.union(Features::of(&[Feature::ComputeSubgroupVote]));
     }
+    let limits = props.limits;
+    let offer = Offer {
+        base_missing,
+        features,
+        limits: Limits {
+            max_compute_shared_memory: limits.max_compute_shared_memory_size,
+            max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
+            max_push_constants_size: limits.max_push_constants_size,
+            max_storage_buffer_range: limits.max_storage_buffer_range,
+        },
+    };
+    let missing = needs.missing(&offer);
     if !missing.is_empty() {
         return Err(GpuError::Unsupported {
             name: chosen.name.clone(),
             missing: missing.join(", "),
         });
     }
-    let limits = props.limits;
     let counts = limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts;
     let max_msaa_samples = [vk::SampleCountFlags::TYPE_4, vk::SampleCountFlags::TYPE_2]
         .into_iter()
@@ -435,7 +625,7 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
         max_compute_workgroup_size: limits.max_compute_work_group_size,
         max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
         max_compute_workgroup_count: limits.max_compute_work_group_count,
-        fragment_stores: core.fragment_stores_and_atomics != 0,
+        enabled: needs.features,
         max_storage_buffer_range: limits.max_storage_buffer_range,
         max_uniform_buffer_range: limits.max_uniform_buffer_range,
     })
@@ -445,6 +635,24 @@ fn device_info(instance: &Instance, chosen: &Candidate, queue_family: u32) -> Re
 mod tests {
     use super::*;
     use crate::{InstanceDesc, ValidationLog};
+
+    #[test]
+    fn a_device_is_chosen_by_index_or_by_its_name_or_first_words() {
+        let lavapipe = "llvmpipe (LLVM 15.0.6, 256 bits)";
+        assert!(DeviceChoice::parse("0").matches(0, lavapipe));
+        assert!(
+            !DeviceChoice::parse("2").matches(0, lavapipe),
+            "2 is an index"
+        );
+        assert!(!DeviceChoice::parse("15").matches(0, lavapipe));
+        assert!(DeviceChoice::parse("LLVMpipe").matches(0, lavapipe));
+        assert!(DeviceChoice::parse(lavapipe).matches(0, lavapipe));
+        assert!(
+            !DeviceChoice::parse("llvm").matches(0, lavapipe),
+            "not a word"
+        );
+        assert!(!DeviceChoice::parse("pipe").matches(0, lavapipe));
+    }
 
     /// A device with the validation layer, or `None` (after a note) without Vulkan
     /// outside CI.
@@ -464,7 +672,10 @@ mod tests {
             }
         };
         let log = instance.validation_log().clone();
-        Some((Device::new(&instance, None).unwrap(), log))
+        Some((
+            Device::new(&instance, None, &DeviceChoice::Best, &Requirements::NONE).unwrap(),
+            log,
+        ))
     }
 
     /// The zero that the tests check at teardown means something: a raw object left

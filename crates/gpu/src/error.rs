@@ -13,7 +13,7 @@ pub enum GpuError {
         "no Vulkan device found; install a driver (mesa-vulkan-drivers gives lavapipe, a CPU device)"
     )]
     NoDevice,
-    #[error("no Vulkan device matches FRANKENLAB_DEVICE={wanted:?}; devices: {available}")]
+    #[error("no Vulkan device has {wanted}; devices: {available}")]
     DeviceNotFound { wanted: String, available: String },
     #[error("device {name:?} lacks what frankenlab needs: {missing}")]
     Unsupported { name: String, missing: String },

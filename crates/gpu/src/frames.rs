@@ -1,8 +1,8 @@
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::cell::Cell;
+use std::sync::Arc;
 
 use ash::vk;
 
-use crate::deletion::DeletionQueue;
 use crate::{Device, Fence, Recorder, Result, Semaphore};
 
 /// Frames in flight: the CPU records frame N+1 while the GPU runs frame N.
@@ -17,19 +17,20 @@ struct FrameSlot {
     acquired: Semaphore,
     /// The serial of the slot's last submission, if any.
     submitted: Option<u64>,
+    /// Recording began and the slot has not been submitted since.
+    open: Cell<bool>,
 }
 
 /// `FRAMES_IN_FLIGHT` slots, each with its own command pool and buffer, fence and
 /// acquire semaphore. Use per frame: `wait` (blocks until the slot is free), then
 /// `record`, then `submit`, which moves on to the next slot. Frames are numbered by
 /// a serial that counts submissions; frame `n` runs in slot `n % FRAMES_IN_FLIGHT`.
-/// Resources replaced while running go to `retire`, which drops them once no frame
-/// in flight can use them.
+/// Resources dropped while running need nothing from their owner: the device
+/// destroys them once no frame in flight can use them.
 pub struct Frames {
     device: Arc<Device>,
     slots: Vec<FrameSlot>,
     serial: u64,
-    deletions: Mutex<DeletionQueue>,
 }
 
 impl Frames {
@@ -69,18 +70,14 @@ impl Frames {
                 fence,
                 acquired,
                 submitted: None,
+                open: Cell::new(false),
             });
         }
         Ok(Self {
             device: device.clone(),
             slots,
             serial: 0,
-            deletions: Mutex::default(),
         })
-    }
-
-    fn deletions(&self) -> MutexGuard<'_, DeletionQueue> {
-        self.deletions.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     fn current(&self) -> usize {
@@ -99,28 +96,13 @@ impl Frames {
     }
 
     /// Blocks until the GPU is done with the current slot's previous submission, so
-    /// its per-slot resources may be written, and drops the retired resources that
-    /// no frame in flight can use any more. Returns that submission's serial.
+    /// its per-slot resources may be written, and destroys the dropped resources that
+    /// no submission in flight can use any more. Returns that submission's serial.
     pub fn wait(&mut self) -> Result<Option<u64>> {
         let slot = &self.slots[self.current()];
         slot.fence.wait()?;
-        let finished = slot.submitted;
-        if let Some(serial) = finished {
-            self.deletions().finished(serial);
-        }
-        Ok(finished)
-    }
-
-    /// Keeps `resource` alive until every frame recorded so far has finished on the
-    /// GPU (the frame being recorded included), then drops it: for buffers, images
-    /// and meshes replaced while running, with no device wait.
-    pub fn retire(&self, resource: impl std::any::Any + Send) {
-        self.deletions().retire(self.serial, Box::new(resource));
-    }
-
-    /// Resources retired and not yet dropped.
-    pub fn retired_count(&self) -> usize {
-        self.deletions().len()
+        self.device.collect()?;
+        Ok(slot.submitted)
     }
 
     /// The semaphore to hand to `Swapchain::acquire` for this slot.
@@ -129,10 +111,14 @@ impl Frames {
     }
 
     /// Resets the current slot's command buffer and begins recording into it.
-    /// Call after `wait`.
+    /// Waits for the slot's previous submission first (at once after `wait`).
     pub fn record(&self) -> Result<Recorder<'_>> {
         let slot = &self.slots[self.current()];
-        // SAFETY: the caller waited on the slot's fence, so the pool is idle.
+        if !slot.open.replace(true) {
+            self.device.begin_recording();
+        }
+        slot.fence.wait()?;
+        // SAFETY: the slot's fence has signalled, so the pool is idle.
         unsafe {
             self.device
                 .raw
@@ -150,12 +136,20 @@ impl Frames {
     pub fn submit(&mut self, presenting: bool, signal: Option<&Semaphore>) -> Result<()> {
         let current = self.current();
         let slot = &self.slots[current];
+        if !slot.open.replace(false) {
+            return Err(crate::GpuError::Invalid(
+                "a frame submitted with nothing recorded".into(),
+            ));
+        }
         // SAFETY: recording began in `record`.
-        unsafe { self.device.raw.end_command_buffer(slot.cmd)? };
-        let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(slot.cmd)];
+        if let Err(e) = unsafe { self.device.raw.end_command_buffer(slot.cmd) } {
+            self.device.abandon_recording();
+            return Err(e.into());
+        }
         let waits = [vk::SemaphoreSubmitInfo::default()
             .semaphore(slot.acquired.raw)
             .stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)];
+        let waits: &[_] = if presenting { &waits } else { &[] };
         let signals: Vec<_> = signal
             .iter()
             .map(|s| {
@@ -164,41 +158,32 @@ impl Frames {
                     .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
             })
             .collect();
-        let mut submit = vk::SubmitInfo2::default()
-            .command_buffer_infos(&cmds)
-            .signal_semaphore_infos(&signals);
-        if presenting {
-            submit = submit.wait_semaphore_infos(&waits);
+        if let Err(e) = slot.fence.reset() {
+            self.device.abandon_recording();
+            return Err(e);
         }
-        slot.fence.reset()?;
-        {
-            let queue = self.device.queue();
-            // SAFETY: the command buffer is complete; the queue is locked.
-            unsafe {
-                self.device
-                    .raw
-                    .queue_submit2(*queue, &[submit], slot.fence.raw)?
-            };
-        }
+        self.device
+            .submit(slot.cmd, waits, &signals, slot.fence.raw)?;
         self.slots[current].submitted = Some(self.serial);
         self.serial += 1;
         Ok(())
     }
 
     /// Waits for every slot (before reading results back, resizing or tearing down)
-    /// and drops every retired resource.
+    /// and destroys what the finished frames were the last to use.
     pub fn wait_all(&mut self) -> Result<()> {
         self.slots.iter().try_for_each(|s| s.fence.wait())?;
-        self.deletions().clear();
-        Ok(())
+        self.device.collect()
     }
 }
 
 impl Drop for Frames {
     fn drop(&mut self) {
         let _ = self.slots.iter().try_for_each(|s| s.fence.wait());
-        self.deletions().clear();
         for slot in &self.slots {
+            if slot.open.get() {
+                self.device.abandon_recording();
+            }
             // SAFETY: every slot's fence has been waited on.
             unsafe { self.device.raw.destroy_command_pool(slot.pool, None) };
         }

@@ -4,6 +4,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 
+use crate::release::Raw;
 use crate::{Buffer, Device, GpuError, ImageUse, Result};
 
 /// 2-D targets and textures, or 3-D volumes (cloud density fields).
@@ -60,6 +61,7 @@ pub struct ImageHandle {
     pub(crate) raw: vk::Image,
     pub(crate) view: vk::ImageView,
     pub(crate) aspect: vk::ImageAspectFlags,
+    pub(crate) format: vk::Format,
     pub(crate) extent: vk::Extent2D,
     pub(crate) extent3d: vk::Extent3D,
 }
@@ -153,6 +155,7 @@ impl Image {
             raw: self.raw,
             view: self.view,
             aspect: aspect_of(self.desc.format),
+            format: self.desc.format,
             extent: vk::Extent2D {
                 width: self.desc.extent.width,
                 height: self.desc.extent.height,
@@ -187,14 +190,15 @@ impl Image {
         let handle = self.handle();
         self.device.immediate_submit(|r| {
             r.transition(handle, ImageUse::Undefined, ImageUse::CopyDestination);
-            r.copy_buffer_to_image(&staging, handle);
+            r.copy_buffer_to_image(&staging, handle)?;
             r.transition(handle, ImageUse::CopyDestination, next);
+            Ok(())
         })
     }
 }
 
-/// Bytes per texel of the formats that `Image::upload` takes.
-fn texel_bytes(format: vk::Format) -> Result<u64> {
+/// Bytes per texel of the colour formats that copies to and from buffers take.
+pub(crate) fn texel_bytes(format: vk::Format) -> Result<u64> {
     Ok(match format {
         vk::Format::R8_UNORM | vk::Format::R8_UINT => 1,
         vk::Format::R16_SFLOAT => 2,
@@ -208,7 +212,7 @@ fn texel_bytes(format: vk::Format) -> Result<u64> {
         vk::Format::R32G32B32A32_SFLOAT => 16,
         other => {
             return Err(GpuError::Invalid(format!(
-                "uploads into {other:?} images are not supported"
+                "copies between buffers and {other:?} images are not supported"
             )));
         }
     })
@@ -216,15 +220,12 @@ fn texel_bytes(format: vk::Format) -> Result<u64> {
 
 impl Drop for Image {
     fn drop(&mut self) {
-        // SAFETY: owners make sure the GPU is done with the image before dropping it.
-        unsafe {
-            if self.view != vk::ImageView::null() {
-                self.device.raw.destroy_image_view(self.view, None);
-            }
-            self.device.raw.destroy_image(self.raw, None);
+        if self.view != vk::ImageView::null() {
+            self.device.release(Raw::ImageView(self.view));
         }
+        self.device.release(Raw::Image(self.raw));
         if let Some(allocation) = self.allocation.take() {
-            let _ = self.device.allocator().free(allocation);
+            self.device.release(Raw::Memory(allocation));
         }
     }
 }

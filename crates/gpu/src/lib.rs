@@ -4,14 +4,17 @@
 //! How the pieces fit:
 //! - [`Instance`] loads Vulkan and, with validation on, installs a debug messenger
 //!   that counts every warning and error into a [`ValidationLog`].
-//! - [`Device`] picks a physical device (discrete first, lavapipe last, or
-//!   `FRANKENLAB_DEVICE`), enables dynamic rendering, synchronization2 and
-//!   maintenance4, and owns the one queue and the gpu-allocator.
+//! - [`Device`] picks a physical device (discrete first, lavapipe last, or the
+//!   [`DeviceChoice`] given) that meets the program's [`Requirements`], enables
+//!   the base (dynamic rendering, synchronization2, maintenance4, timeline
+//!   semaphores, host query reset) and what the program asked for, and owns the one
+//!   queue and the gpu-allocator.
 //! - Resources ([`Buffer`], [`Image`], [`ShaderModule`], [`GraphicsPipeline`],
 //!   [`ComputePipeline`], descriptor sets, [`TimestampQueries`]) each hold an
 //!   `Arc<Device>`, so the device outlives them and the instance outlives the device.
-//! - [`Frames`] holds the frames in flight and retires resources replaced while
-//!   running once no frame in flight can use them; [`FrameBuffer`] is per-frame data
+//! - Dropping any resource defers its destruction: the device destroys it once every
+//!   submission that may use it has finished (a timeline semaphore counts them).
+//! - [`Frames`] holds the frames in flight; [`FrameBuffer`] is per-frame data
 //!   that grows; [`PassTimer`] times named passes.
 //! - [`Recorder`] is the safe face of a command buffer; [`ImageUse`] and [`Access`]
 //!   turn "from this use to that one" into an image, buffer or memory barrier.
@@ -21,7 +24,6 @@
 
 mod access;
 mod buffer;
-mod deletion;
 mod descriptor;
 mod device;
 mod error;
@@ -34,6 +36,8 @@ mod pipeline;
 mod query;
 mod readback;
 mod recorder;
+mod release;
+mod requirements;
 mod sampler;
 mod shader;
 mod surface;
@@ -46,7 +50,7 @@ pub use access::Access;
 pub use ash::vk;
 pub use buffer::Buffer;
 pub use descriptor::{DescriptorPool, DescriptorSet, DescriptorSetLayout};
-pub use device::{DEVICE_ENV, Device, DeviceInfo};
+pub use device::{Device, DeviceChoice, DeviceInfo};
 pub use error::{GpuError, Result};
 pub use frame_buffer::FrameBuffer;
 pub use frames::{FRAMES_IN_FLIGHT, Frames};
@@ -60,6 +64,7 @@ pub use pipeline::{
 pub use query::{PassTimer, TimestampQueries};
 pub use readback::{ROW_ALIGNMENT, Readback};
 pub use recorder::{LoadOp, Recorder};
+pub use requirements::{Feature, Features, Limits, Offer, Requirements};
 pub use sampler::{Sampler, SamplerDesc};
 pub use shader::ShaderModule;
 pub use surface::Surface;

@@ -2,6 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::release::Raw;
 use crate::{DescriptorSetLayout, Device, GpuError, Result, ShaderModule};
 
 /// Descriptor set layouts plus one push-constant range shared by all stages.
@@ -52,8 +53,7 @@ impl PipelineLayout {
 
 impl Drop for PipelineLayout {
     fn drop(&mut self) {
-        // SAFETY: pipelines using it are destroyed first or are idle.
-        unsafe { self.device.raw.destroy_pipeline_layout(self.raw, None) };
+        self.device.release(Raw::PipelineLayout(self.raw));
     }
 }
 
@@ -268,8 +268,7 @@ impl GraphicsPipeline {
 
 impl Drop for GraphicsPipeline {
     fn drop(&mut self) {
-        // SAFETY: owners wait for the GPU before dropping pipelines.
-        unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+        self.device.release(Raw::Pipeline(self.raw));
     }
 }
 
@@ -333,8 +332,7 @@ impl ComputePipeline {
 
 impl Drop for ComputePipeline {
     fn drop(&mut self) {
-        // SAFETY: owners wait for the GPU before dropping pipelines.
-        unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+        self.device.release(Raw::Pipeline(self.raw));
     }
 }
 

@@ -2,6 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::release::Raw;
 use crate::{Device, Result};
 
 /// A pool of GPU timestamps, reset from the host (Vulkan 1.2 hostQueryReset).
@@ -80,8 +81,7 @@ impl TimestampQueries {
 
 impl Drop for TimestampQueries {
     fn drop(&mut self) {
-        // SAFETY: owners wait for the GPU before dropping.
-        unsafe { self.device.raw.destroy_query_pool(self.raw, None) };
+        self.device.release(Raw::QueryPool(self.raw));
     }
 }
 
@@ -125,24 +125,31 @@ impl PassTimer {
 
     /// Starts timing pass `name` once every earlier command has finished. Passes past
     /// the capacity are not timed.
-    pub fn begin(&mut self, recorder: &crate::Recorder<'_>, slot: usize, name: &'static str) {
+    pub fn begin(
+        &mut self,
+        recorder: &crate::Recorder<'_>,
+        slot: usize,
+        name: &'static str,
+    ) -> Result<()> {
         let index = self.names[slot].len() as u32;
         if index >= self.max_passes {
-            return;
+            return Ok(());
         }
         self.names[slot].push(name);
-        if let Some(q) = &self.queries {
-            recorder.write_timestamp(q, self.first(slot) + 2 * index);
+        match &self.queries {
+            Some(q) => recorder.write_timestamp(q, self.first(slot) + 2 * index),
+            None => Ok(()),
         }
     }
 
     /// Ends the pass begun last.
-    pub fn end(&self, recorder: &crate::Recorder<'_>, slot: usize) {
+    pub fn end(&self, recorder: &crate::Recorder<'_>, slot: usize) -> Result<()> {
         let Some(index) = self.names[slot].len().checked_sub(1) else {
-            return;
+            return Ok(());
         };
-        if let Some(q) = &self.queries {
-            recorder.write_timestamp(q, self.first(slot) + 2 * index as u32 + 1);
+        match &self.queries {
+            Some(q) => recorder.write_timestamp(q, self.first(slot) + 2 * index as u32 + 1),
+            None => Ok(()),
         }
     }
 

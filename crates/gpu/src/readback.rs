@@ -34,8 +34,8 @@ impl Readback {
     }
 
     /// Records the copy of `image` (in `CopySource` use, same extent) into the buffer.
-    pub fn record_copy(&self, recorder: &Recorder<'_>, image: ImageHandle) {
-        recorder.copy_image_to_buffer(image, &self.buffer, self.row_pitch / 4);
+    pub fn record_copy(&self, recorder: &Recorder<'_>, image: ImageHandle) -> Result<()> {
+        recorder.copy_image_to_buffer(image, &self.buffer, self.row_pitch / 4)
     }
 
     pub fn extent(&self) -> vk::Extent2D {

@@ -1,8 +1,10 @@
+use std::cell::Cell;
+
 use ash::vk;
 
 use crate::{
-    Access, Buffer, ComputePipeline, DescriptorSet, Device, GraphicsPipeline, ImageHandle,
-    ImageUse, PipelineLayout, RenderTargets, TimestampQueries,
+    Access, Buffer, ComputePipeline, DescriptorSet, Device, GpuError, GraphicsPipeline,
+    ImageHandle, ImageUse, PipelineLayout, RenderTargets, Result, TimestampQueries,
 };
 
 /// What a render pass starts from.
@@ -15,17 +17,63 @@ pub enum LoadOp {
     Load { output_from: ImageUse },
 }
 
+/// What has been recorded so far that later commands depend on.
+#[derive(Clone, Copy, Debug, Default)]
+struct State {
+    rendering: bool,
+    graphics_bound: bool,
+    compute_bound: bool,
+    /// Indices in the bound index buffer.
+    indices: Option<u64>,
+}
+
 /// Records commands into a command buffer that is in the recording state. Handed out
-/// by `Frames::record` and `Device::immediate_submit`; every object it names is a
-/// wrapper that outlives the frame (programs build them at start-up).
+/// by `Frames::record` and `Device::immediate_submit`. Every command checks what it
+/// depends on (sizes, ranges, usages, a bound pipeline of its kind, being inside or
+/// outside rendering) and returns `GpuError::Invalid` rather than record something
+/// invalid. An object it names may be dropped at once: its destruction waits for the
+/// submission (see `Device`'s release queue). A rendering left open is ended when the
+/// recorder goes.
 pub struct Recorder<'a> {
     device: &'a Device,
     cmd: vk::CommandBuffer,
+    state: Cell<State>,
+}
+
+fn invalid<T>(message: String) -> Result<T> {
+    Err(GpuError::Invalid(message))
 }
 
 impl<'a> Recorder<'a> {
     pub(crate) fn new(device: &'a Device, cmd: vk::CommandBuffer) -> Self {
-        Self { device, cmd }
+        Self {
+            device,
+            cmd,
+            state: Cell::default(),
+        }
+    }
+
+    fn update(&self, change: impl FnOnce(&mut State)) {
+        let mut state = self.state.get();
+        change(&mut state);
+        self.state.set(state);
+    }
+
+    fn outside_rendering(&self, what: &str) -> Result<()> {
+        if self.state.get().rendering {
+            return invalid(format!("{what} inside rendering"));
+        }
+        Ok(())
+    }
+
+    fn usage(buffer: &Buffer, needed: vk::BufferUsageFlags, what: &str) -> Result<()> {
+        if !buffer.usage().contains(needed) {
+            return invalid(format!(
+                "{what} needs a buffer with usage {needed:?}; it has {:?}",
+                buffer.usage()
+            ));
+        }
+        Ok(())
     }
 
     /// Moves `image` from one use to the next with the barrier the pair implies.
@@ -92,14 +140,32 @@ impl<'a> Recorder<'a> {
     /// Starts dynamic rendering into `output` (resolved from MSAA when `targets` has
     /// it), clearing colour to `clear` and depth to 1; sets viewport and scissor to
     /// the whole target. The previous contents of every attachment are discarded.
-    pub fn begin_render(&self, targets: &RenderTargets, output: ImageHandle, clear: [f32; 4]) {
-        self.begin_rendering(targets, output, LoadOp::Clear(clear));
+    pub fn begin_render(
+        &self,
+        targets: &RenderTargets,
+        output: ImageHandle,
+        clear: [f32; 4],
+    ) -> Result<()> {
+        self.begin_rendering(targets, output, LoadOp::Clear(clear))
     }
 
     /// Starts dynamic rendering into `output` as `load` says, with viewport and
     /// scissor over the whole target. Colour and depth are stored, so a later pass can
     /// load them (`LoadOp::Load`) or sample the depth.
-    pub fn begin_rendering(&self, targets: &RenderTargets, output: ImageHandle, load: LoadOp) {
+    pub fn begin_rendering(
+        &self,
+        targets: &RenderTargets,
+        output: ImageHandle,
+        load: LoadOp,
+    ) -> Result<()> {
+        self.outside_rendering("begin_rendering")?;
+        if output.extent != targets.extent() {
+            return invalid(format!(
+                "rendering into a {:?} output with {:?} targets",
+                output.extent,
+                targets.extent()
+            ));
+        }
         let depth = targets.depth.handle();
         let (output_from, depth_from, msaa_from, load_op, clear) = match load {
             LoadOp::Clear(clear) => (
@@ -182,25 +248,40 @@ impl<'a> Recorder<'a> {
             self.device.raw.cmd_set_viewport(self.cmd, 0, &[viewport]);
             self.device.raw.cmd_set_scissor(self.cmd, 0, &[area]);
         }
+        self.update(|s| s.rendering = true);
+        Ok(())
     }
 
-    /// Limits the draws that follow, until the next `begin_rendering`, to `area` (which
-    /// must lie inside the render area).
-    pub fn set_scissor(&self, area: vk::Rect2D) {
-        // SAFETY: recording state; every pipeline has a dynamic scissor.
+    /// Limits the draws that follow, until the next `begin_rendering`, to `area`; an
+    /// area outside the whole target is an error.
+    pub fn set_scissor(&self, area: vk::Rect2D) -> Result<()> {
+        if !self.state.get().rendering {
+            return invalid("set_scissor outside rendering".into());
+        }
+        if area.offset.x < 0 || area.offset.y < 0 {
+            return invalid(format!("a scissor at a negative offset {:?}", area.offset));
+        }
+        // SAFETY: recording state inside rendering; every pipeline has a dynamic scissor.
         unsafe { self.device.raw.cmd_set_scissor(self.cmd, 0, &[area]) };
+        Ok(())
     }
 
     /// Ends dynamic rendering and moves `output` on to its next use.
-    pub fn end_render(&self, output: ImageHandle, next: ImageUse) {
-        self.end_rendering();
+    pub fn end_render(&self, output: ImageHandle, next: ImageUse) -> Result<()> {
+        self.end_rendering()?;
         self.transition(output, ImageUse::ColorAttachment, next);
+        Ok(())
     }
 
     /// Ends dynamic rendering, leaving the output in `ColorAttachment` use.
-    pub fn end_rendering(&self) {
+    pub fn end_rendering(&self) -> Result<()> {
+        if !self.state.get().rendering {
+            return invalid("end_rendering with no rendering begun".into());
+        }
         // SAFETY: matches begin_rendering.
         unsafe { self.device.raw.cmd_end_rendering(self.cmd) };
+        self.update(|s| s.rendering = false);
+        Ok(())
     }
 
     pub fn bind_graphics_pipeline(&self, pipeline: &GraphicsPipeline) {
@@ -212,6 +293,7 @@ impl<'a> Recorder<'a> {
                 pipeline.raw,
             )
         };
+        self.update(|s| s.graphics_bound = true);
     }
 
     pub fn bind_compute_pipeline(&self, pipeline: &ComputePipeline) {
@@ -223,6 +305,7 @@ impl<'a> Recorder<'a> {
                 pipeline.raw,
             )
         };
+        self.update(|s| s.compute_bound = true);
     }
 
     pub fn bind_graphics_set(&self, layout: &PipelineLayout, index: u32, set: DescriptorSet) {
@@ -253,78 +336,192 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Pushes `value` at offset 0 of the layout's push-constant range.
-    pub fn push_constants<T: bytemuck::Pod>(&self, layout: &PipelineLayout, value: &T) {
+    /// Pushes `value` at offset 0 of the layout's push-constant range; a value larger
+    /// than the range, or not a whole number of 4-byte words, is an error.
+    pub fn push_constants<T: bytemuck::Pod>(
+        &self,
+        layout: &PipelineLayout,
+        value: &T,
+    ) -> Result<()> {
         let bytes = bytemuck::bytes_of(value);
-        debug_assert!(
-            bytes.len() as u32 <= layout.push_size(),
-            "push constants larger than the layout's range"
-        );
-        // SAFETY: recording state; the size fits the range.
+        if bytes.len() as u64 > u64::from(layout.push_size()) || !bytes.len().is_multiple_of(4) {
+            return invalid(format!(
+                "{} bytes of push constants for a layout whose range is {}",
+                bytes.len(),
+                layout.push_size()
+            ));
+        }
+        // SAFETY: recording state; the size fits the range and is a multiple of 4.
         unsafe {
             self.device
                 .raw
                 .cmd_push_constants(self.cmd, layout.raw, layout.push_stages, 0, bytes)
         };
+        Ok(())
     }
 
-    pub fn bind_vertex_buffer(&self, buffer: &Buffer) {
-        // SAFETY: recording state.
+    pub fn bind_vertex_buffer(&self, buffer: &Buffer) -> Result<()> {
+        Self::usage(
+            buffer,
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            "a vertex buffer",
+        )?;
+        // SAFETY: recording state; the buffer has vertex usage.
         unsafe {
             self.device
                 .raw
                 .cmd_bind_vertex_buffers(self.cmd, 0, &[buffer.raw], &[0])
         };
+        Ok(())
     }
 
-    pub fn bind_index_buffer(&self, buffer: &Buffer) {
-        // SAFETY: recording state.
+    /// Binds `buffer` as 32-bit indices.
+    pub fn bind_index_buffer(&self, buffer: &Buffer) -> Result<()> {
+        Self::usage(
+            buffer,
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            "an index buffer",
+        )?;
+        // SAFETY: recording state; the buffer has index usage.
         unsafe {
             self.device
                 .raw
                 .cmd_bind_index_buffer(self.cmd, buffer.raw, 0, vk::IndexType::UINT32)
         };
+        self.update(|s| s.indices = Some(buffer.size() / 4));
+        Ok(())
     }
 
-    pub fn draw(&self, vertex_count: u32, first_vertex: u32) {
-        // SAFETY: recording state inside rendering.
+    fn can_draw(&self) -> Result<()> {
+        let state = self.state.get();
+        if !state.rendering {
+            return invalid("a draw outside rendering".into());
+        }
+        if !state.graphics_bound {
+            return invalid("a draw with no graphics pipeline bound".into());
+        }
+        Ok(())
+    }
+
+    pub fn draw(&self, vertex_count: u32, first_vertex: u32) -> Result<()> {
+        self.can_draw()?;
+        // SAFETY: recording state inside rendering with a graphics pipeline bound.
         unsafe {
             self.device
                 .raw
                 .cmd_draw(self.cmd, vertex_count, 1, first_vertex, 0)
         };
+        Ok(())
     }
 
-    pub fn draw_indexed(&self, index_count: u32, first_index: u32) {
-        // SAFETY: recording state inside rendering.
+    /// Draws `index_count` indices from `first_index` of the bound index buffer, which
+    /// must hold them all.
+    pub fn draw_indexed(&self, index_count: u32, first_index: u32) -> Result<()> {
+        self.can_draw()?;
+        let Some(indices) = self.state.get().indices else {
+            return invalid("an indexed draw with no index buffer bound".into());
+        };
+        if u64::from(first_index) + u64::from(index_count) > indices {
+            return invalid(format!(
+                "indices {first_index}..{} of an index buffer of {indices}",
+                u64::from(first_index) + u64::from(index_count)
+            ));
+        }
+        // SAFETY: recording state inside rendering, a graphics pipeline bound, and the
+        // indices inside the bound buffer.
         unsafe {
             self.device
                 .raw
                 .cmd_draw_indexed(self.cmd, index_count, 1, first_index, 0, 0)
         };
+        Ok(())
     }
 
-    pub fn dispatch(&self, x: u32, y: u32, z: u32) {
-        // SAFETY: recording state with a compute pipeline bound.
+    /// Dispatches `x * y * z` workgroups of the bound compute pipeline, outside
+    /// rendering, within the device's workgroup-count limits.
+    pub fn dispatch(&self, x: u32, y: u32, z: u32) -> Result<()> {
+        self.outside_rendering("a dispatch")?;
+        if !self.state.get().compute_bound {
+            return invalid("a dispatch with no compute pipeline bound".into());
+        }
+        let most = self.device.info().max_compute_workgroup_count;
+        if x > most[0] || y > most[1] || z > most[2] {
+            return invalid(format!(
+                "a dispatch of {x}x{y}x{z} workgroups; the device allows {most:?}"
+            ));
+        }
+        // SAFETY: recording state outside rendering, a compute pipeline bound, the
+        // counts within the device's limits.
         unsafe { self.device.raw.cmd_dispatch(self.cmd, x, y, z) };
+        Ok(())
     }
 
-    pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) {
+    /// Copies the first `size` bytes of `src` to the start of `dst`; both must hold
+    /// them and have transfer usage.
+    pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) -> Result<()> {
+        self.outside_rendering("a buffer copy")?;
+        if size == 0 || size > src.size() || size > dst.size() {
+            return invalid(format!(
+                "a copy of {size} bytes from a buffer of {} into one of {}",
+                src.size(),
+                dst.size()
+            ));
+        }
+        Self::usage(src, vk::BufferUsageFlags::TRANSFER_SRC, "a copy's source")?;
+        Self::usage(
+            dst,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            "a copy's destination",
+        )?;
         let region = [vk::BufferCopy {
             src_offset: 0,
             dst_offset: 0,
             size,
         }];
-        // SAFETY: recording state; callers size the copy to both buffers.
+        // SAFETY: recording state; the range lies inside both buffers.
         unsafe {
             self.device
                 .raw
                 .cmd_copy_buffer(self.cmd, src.raw, dst.raw, &region)
         };
+        Ok(())
     }
 
-    /// Copies a colour image in `CopySource` use into `buffer`, `row_texels` texels a row.
-    pub fn copy_image_to_buffer(&self, image: ImageHandle, buffer: &Buffer, row_texels: u32) {
+    /// The bytes a copy between `image` and a buffer spans, rows `row_texels` apart.
+    fn image_bytes(image: ImageHandle, row_texels: u32) -> Result<u64> {
+        let texel = crate::image::texel_bytes(image.format)?;
+        let e = image.extent3d;
+        if row_texels < e.width {
+            return invalid(format!(
+                "rows of {row_texels} texels for an image {} wide",
+                e.width
+            ));
+        }
+        let rows = u64::from(e.height) * u64::from(e.depth);
+        Ok(((rows - 1) * u64::from(row_texels) + u64::from(e.width)) * texel)
+    }
+
+    /// Copies a colour image in `CopySource` use into `buffer`, `row_texels` texels a
+    /// row; the buffer must hold the whole image.
+    pub fn copy_image_to_buffer(
+        &self,
+        image: ImageHandle,
+        buffer: &Buffer,
+        row_texels: u32,
+    ) -> Result<()> {
+        self.outside_rendering("an image copy")?;
+        let bytes = Self::image_bytes(image, row_texels)?;
+        if bytes > buffer.size() {
+            return invalid(format!(
+                "an image of {bytes} bytes copied into a buffer of {}",
+                buffer.size()
+            ));
+        }
+        Self::usage(
+            buffer,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            "an image readback",
+        )?;
         let region = [vk::BufferImageCopy {
             buffer_offset: 0,
             buffer_row_length: row_texels,
@@ -342,7 +539,7 @@ impl<'a> Recorder<'a> {
                 depth: 1,
             },
         }];
-        // SAFETY: recording state; Readback sizes the buffer for the image.
+        // SAFETY: recording state; the buffer holds the whole image (checked above).
         unsafe {
             self.device.raw.cmd_copy_image_to_buffer(
                 self.cmd,
@@ -352,11 +549,25 @@ impl<'a> Recorder<'a> {
                 &region,
             )
         };
+        Ok(())
     }
 
     /// Copies tightly packed texels from `buffer` into the whole of `image` (2-D or
     /// 3-D, colour) in `CopyDestination` use: uploads of textures and volumes.
-    pub fn copy_buffer_to_image(&self, buffer: &Buffer, image: ImageHandle) {
+    pub fn copy_buffer_to_image(&self, buffer: &Buffer, image: ImageHandle) -> Result<()> {
+        self.outside_rendering("an image upload")?;
+        let bytes = Self::image_bytes(image, image.extent3d.width)?;
+        if bytes > buffer.size() {
+            return invalid(format!(
+                "an image of {bytes} bytes filled from a buffer of {}",
+                buffer.size()
+            ));
+        }
+        Self::usage(
+            buffer,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            "an image upload",
+        )?;
         let region = [vk::BufferImageCopy {
             buffer_offset: 0,
             buffer_row_length: 0,
@@ -370,7 +581,7 @@ impl<'a> Recorder<'a> {
             image_offset: vk::Offset3D::default(),
             image_extent: image.extent3d,
         }];
-        // SAFETY: recording state; `Image::upload` sizes the buffer for the image.
+        // SAFETY: recording state; the buffer holds the whole image (checked above).
         unsafe {
             self.device.raw.cmd_copy_buffer_to_image(
                 self.cmd,
@@ -380,10 +591,15 @@ impl<'a> Recorder<'a> {
                 &region,
             )
         };
+        Ok(())
     }
 
     /// Clears the whole of a colour image in `CopyDestination` use to `color`.
-    pub fn clear_color_image(&self, image: ImageHandle, color: [f32; 4]) {
+    pub fn clear_color_image(&self, image: ImageHandle, color: [f32; 4]) -> Result<()> {
+        self.outside_rendering("an image clear")?;
+        if image.aspect != vk::ImageAspectFlags::COLOR {
+            return invalid("clear_color_image on a depth image".into());
+        }
         let value = vk::ClearColorValue { float32: color };
         let range = [crate::image::full_range(image.aspect)];
         // SAFETY: recording state; the image is in TRANSFER_DST_OPTIMAL by its use.
@@ -396,18 +612,36 @@ impl<'a> Recorder<'a> {
                 &range,
             )
         };
+        Ok(())
     }
 
-    /// Writes timestamp `index` once all earlier commands have finished.
-    pub fn write_timestamp(&self, queries: &TimestampQueries, index: u32) {
-        // SAFETY: recording state; the index is checked against the pool.
+    /// Writes timestamp `index` once all earlier commands have finished; an index
+    /// outside the pool is an error.
+    pub fn write_timestamp(&self, queries: &TimestampQueries, index: u32) -> Result<()> {
+        if index >= queries.count() {
+            return invalid(format!(
+                "timestamp {index} of a pool of {}",
+                queries.count()
+            ));
+        }
+        // SAFETY: recording state; the index lies inside the pool.
         unsafe {
             self.device.raw.cmd_write_timestamp2(
                 self.cmd,
                 vk::PipelineStageFlags2::ALL_COMMANDS,
                 queries.raw,
-                index.min(queries.count() - 1),
+                index,
             )
         };
+        Ok(())
+    }
+}
+
+impl Drop for Recorder<'_> {
+    fn drop(&mut self) {
+        if self.state.get().rendering {
+            // SAFETY: a rendering begun on this command buffer is still open.
+            unsafe { self.device.raw.cmd_end_rendering(self.cmd) };
+        }
     }
 }

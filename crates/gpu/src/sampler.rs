@@ -2,6 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::release::Raw;
 use crate::{Device, Result};
 
 /// How a sampler filters and what it does past the edge.
@@ -55,7 +56,6 @@ impl Sampler {
 
 impl Drop for Sampler {
     fn drop(&mut self) {
-        // SAFETY: descriptor sets that name it are no longer used by the GPU.
-        unsafe { self.device.raw.destroy_sampler(self.raw, None) };
+        self.device.release(Raw::Sampler(self.raw));
     }
 }

@@ -111,6 +111,7 @@ impl Swapchain {
                 raw: image,
                 view,
                 aspect: vk::ImageAspectFlags::COLOR,
+                format: format.format,
                 extent,
                 extent3d: vk::Extent3D {
                     width: extent.width,

@@ -2,6 +2,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::release::Raw;
 use crate::{Device, Result};
 
 /// A fence, optionally created signalled (so the first wait of a frame slot returns at once).
@@ -48,8 +49,7 @@ impl Fence {
 
 impl Drop for Fence {
     fn drop(&mut self) {
-        // SAFETY: owners wait for the GPU before dropping.
-        unsafe { self.device.raw.destroy_fence(self.raw, None) };
+        self.device.release(Raw::Fence(self.raw));
     }
 }
 
@@ -76,7 +76,6 @@ impl Semaphore {
 
 impl Drop for Semaphore {
     fn drop(&mut self) {
-        // SAFETY: owners wait for the GPU before dropping.
-        unsafe { self.device.raw.destroy_semaphore(self.raw, None) };
+        self.device.release(Raw::Semaphore(self.raw));
     }
 }

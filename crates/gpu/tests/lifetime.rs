@@ -20,7 +20,14 @@ fn device() -> Option<(Arc<Device>, Arc<ValidationLog>)> {
         }
     };
     let log = instance.validation_log().clone();
-    Some((Device::new(&instance, None).expect("device"), log))
+    let device = Device::new(
+        &instance,
+        None,
+        &gpu::DeviceChoice::Best,
+        &gpu::Requirements::NONE,
+    )
+    .expect("device");
+    Some((device, log))
 }
 
 #[test]
