@@ -263,8 +263,8 @@ Light light[4];
 // Pixel q's light before its first sample. Each sample's point is read one sample
 // ahead, and its pool index worked out two ahead: the pool's one-lane-at-a-time reads
 // and the index's arithmetic are long chains of latency, which the shadow test of the
-// sample before then hides (0.94x the frame time; the reads past the last sample are
-// never used). One hash a pixel: a hash a sample cost 7% of the frame.
+// sample before then hides (the reads past the last sample are never used). One hash
+// a pixel, not one a sample. docs/PERFORMANCE.md has the figures of both.
 void light_start(uint q, vec3 point, vec3 normal, uint quad, uint slot) {
     light[q].from = point + normal * 1e-3;
     light[q].normal = normal;
@@ -439,8 +439,8 @@ void main() {
     uint end = brute ? p.size.w : offsets[list + 1u];
     // Each subgroup stages the tile's segments for itself, into its own share of the
     // shared memory, and waits only for its own lanes: on lavapipe a workgroup
-    // barrier() suspends and resumes every SIMD group, which cost 6% of the frame, and
-    // a subgroup barrier next to nothing. Every loop tests its condition after its
+    // barrier() suspends and resumes every SIMD group, and a subgroup barrier costs
+    // next to nothing (docs/PERFORMANCE.md). Every loop tests its condition after its
     // body: lavapipe runs one more, masked, pass of a loop that tests first.
     uint share = STAGED / gl_NumSubgroups;
     uint own = gl_SubgroupID * share;

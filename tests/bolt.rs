@@ -1,25 +1,20 @@
 //! The `bolt` program: JSON and OBJ for every model; bad input is an error on
 //! stderr, a non-zero exit and nothing on stdout.
 
-use std::process::{Command, Output};
+mod support;
+
+use std::process::Output;
 
 use serde_json::Value;
+use support::bin;
 
 fn bolt(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bolt"))
-        .args(args)
-        .output()
-        .expect("running bolt")
+    bin::run("bolt", args)
 }
 
 fn json(args: &[&str]) -> Value {
     let out = bolt(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::bin::assert_success(&out);
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
@@ -109,7 +104,7 @@ fn obj_has_two_vertices_and_a_line_per_segment() {
         "--seed",
         "2",
     ]);
-    assert_eq!(out.status.code(), Some(0));
+    support::bin::assert_success(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     let v = text.lines().filter(|l| l.starts_with("v ")).count();
     let l = text.lines().filter(|l| l.starts_with("l ")).count();
@@ -208,12 +203,7 @@ fn gltf_names(bytes: &[u8]) -> (Vec<String>, Vec<String>) {
 fn glb_and_gltf_are_the_bolts_tubes() {
     let args = ["--model", "branching", "--seed", "3"];
     let glb = bolt(&[&args[..], &["--format", "glb"]].concat());
-    assert_eq!(
-        glb.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&glb.stderr)
-    );
+    support::bin::assert_success(&glb);
     // The same bolt, exported in-process from its JSON, gives the same bytes.
     let doc = json(&args);
     let bolt_of_json: lightning::Bolt = serde_json::from_value(serde_json::json!({
@@ -246,12 +236,7 @@ fn glb_and_gltf_are_the_bolts_tubes() {
         ]
         .concat(),
     );
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::bin::assert_success(&out);
     assert!(out.stdout.is_empty());
     let text = std::fs::read(&file).unwrap();
     assert_eq!(text[0], b'{', "JSON glTF from the .gltf extension");

@@ -5,18 +5,10 @@ mod support;
 
 use std::process::{Command, Output};
 
-fn ex1(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ex1"))
-        .args(args)
-        .env("FRANKENLAB_VALIDATION", "1")
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("running ex1")
-}
+use support::bin::{self, stderr};
 
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
+fn ex1(args: &[&str]) -> Output {
+    bin::run("ex1", args)
 }
 
 #[test]
@@ -51,7 +43,7 @@ fn bad_arguments_exit_2_with_a_message() {
 #[test]
 fn help_exits_0() {
     let out = ex1(&["--help"]);
-    assert_eq!(out.status.code(), Some(0));
+    support::bin::assert_success(&out);
     assert!(String::from_utf8_lossy(&out.stdout).contains("--headless"));
 }
 
@@ -85,7 +77,7 @@ fn headless_writes_numbered_pngs_and_prints_their_paths() {
         eprintln!("skipping: {err}");
         return;
     }
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    support::bin::assert_success(&out);
     let printed = String::from_utf8_lossy(&out.stdout);
     for i in 0..3 {
         let path = dir.join(format!("ex1-{i:04}.png"));
@@ -230,7 +222,7 @@ fn benchmark_prints_its_table_and_summary_line() {
     if out.status.code() == Some(1) && err.contains("Vulkan") && std::env::var("CI").is_err() {
         return eprintln!("skipping: {err}");
     }
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    support::bin::assert_success(&out);
     let printed = String::from_utf8_lossy(&out.stdout);
     assert!(printed.contains("| wall (frame to frame) |"), "{printed}");
     let last = printed.lines().last().unwrap();

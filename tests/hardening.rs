@@ -1,4 +1,4 @@
-//! Hostile use of the programs, as SPEC section 6 and docs/ROBUSTNESS.md promise:
+//! Hostile use of the programs, as docs/ROBUSTNESS.md promises:
 //! extreme times and sizes are refused at once or cost what an ordinary frame costs;
 //! no bolt has a non-finite number; a closed pipe ends a run quietly and a full
 //! device is an error; concurrent runs, full disks and Ctrl+C leave only whole PNGs.
@@ -10,18 +10,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 fn program(name: &str) -> Command {
-    let binary = match name {
-        "ex1" => env!("CARGO_BIN_EXE_ex1"),
-        "ex5c" => env!("CARGO_BIN_EXE_ex5c"),
-        "bolt" => env!("CARGO_BIN_EXE_bolt"),
-        other => panic!("no binary {other}"),
-    };
-    let mut command = Command::new(binary);
-    command
-        .env("FRANKENLAB_VALIDATION", "1")
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY");
-    command
+    support::bin::command(name)
 }
 
 fn run(name: &str, args: &[&str]) -> (Output, Duration) {
@@ -105,13 +94,13 @@ fn a_late_frame_costs_what_an_early_one_does() {
         return;
     }
     let (late, late_time) = frame("1e9");
-    assert_eq!(late.status.code(), Some(0), "{}", stderr(&late));
+    support::bin::assert_success(&late);
     assert!(
         late_time < early_time * 3 + Duration::from_secs(2),
         "--at 1e9 took {late_time:?} against {early_time:?} at 0"
     );
     let (slow, _) = frame("0");
-    assert_eq!(slow.status.code(), Some(0));
+    support::bin::assert_success(&slow);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -178,7 +167,7 @@ fn a_closed_pipe_ends_the_run_quietly() {
     if vulkan_missing(&out) {
         return;
     }
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    support::bin::assert_success(&out);
     assert!(first.contains("ex1-0000.png"), "{first}");
     assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
     only_whole_pngs(&dir);
@@ -214,7 +203,7 @@ fn a_full_stderr_loses_the_notes_and_the_run_goes_on() {
     if !std::env::var("CI").is_ok_and(|v| v == "true") && out.status.code() == Some(1) {
         return; // no Vulkan driver here (the note saying so was lost)
     }
-    assert_eq!(out.status.code(), Some(0));
+    support::bin::assert_success(&out);
     assert_eq!(only_whole_pngs(&dir), 1);
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -240,7 +229,7 @@ fn four_runs_into_one_folder_all_succeed() {
         if vulkan_missing(&out) {
             return;
         }
-        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        support::bin::assert_success(&out);
     }
     assert_eq!(
         only_whole_pngs(&dir),
@@ -354,7 +343,7 @@ fn scripts_with_a_bom_run_and_hostile_lines_are_named_briefly() {
         ],
     );
     if !vulkan_missing(&out) {
-        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        support::bin::assert_success(&out);
     }
     let long = dir.join("long.txt");
     std::fs::write(&long, format!("0 key F2\n1 {}\n", "z".repeat(10_000_000))).unwrap();

@@ -164,11 +164,7 @@ fn tiles_match_brute_force_on_the_gpu() {
 }
 
 fn raytrace_command(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raytrace"))
-        .args(args)
-        .env("FRANKENLAB_VALIDATION", "1")
-        .output()
-        .unwrap()
+    support::bin::run("raytrace", args)
 }
 
 /// `--shared-light` takes 4 samples a pixel unless told otherwise, on the GPU as on the
@@ -185,12 +181,7 @@ fn shared_light_from_the_command_line_takes_four_samples_on_both_renderers() {
         args.extend(extra);
         args.extend(["--out", path.to_str().unwrap()]);
         let out = raytrace_command(&args);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        support::bin::assert_success(&out);
         std::fs::read(&path).unwrap()
     };
     let gpu = render("gpu.ppm", &[]);
@@ -220,12 +211,7 @@ fn png_and_ppm_hold_the_same_pixels_and_render_ms_is_printed_for_each_render() {
             path.to_str().unwrap(),
         ]);
         let stdout = String::from_utf8_lossy(&out.stdout);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        support::bin::assert_success(&out);
         let times: Vec<f64> = stdout
             .lines()
             .filter_map(|l| l.strip_prefix("render_ms="))
@@ -261,7 +247,7 @@ fn an_image_written_to_stdout_is_all_that_stdout_holds() {
         "/dev/stdout",
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    support::bin::assert_success(&out);
     let image = image::load_from_memory(&out.stdout).expect("stdout is one PNG");
     assert_eq!((image.width(), image.height()), (40, 30));
     assert!(
@@ -297,12 +283,7 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
         "--out",
         out_path.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::bin::assert_success(&out);
     assert!(out_path.exists());
 
     let nan = dir.join("nan.json");
@@ -372,7 +353,10 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
             ],
             "not a folder for the frames",
         ),
-        (vec!["--scene", "moon", "--out", t], "unknown --scene"),
+        (
+            vec!["--scene", "moon", "--out", t],
+            "invalid value 'moon' for '--scene",
+        ),
         (
             vec!["--scene", "paper", "--channel-color", "-1,0,0", "--out", t],
             "colours are 0 or more",
@@ -413,6 +397,39 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
 /// `--animate N` writes N frames of the bolt growing from its start to the still
 /// image, each with its `render_ms` line; with `--no-scene` no pixel ever darkens as
 /// segments are added. `--video` makes a video with ffmpeg, or says it cannot.
+/// A bolt made by another tool: plain segments, with nothing but their ends (and a
+/// byte-order mark), render as the channel on black.
+#[test]
+fn a_file_of_plain_segments_renders() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("raytrace-plain");
+    let bolt = dir.join("plain.json");
+    std::fs::write(
+        &bolt,
+        "\u{feff}{\"segments\": [{\"start\": [0, 2, 0], \"end\": [0.2, 0, 0]},\n\
+         {\"start\": [0.2, 0, 0], \"end\": [0, -2, 0], \"radius\": 0.05}]}",
+    )
+    .unwrap();
+    let png = dir.join("plain.png");
+    let out = raytrace_command(&[
+        "--bolt",
+        bolt.to_str().unwrap(),
+        "--no-scene",
+        "--size",
+        "64x64",
+        "--camera",
+        "0,0,7:0,0,0:0,1,0:45",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    support::bin::assert_success(&out);
+    let image = image::open(&png).unwrap().to_rgb8();
+    let lit = image.pixels().filter(|p| p[0] > 128).count();
+    assert!((20..2000).contains(&lit), "{lit} bright pixels");
+}
+
 #[test]
 fn the_growth_animation_grows_from_the_start_to_the_still_image() {
     if !support::vulkan_available() {
@@ -439,7 +456,7 @@ fn the_growth_animation_grows_from_the_start_to_the_still_image() {
             "names the frames' folder: {stderr}"
         );
     } else {
-        assert_eq!(out.status.code(), Some(0), "{stderr}");
+        support::bin::assert_success(&out);
         assert!(std::fs::metadata(&video).unwrap().len() > 0);
     }
     let frames: Vec<Vec<u8>> = (0..4)
@@ -581,8 +598,7 @@ fn the_paper_figure_exports_to_gltf_without_rendering() {
     let dir = support::temp_dir("raytrace-gltf");
     let path = dir.join("paper.glb");
     let out = raytrace_command(&["--scene", "paper", "--export-gltf", path.to_str().unwrap()]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    support::bin::assert_success(&out);
     assert!(!String::from_utf8_lossy(&out.stdout).contains("render_ms"));
     let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     let top = support::gltf_top_names(&gltf);
@@ -631,7 +647,7 @@ fn the_paper_figure_exports_to_gltf_without_rendering() {
         .args(["--out", long.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(made.status.code(), Some(0));
+    support::bin::assert_success(&made);
     let huge = dir.join("huge.glb");
     let out = raytrace_command(&[
         "--bolt",

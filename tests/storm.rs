@@ -8,13 +8,7 @@ use std::process::{Command, Output};
 use frankenlab::programs::storm::Storm;
 
 fn storm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_storm"))
-        .args(args)
-        .env("FRANKENLAB_VALIDATION", "1")
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap()
+    support::bin::run("storm", args)
 }
 
 fn white_share(image: &image::RgbaImage) -> f64 {
@@ -78,12 +72,7 @@ fn save_load_save_and_export() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::bin::assert_success(&out);
     let out = storm(&[
         "--headless",
         "--size",
@@ -95,12 +84,7 @@ fn save_load_save_and_export() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::bin::assert_success(&out);
     assert_eq!(
         std::fs::read_to_string(&first).unwrap(),
         std::fs::read_to_string(&second).unwrap()
@@ -171,7 +155,7 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
         dir.to_str().unwrap(),
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    support::bin::assert_success(&out);
     assert!(stderr.contains("storm: saved"), "{stderr}");
     let radii = balls(&saved);
     assert_eq!(
@@ -195,7 +179,7 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(look.status.code(), Some(0));
+    support::bin::assert_success(&look);
     let (x, y) = white_centroid(&frame(&dir, 0), 200);
     std::fs::write(
         &script,
@@ -222,8 +206,7 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    support::bin::assert_success(&out);
     assert_eq!(
         balls(&saved).len(),
         7,
@@ -281,7 +264,7 @@ fn hostile_cloud_files_and_modes_are_refused() {
         dir.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not built yet"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("invalid value 'lightning' for '--mode"));
     let pngs = std::fs::read_dir(&dir)
         .unwrap()
         .filter(|e| {
@@ -318,7 +301,7 @@ fn clouds_and_bolts_export_to_one_gltf_scene() {
         .args(["--seed", "2", "--out", bolt.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(made.status.code(), Some(0));
+    support::bin::assert_success(&made);
     let path = dir.join("storm.glb");
     let out = storm(&[
         "--headless",
@@ -333,12 +316,7 @@ fn clouds_and_bolts_export_to_one_gltf_scene() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::bin::assert_success(&out);
     let gltf = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     let top = support::gltf_top_names(&gltf);
     assert_eq!(top, ["cloud 1", "bolt 1", "bolt 2"]);
@@ -365,7 +343,7 @@ fn clouds_and_bolts_export_to_one_gltf_scene() {
         "--out",
         plain.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(0));
+    support::bin::assert_success(&out);
     let frame = image::open(dir.join("storm-0000.png")).unwrap().to_rgba8();
     let without = image::open(plain.join("storm-0000.png"))
         .unwrap()

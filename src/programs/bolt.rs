@@ -1,14 +1,13 @@
 //! The `bolt` program: any lightning model's bolt as JSON or OBJ lines on stdout.
-//! Its options are a clap struct; the document is serde's rendering of
-//! [`BoltDocument`], whose `params` are the model's own parameter struct.
+//! Its options are a clap struct; the document is a `lightning::document::BoltDocument`
+//! whose `model` and `params` are serde's rendering of [`ModelParams`].
 
 use std::path::{Path, PathBuf};
 
 use clap::{Parser, ValueEnum};
 use glam::Vec3;
-use lightning::{
-    Bolt, BranchingParams, PaperParams, Segment, SparkParams, Sphere, SplineParams, Target,
-};
+use lightning::document::BoltDocument;
+use lightning::{BranchingParams, PaperParams, SparkParams, Sphere, SplineParams, Target};
 use serde::{Deserialize, Serialize};
 
 const AFTER_HELP: &str = "\
@@ -150,17 +149,8 @@ pub struct BoltArgs {
     pub dbm: crate::programs::dbm_flags::DbmFlags,
 }
 
-/// A bolt as the JSON document `bolt` prints and `raytrace` reads:
-/// `{"model", "params", "seed", "segments"}`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BoltDocument {
-    #[serde(flatten)]
-    pub model: ModelParams,
-    pub seed: u64,
-    pub segments: Vec<Segment>,
-}
-
-/// The model and its parameters, as `"model": NAME, "params": {...}`.
+/// The model and its parameters, as `"model": NAME, "params": {...}` in the bolt file
+/// (`lightning::document`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", content = "params", rename_all = "lowercase")]
 pub enum ModelParams {
@@ -169,6 +159,21 @@ pub enum ModelParams {
     Paper(PaperParams),
     Spline(SplineParams),
     Dbm(lightning::dbm::DbmParams),
+}
+
+impl ModelParams {
+    /// The file's `model` and `params`, the parameters as serde writes them (an f32's
+    /// shortest digits: 0.1, not 0.10000000149011612).
+    pub fn metadata(&self) -> (String, Box<serde_json::value::RawValue>) {
+        #[derive(Deserialize)]
+        struct Tagged {
+            model: String,
+            params: Box<serde_json::value::RawValue>,
+        }
+        let text = serde_json::to_string(self).expect("parameters always serialise");
+        let tagged: Tagged = serde_json::from_str(&text).expect("written just now");
+        (tagged.model, tagged.params)
+    }
 }
 
 fn number<T: std::str::FromStr>(text: &str) -> Result<T, String> {
@@ -282,11 +287,12 @@ impl BoltArgs {
                 (grown.bolt, ModelParams::Dbm(p))
             }
         };
-        Ok(BoltDocument {
-            model,
-            seed: self.seed,
-            segments: bolt.segments,
-        })
+        let (name, params) = model.metadata();
+        Ok(BoltDocument::new(
+            &bolt,
+            Some((&name, params)),
+            Some(self.seed),
+        ))
     }
 
     fn paper(&self) -> PaperParams {
@@ -349,9 +355,7 @@ impl BoltArgs {
     pub fn output(&self) -> Result<Vec<u8>, BoltError> {
         let format = self.format()?;
         let document = self.generate()?;
-        let bolt = Bolt {
-            segments: document.segments.clone(),
-        };
+        let bolt = document.bolt();
         Ok(match format {
             Format::Obj => bolt.to_obj().into_bytes(),
             Format::Json => {
@@ -376,6 +380,33 @@ impl BoltArgs {
     }
 }
 
+/// Runs `bolt`: writes the bolt to `--out` or stdout. Refused arguments are bad input
+/// (exit 2); a write that fails is a runtime error (exit 1); a closed stdout ends it
+/// quietly.
+pub fn run(args: &BoltArgs) -> anyhow::Result<()> {
+    use std::io::{IsTerminal, Write};
+    let bad = |e: anyhow::Error| crate::shell::run::BadParameters(e);
+    let binary = args.format().is_ok_and(|f| f.is_binary());
+    if binary && args.out.is_none() && std::io::stdout().is_terminal() {
+        return Err(bad(anyhow::anyhow!(
+            "binary glTF is not written to a terminal: redirect stdout or give --out FILE"
+        ))
+        .into());
+    }
+    let bytes = args.output().map_err(|e| bad(e.into()))?;
+    match &args.out {
+        Some(path) => crate::shell::files::write_bytes(path, &bytes)
+            .map_err(|e| e.context("writing the bolt")),
+        None => match std::io::stdout().lock().write_all(&bytes) {
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                Err(crate::shell::stdout::StdoutClosed.into())
+            }
+            Err(e) => Err(anyhow::Error::from(e).context("writing the bolt")),
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -389,8 +420,9 @@ mod tests {
         for model in ["spark", "branching", "paper", "spline"] {
             let a = args(&["--model", model, "--seed", "3"]);
             let text = a.output().unwrap();
-            let back: BoltDocument = serde_json::from_slice(&text).unwrap();
+            let back = BoltDocument::parse(std::str::from_utf8(&text).unwrap()).unwrap();
             assert_eq!(back, a.generate().unwrap(), "{model}");
+            assert_eq!(back.model.as_deref(), Some(model));
         }
     }
 

@@ -13,11 +13,11 @@ use lightning::dbm::{DbmParams, Shape, Start};
 use lightning::{PaperParams, Target};
 use raytrace::{Camera, Growth, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
 
-use crate::programs::bolt::BoltDocument;
 use crate::programs::gltf;
 use crate::render::bolt_trace::BoltTracer;
 use crate::shell::cli::Size;
 use crate::shell::context::{self, Validation};
+use crate::shell::run::BadParameters;
 use crate::shell::{files, stdout};
 
 const AFTER_HELP: &str = "\
@@ -42,9 +42,9 @@ pub struct RaytraceArgs {
     /// A bolt to render (the JSON of `bolt`); repeatable
     #[arg(long = "bolt", value_name = "FILE")]
     pub bolts: Vec<PathBuf>,
-    /// A built-in scene: `paper`
-    #[arg(long, value_name = "NAME")]
-    pub scene: Option<String>,
+    /// A built-in scene
+    #[arg(long, value_enum)]
+    pub scene: Option<BuiltIn>,
     /// The model of --scene paper's two strikes: the paper's, or the dielectric
     /// breakdown model grown around the scene's other primitives
     #[arg(long, value_enum, default_value_t = FigureModel::Paper, requires = "scene")]
@@ -155,25 +155,9 @@ fn camera(text: &str) -> Result<Camera, String> {
 pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let document: BoltDocument = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not a bolt file (the JSON of `bolt`)", path.display()))?;
-    for (index, s) in document.segments.iter().enumerate() {
-        if !(s.start.is_finite() && s.end.is_finite() && s.radius.is_finite() && s.radius > 0.0) {
-            bail!(
-                "{}: segment {index} has a number that is not finite, or a radius of 0 or less",
-                path.display()
-            );
-        }
-        if let Some(parent) = s.parent.filter(|&p| p >= index) {
-            bail!(
-                "{}: segment {index} grows from segment {parent}, which is not an earlier one",
-                path.display()
-            );
-        }
-    }
-    Ok(lightning::Bolt {
-        segments: document.segments,
-    })
+    let document = lightning::document::BoltDocument::parse(&text)
+        .with_context(|| format!("{}", path.display()))?;
+    Ok(document.bolt())
 }
 
 /// Where the figure's two strikes start.
@@ -182,6 +166,13 @@ const FIGURE_STARTS: [Vec3; 2] = [Vec3::new(-1.3, 5.0, 0.2), Vec3::new(1.1, 5.0,
 /// The bolt seeds of the figure's first `--seed`: chosen so that `--seed 0` has 425
 /// segments, near the paper's 417 (other seeds give 300 to 590).
 const FIGURE_BOLT_SEEDS: u64 = 27;
+
+/// The built-in scenes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BuiltIn {
+    /// The paper's figure: two strikes over a ground plane, two spheres and a box
+    Paper,
+}
 
 /// Which model grows the figure's strikes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -306,14 +297,9 @@ impl Renderer {
     }
 }
 
-/// Bad input: exit code 2.
-#[derive(Debug, thiserror::Error)]
-#[error("{0:#}")]
-pub struct BadInput(anyhow::Error);
-
 /// Runs `raytrace` with `args`.
 pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
-    let (mut params, bolts) = prepare(args).map_err(BadInput)?;
+    let (mut params, bolts) = prepare(args).map_err(BadParameters)?;
     if params.scene.is_none() {
         params.light_samples = 1;
     }
@@ -324,22 +310,24 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         })
     });
     let segments = segments_of(&bolts, floor);
-    params.validate(&segments).map_err(|e| BadInput(e.into()))?;
+    params
+        .validate(&segments)
+        .map_err(|e| BadParameters(e.into()))?;
     if let Some(path) = &args.export_gltf {
         check_parent(path)?;
-        gltf::format_of(path).map_err(BadInput)?;
+        gltf::format_of(path).map_err(BadParameters)?;
         let style = args.gltf.style(params.channel_color, params.glow_color);
-        export::check_bolts(&bolts, &style).map_err(|e| BadInput(e.into()))?;
+        export::check_bolts(&bolts, &style).map_err(|e| BadParameters(e.into()))?;
     }
     match (args.animate, &args.video, &args.out) {
         (_, _, None) => {}
         (None, _, Some(out)) => {
             check_parent(out)?;
-            files::rgb_format(out).map_err(BadInput)?;
+            files::rgb_format(out).map_err(BadParameters)?;
         }
         (Some(_), video, Some(out)) => {
             if out.exists() && !out.is_dir() {
-                return Err(BadInput(anyhow::anyhow!(
+                return Err(BadParameters(anyhow::anyhow!(
                     "{} is a file, not a folder for the frames",
                     out.display()
                 ))
@@ -450,7 +438,7 @@ fn check_parent(path: &Path) -> anyhow::Result<()> {
     if let Some(parent) = parent
         && !parent.is_dir()
     {
-        return Err(BadInput(anyhow::anyhow!(
+        return Err(BadParameters(anyhow::anyhow!(
             "the folder of {} does not exist",
             path.display()
         ))
@@ -460,12 +448,11 @@ fn check_parent(path: &Path) -> anyhow::Result<()> {
 }
 
 fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::Bolt>)> {
-    let (scene, default_camera, mut bolts) = match args.scene.as_deref() {
-        Some("paper") => {
+    let (scene, default_camera, mut bolts) = match args.scene {
+        Some(BuiltIn::Paper) => {
             let (scene, camera, bolts) = figure(args.seed, args.model)?;
             (Some(scene), Some(camera), bolts)
         }
-        Some(other) => bail!("unknown --scene {other:?} (known: paper)"),
         None => (Some(Scene::paper()), None, Vec::new()),
     };
     for path in &args.bolts {

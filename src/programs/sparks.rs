@@ -405,7 +405,6 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
                 self.glow = !self.glow;
                 true
             }
-            InputEvent::KeyUp(Key::G) => true,
             _ => false,
         }
     }

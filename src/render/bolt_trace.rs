@@ -100,8 +100,8 @@ pub struct BoltTracer {
 /// The bindings that are uniform buffers, not storage buffers: the parameters (0), the
 /// light pool (4) and the primitives (5). lavapipe reads a storage buffer one lane at a
 /// time with a bounds check per lane, even at an index every lane shares, and it reads
-/// a uniform buffer in straight-line code; the two uniform blocks took the paper's
-/// figure from 1121 to 755 million instructions (docs/PERFORMANCE.md).
+/// a uniform buffer in straight-line code (docs/PERFORMANCE.md has what the two
+/// uniform blocks saved).
 const UNIFORM_BINDINGS: [u32; 3] = [0, 4, 5];
 
 /// The most primitives the uniform block holds: 16 KiB, the least any Vulkan device

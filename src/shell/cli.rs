@@ -1,4 +1,4 @@
-//! The command line: the options every program shares (SPEC section 6), flattened
+//! The command line: the options every program shares (README.md, "The programs"), flattened
 //! with clap beside each program's own flags. Unknown flags are errors and `--help`
 //! lists both sets.
 

@@ -18,5 +18,5 @@ pub mod stdout;
 pub mod window;
 pub mod window_keys;
 
-pub use program::{InputContext, NoFlags, Program, Stage};
+pub use program::{InputContext, Modifiers, NoFlags, Program, Stage};
 pub use run::run;

@@ -30,13 +30,23 @@ impl Stage {
     }
 }
 
-/// What a program's `input` may look at: the camera of the current frame and the
-/// output's size in pixels (to turn a cursor position into a ray).
+/// The modifiers held, each in either spelling (Ctrl or Z, Shift or S, Alt or X).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Modifiers {
+    pub shift: bool,
+    pub ctrl: bool,
+    pub alt: bool,
+}
+
+/// What a program's `input` may look at: the camera of the current frame, the
+/// output's size in pixels (to turn a cursor position into a ray) and the modifiers
+/// held.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InputContext {
     pub camera: CameraView,
     pub width: u32,
     pub height: u32,
+    pub modifiers: Modifiers,
 }
 
 /// A program with no flags of its own.
@@ -81,7 +91,8 @@ pub trait Program: Sized {
     }
 
     /// Sees every input event before the camera controls; returns true when it used
-    /// the event, which the controls then do not see.
+    /// the event, which the controls then do not see. The release of a key whose
+    /// press it used is kept from the controls too.
     fn input(&mut self, _event: &InputEvent, _context: &InputContext) -> bool {
         false
     }

@@ -31,7 +31,21 @@ pub struct ValidationFailed {
 /// The program refused its parameters: exit code 2.
 #[derive(Debug, thiserror::Error)]
 #[error("{0:#}")]
-pub struct BadParameters(anyhow::Error);
+pub struct BadParameters(pub anyhow::Error);
+
+/// The exit status of a run of program `name` that ended with `result`: success also
+/// when stdout's reader went away; otherwise the error on stderr and its exit code.
+/// Every binary ends through here.
+pub fn finish(name: &str, result: anyhow::Result<()>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
+        Err(e) => {
+            crate::shell::stdout::note(format_args!("{name}: error: {e:#}"));
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
 
 /// Runs program `P` with the process's arguments.
 pub fn run<P: Program>() -> ExitCode {
@@ -49,14 +63,7 @@ pub fn run<P: Program>() -> ExitCode {
         })
         .and_then(|program| program.write_outputs().map(|()| program))
         .and_then(|program| run_program(program, &common));
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
-        Err(e) => {
-            crate::shell::stdout::note(format_args!("{name}: error: {e:#}"));
-            ExitCode::from(exit_code(&e))
-        }
-    }
+    finish(name, result)
 }
 
 /// With validation on, warnings of the libraries below (gpu-allocator's leak report

@@ -3,8 +3,10 @@
 //! the headless, benchmark and windowed runs.
 
 use crate::logic::camera::{CameraRig, CameraView, SphericalCamera};
-use crate::logic::input::{AppCommand, Controls, InputEvent, Script};
-use crate::shell::program::{InputContext, Program};
+use std::collections::BTreeSet;
+
+use crate::logic::input::{AppCommand, Controls, InputEvent, Key, Script};
+use crate::shell::program::{InputContext, Modifiers, Program};
 
 pub struct Session<P> {
     pub program: P,
@@ -16,6 +18,8 @@ pub struct Session<P> {
     start: f64,
     /// Seconds from the start already simulated.
     elapsed: Option<f64>,
+    /// Keys whose press the program used: their releases are its too.
+    taken: BTreeSet<Key>,
 }
 
 impl<P: Program> Session<P> {
@@ -28,6 +32,7 @@ impl<P: Program> Session<P> {
             script,
             start,
             elapsed: None,
+            taken: BTreeSet::new(),
         }
     }
 
@@ -54,17 +59,28 @@ impl<P: Program> Session<P> {
     }
 
     /// Applies an event at once: the program sees it first, the controls get it
-    /// when the program did not use it.
+    /// when the program did not use it (nor the press of the key it releases).
     pub fn handle(&mut self, event: InputEvent, width: u32, height: u32) -> Option<AppCommand> {
         let context = InputContext {
             camera: self.camera_view(width, height),
             width,
             height,
+            modifiers: Modifiers {
+                shift: self.controls.shift(),
+                ctrl: self.controls.ctrl(),
+                alt: self.controls.alt(),
+            },
         };
-        if self.program.input(&event, &context) {
-            return None;
+        let used = self.program.input(&event, &context);
+        match event {
+            InputEvent::KeyDown(key) if used => {
+                self.taken.insert(key);
+                None
+            }
+            InputEvent::KeyUp(key) if self.taken.remove(&key) => None,
+            _ if used => None,
+            _ => self.controls.handle(event),
         }
-        self.controls.handle(event)
     }
 
     pub fn camera_view(&self, width: u32, height: u32) -> CameraView {

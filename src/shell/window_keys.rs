@@ -8,48 +8,21 @@ use crate::logic::input::{Key, MouseButton};
 /// Pixels of a touchpad scroll that count as one wheel notch.
 const PIXELS_PER_NOTCH: f64 = 40.0;
 
-/// The interface key at a physical position (so letters work on any layout).
-pub fn key(physical: PhysicalKey) -> Option<Key> {
-    let PhysicalKey::Code(code) = physical else {
-        return None;
+macro_rules! from_winit {
+    ($($key:ident [$($code:ident),+],)+) => {
+        /// The interface key at a physical position (so letters work on any layout).
+        pub fn key(physical: PhysicalKey) -> Option<Key> {
+            let PhysicalKey::Code(code) = physical else {
+                return None;
+            };
+            match code {
+                $($(KeyCode::$code)|+ => Some(Key::$key),)+
+                _ => None,
+            }
+        }
     };
-    Some(match code {
-        KeyCode::Escape => Key::Escape,
-        KeyCode::KeyC => Key::C,
-        KeyCode::KeyO => Key::O,
-        KeyCode::KeyL => Key::L,
-        KeyCode::KeyK => Key::K,
-        KeyCode::KeyG => Key::G,
-        KeyCode::KeyJ => Key::J,
-        KeyCode::KeyR => Key::R,
-        KeyCode::KeyT => Key::T,
-        KeyCode::F1 => Key::F1,
-        KeyCode::F2 => Key::F2,
-        KeyCode::F3 => Key::F3,
-        KeyCode::F4 => Key::F4,
-        KeyCode::F12 => Key::F12,
-        KeyCode::ArrowLeft => Key::Left,
-        KeyCode::ArrowRight => Key::Right,
-        KeyCode::ArrowUp => Key::Up,
-        KeyCode::ArrowDown => Key::Down,
-        KeyCode::ControlLeft | KeyCode::ControlRight => Key::Ctrl,
-        KeyCode::ShiftLeft | KeyCode::ShiftRight => Key::Shift,
-        KeyCode::AltLeft | KeyCode::AltRight => Key::Alt,
-        KeyCode::KeyZ => Key::Z,
-        KeyCode::KeyS => Key::S,
-        KeyCode::KeyX => Key::X,
-        KeyCode::Equal | KeyCode::NumpadAdd => Key::Plus,
-        KeyCode::Minus | KeyCode::NumpadSubtract => Key::Minus,
-        KeyCode::PageUp => Key::PageUp,
-        KeyCode::PageDown => Key::PageDown,
-        KeyCode::Delete | KeyCode::Backspace => Key::Delete,
-        KeyCode::Tab => Key::Tab,
-        KeyCode::KeyU => Key::U,
-        KeyCode::F5 => Key::F5,
-        KeyCode::F9 => Key::F9,
-        _ => return None,
-    })
 }
+crate::logic::input::with_keys!(from_winit);
 
 pub fn button(button: WinitButton) -> Option<MouseButton> {
     match button {

@@ -2,6 +2,7 @@
 //! image comparison against committed references.
 #![allow(dead_code)]
 
+pub mod bin;
 pub mod compare;
 pub mod xvfb;
 

@@ -44,6 +44,8 @@
 pub mod branching;
 pub mod bspline;
 pub mod dbm;
+#[cfg(feature = "serde")]
+pub mod document;
 mod error;
 pub mod geometry;
 pub mod paper;

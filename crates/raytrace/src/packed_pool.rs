@@ -1,7 +1,7 @@
 //! The light pool in one 32-bit word a point: x and y in 11 bits and z in 10, steps
 //! across the pool's bounding box. The compute shader reads a pixel's pool points one
-//! lane at a time, a load for each word; one word instead of three floats made the
-//! paper's figure about 8% faster (docs/PERFORMANCE.md). The CPU renders from the
+//! lane at a time, a load for each word, so one word beats three floats
+//! (docs/PERFORMANCE.md has the figures). The CPU renders from the
 //! same unpacked points, so its image matches.
 
 use glam::{UVec3, Vec3};

@@ -27,7 +27,7 @@ pub enum AppCommand {
     FpsCap(bool),
 }
 
-/// The interface of SPEC section 2 as plain state: which keys and buttons are held,
+/// The interface of docs/CONTROLS.md as plain state: which keys and buttons are held,
 /// the two cameras, the view toggles. Events change it at once; held keys change it
 /// in `advance`, at a rate per second, so a run moves the same whatever its frame rate.
 #[derive(Clone, Debug)]

@@ -1,4 +1,4 @@
-//! Every row of SPEC section 2, as a table.
+//! Every row of docs/CONTROLS.md, as a table.
 
 use super::*;
 use crate::logic::camera::YawPitchRollCamera;

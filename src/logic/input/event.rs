@@ -1,120 +1,75 @@
 use std::fmt;
 
-/// The keys the interface knows (SPEC section 2), by their script names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Key {
-    Escape,
-    C,
-    O,
-    L,
-    K,
-    /// Programs' own keys: G the compute glow in ex5a to ex5c; J, R and T storm's
-    /// growth round, random balls and threshold.
-    G,
-    J,
-    R,
-    T,
-    F1,
-    F2,
-    F3,
-    F4,
-    F12,
-    Left,
-    Right,
-    Up,
-    Down,
-    Ctrl,
-    Shift,
-    Alt,
-    Z,
-    S,
-    X,
-    Plus,
-    Minus,
-    PageUp,
-    PageDown,
-    Delete,
-    Tab,
-    U,
-    F5,
-    F9,
+/// Every key the interface knows, written once: its variant (which is also its
+/// script name) and the physical keys (winit `KeyCode`s, by position, so letters work
+/// on any layout) that are it. `with_keys!(m)` hands the table to macro `m`: this
+/// module builds `Key` from it, the window's `window_keys` the mapping from winit.
+macro_rules! with_keys {
+    ($then:ident) => {
+        $then! {
+            Escape [Escape],
+            C [KeyC],
+            O [KeyO],
+            L [KeyL],
+            K [KeyK],
+            // Programs' own keys: G the compute glow in ex5a to ex5c; J, R and T
+            // storm's growth round, random balls and threshold.
+            G [KeyG],
+            J [KeyJ],
+            R [KeyR],
+            T [KeyT],
+            F1 [F1],
+            F2 [F2],
+            F3 [F3],
+            F4 [F4],
+            F12 [F12],
+            Left [ArrowLeft],
+            Right [ArrowRight],
+            Up [ArrowUp],
+            Down [ArrowDown],
+            Ctrl [ControlLeft, ControlRight],
+            Shift [ShiftLeft, ShiftRight],
+            Alt [AltLeft, AltRight],
+            Z [KeyZ],
+            S [KeyS],
+            X [KeyX],
+            Plus [Equal, NumpadAdd],
+            Minus [Minus, NumpadSubtract],
+            PageUp [PageUp],
+            PageDown [PageDown],
+            Delete [Delete, Backspace],
+            Tab [Tab],
+            U [KeyU],
+            F5 [F5],
+            F9 [F9],
+        }
+    };
 }
+pub(crate) use with_keys;
+
+macro_rules! define_keys {
+    ($($key:ident [$($code:ident),+],)+) => {
+        /// The keys the interface knows (docs/CONTROLS.md), by their script names.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Key {
+            $($key,)+
+        }
+
+        impl Key {
+            pub const ALL: [Key; [$(Key::$key,)+].len()] = [$(Key::$key,)+];
+
+            /// Its script name.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Key::$key => stringify!($key),)+
+                }
+            }
+        }
+    };
+}
+with_keys!(define_keys);
 
 impl Key {
-    pub const ALL: [Key; 33] = [
-        Key::Escape,
-        Key::C,
-        Key::O,
-        Key::L,
-        Key::K,
-        Key::G,
-        Key::J,
-        Key::R,
-        Key::T,
-        Key::F1,
-        Key::F2,
-        Key::F3,
-        Key::F4,
-        Key::F12,
-        Key::Left,
-        Key::Right,
-        Key::Up,
-        Key::Down,
-        Key::Ctrl,
-        Key::Shift,
-        Key::Alt,
-        Key::Z,
-        Key::S,
-        Key::X,
-        Key::Plus,
-        Key::Minus,
-        Key::PageUp,
-        Key::PageDown,
-        Key::Delete,
-        Key::Tab,
-        Key::U,
-        Key::F5,
-        Key::F9,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Key::Escape => "Escape",
-            Key::C => "C",
-            Key::O => "O",
-            Key::L => "L",
-            Key::K => "K",
-            Key::G => "G",
-            Key::J => "J",
-            Key::R => "R",
-            Key::T => "T",
-            Key::F1 => "F1",
-            Key::F2 => "F2",
-            Key::F3 => "F3",
-            Key::F4 => "F4",
-            Key::F12 => "F12",
-            Key::Left => "Left",
-            Key::Right => "Right",
-            Key::Up => "Up",
-            Key::Down => "Down",
-            Key::Ctrl => "Ctrl",
-            Key::Shift => "Shift",
-            Key::Alt => "Alt",
-            Key::Z => "Z",
-            Key::S => "S",
-            Key::X => "X",
-            Key::Plus => "Plus",
-            Key::Minus => "Minus",
-            Key::PageUp => "PageUp",
-            Key::PageDown => "PageDown",
-            Key::Delete => "Delete",
-            Key::Tab => "Tab",
-            Key::U => "U",
-            Key::F5 => "F5",
-            Key::F9 => "F9",
-        }
-    }
-
     /// The key of a script name (letters in either case).
     pub fn from_name(name: &str) -> Option<Key> {
         Key::ALL

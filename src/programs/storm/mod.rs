@@ -15,7 +15,7 @@ mod editor;
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clouds::{Changes, Cloud, CloudMesh, FieldFunction, GrowthParams, Metaball};
 use glam::{Mat4, Vec2, Vec3};
 
@@ -45,11 +45,18 @@ const CLOUD_WHITE: Material = Material::new(
     8.0,
 );
 
+/// What storm shows. The spline editor and the volumetric render come next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Mode {
+    /// Metaball clouds: load, grow, edit, save
+    Cloud,
+}
+
 #[derive(clap::Args, Clone, Debug, PartialEq)]
 pub struct StormFlags {
-    /// What storm shows: `cloud` (the only mode built so far)
-    #[arg(long, value_name = "MODE", default_value = "cloud")]
-    pub mode: String,
+    /// What storm shows (only the cloud mode is built so far)
+    #[arg(long, value_enum, default_value_t = Mode::Cloud)]
+    pub mode: Mode,
     /// A cloud file (JSON); repeatable [default: a built-in cumulus]
     #[arg(long = "cloud", value_name = "FILE")]
     pub clouds: Vec<PathBuf>,
@@ -139,7 +146,6 @@ pub struct Storm {
     parts: Vec<Vec<Option<MeshId>>>,
     /// Where F5 saves and F9 loads: the first cloud's file (the others number on).
     save_path: PathBuf,
-    shift: bool,
     cursor: Vec2,
     pressed_at: Option<Vec2>,
 }
@@ -278,7 +284,7 @@ impl Storm {
             InputEvent::KeyDown(Key::J) => done(editor.grow_round(GROWTH)),
             InputEvent::KeyDown(Key::R) => done(editor.add_random()),
             InputEvent::KeyDown(Key::T) => {
-                let step = if self.shift {
+                let step = if context.modifiers.shift {
                     1.0 / THRESHOLD_STEP
                 } else {
                     THRESHOLD_STEP
@@ -324,21 +330,7 @@ impl Storm {
                 self.editor.pick(origin, direction);
                 Ok(())
             }
-            InputEvent::KeyUp(
-                Key::J
-                | Key::R
-                | Key::T
-                | Key::Plus
-                | Key::Minus
-                | Key::Delete
-                | Key::U
-                | Key::Tab
-                | Key::PageUp
-                | Key::PageDown
-                | Key::F5
-                | Key::F9,
-            )
-            | InputEvent::Button {
+            InputEvent::Button {
                 button: MouseButton::Right,
                 pressed: false,
             } => Ok(()),
@@ -428,9 +420,7 @@ impl Program for Storm {
     const ABOUT: &'static str = "Metaball clouds grown by repeated marching cubes (cloud mode)";
 
     fn new(flags: StormFlags, seed: u64) -> anyhow::Result<Self> {
-        if flags.mode != "cloud" {
-            bail!("--mode {:?} is not built yet (known: cloud)", flags.mode);
-        }
+        let Mode::Cloud = flags.mode;
         let clouds: Vec<Cloud> = if flags.clouds.is_empty() {
             vec![default_cloud(seed)]
         } else {
@@ -491,7 +481,6 @@ impl Program for Storm {
                 .save
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("storm-cloud.json")),
-            shift: false,
             cursor: Vec2::ZERO,
             pressed_at: None,
         };
@@ -526,11 +515,6 @@ impl Program for Storm {
     }
 
     fn input(&mut self, event: &InputEvent, context: &InputContext) -> bool {
-        match event {
-            InputEvent::KeyDown(Key::Shift) => self.shift = true,
-            InputEvent::KeyUp(Key::Shift) => self.shift = false,
-            _ => {}
-        }
         self.track_click(event, context);
         let Some(result) = self.edit(event, context) else {
             return false;
