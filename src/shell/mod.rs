@@ -15,6 +15,7 @@ pub mod screenshot;
 pub mod session;
 pub mod signals;
 pub mod stdout;
+pub mod swapchain_output;
 pub mod window;
 pub mod window_keys;
 

@@ -9,10 +9,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use gpu::{
-    Acquired, Device, Frames, ImageHandle, ImageUse, PresentPreference, Semaphore, Surface,
-    Swapchain, ValidationLog, vk,
-};
+use gpu::{PresentPreference, Surface, ValidationLog, vk};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, WindowEvent};
@@ -25,12 +22,11 @@ use crate::shell::context;
 use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Output};
 use crate::shell::program::Program;
 use crate::shell::session::Session;
+use crate::shell::swapchain_output::SwapchainOutput;
 use crate::shell::{screenshot, signals, stdout, window_keys};
 
 const TITLE_INTERVAL: Duration = Duration::from_millis(500);
 const CAPPED_FRAME: Duration = Duration::from_nanos(1_000_000_000 / 60);
-/// The format asked of a window's swapchain (the surface may give another).
-const WINDOW_FORMAT: vk::Format = vk::Format::B8G8R8A8_SRGB;
 
 /// Runs `program` in a window until Escape, the window closes or `--frames` frames
 /// are presented.
@@ -183,7 +179,7 @@ impl<P: Program> App<'_, P> {
             &view,
             readback,
         )?;
-        if step.submitted.is_none() && state.output.swapchain.is_none() {
+        if step.submitted.is_none() && state.output.swapchain().is_none() {
             // Minimised: wait for a resize rather than spinning.
             std::thread::sleep(Duration::from_millis(10));
         }
@@ -330,92 +326,6 @@ impl TitleStats {
     }
 }
 
-/// A window's swapchain as the frame loop's output. `None` while the window has no
-/// area.
-struct SwapchainOutput {
-    swapchain: Option<Swapchain>,
-    surface: Surface,
-    device: Arc<Device>,
-    window: Arc<Window>,
-    present: PresentPreference,
-    needs_recreate: bool,
-    format: vk::Format,
-}
-
-impl SwapchainOutput {
-    fn extent(&self) -> vk::Extent2D {
-        let size = self.window.inner_size();
-        vk::Extent2D {
-            width: size.width,
-            height: size.height,
-        }
-    }
-
-    /// A new swapchain for the window's size; the device is idle.
-    fn recreate(&mut self) -> anyhow::Result<()> {
-        let swapchain = Swapchain::new(
-            &self.device,
-            &self.surface,
-            self.extent(),
-            self.present,
-            self.swapchain.as_ref(),
-        )?;
-        self.swapchain = swapchain;
-        if let Some(s) = &self.swapchain {
-            self.format = s.format();
-        }
-        Ok(())
-    }
-}
-
-impl Output for SwapchainOutput {
-    fn format(&self) -> vk::Format {
-        self.format
-    }
-
-    fn extent(&self) -> vk::Extent2D {
-        self.swapchain
-            .as_ref()
-            .map_or_else(|| SwapchainOutput::extent(self), Swapchain::extent)
-    }
-
-    fn final_use(&self) -> ImageUse {
-        ImageUse::Present
-    }
-
-    fn acquire(
-        &mut self,
-        _slot: usize,
-        acquired: &Semaphore,
-    ) -> anyhow::Result<Option<(u32, ImageHandle)>> {
-        let Some(swapchain) = &self.swapchain else {
-            return Ok(None);
-        };
-        match swapchain.acquire(acquired)? {
-            Acquired::Image { index, recreate } => {
-                self.needs_recreate |= recreate;
-                Ok(Some((index, swapchain.image(index))))
-            }
-            Acquired::OutOfDate => {
-                self.needs_recreate = true;
-                Ok(None)
-            }
-        }
-    }
-
-    fn submit(&mut self, frames: &mut Frames, index: u32) -> anyhow::Result<()> {
-        let swapchain = self
-            .swapchain
-            .as_ref()
-            .context("submitting with no swapchain")?;
-        frames.submit(true, Some(swapchain.render_finished(index)))?;
-        if swapchain.present(index)? {
-            self.needs_recreate = true;
-        }
-        Ok(())
-    }
-}
-
 /// Everything tied to the window. Fields drop in order: the frame loop (which waits
 /// for the GPU), then the swapchain before its surface, and the window last.
 struct WindowState<P: Program> {
@@ -435,16 +345,7 @@ impl<P: Program> WindowState<P> {
         let log = instance.validation_log().clone();
         let surface = Surface::new(&instance, window.as_ref())?;
         let device = context::create_device(&instance, Some(&surface), P::NAME, &P::REQUIREMENTS)?;
-        let mut output = SwapchainOutput {
-            swapchain: None,
-            surface,
-            device: device.clone(),
-            window: window.clone(),
-            present: PresentPreference::Fifo,
-            needs_recreate: false,
-            format: WINDOW_FORMAT,
-        };
-        output.recreate()?;
+        let output = SwapchainOutput::new(&device, surface, window.clone())?;
         let settings = context::Settings::choose(&device, None)?;
         stdout::note(format_args!("{}: {}", P::NAME, settings.describe(&device)));
         let extent = Output::extent(&output);
@@ -452,7 +353,7 @@ impl<P: Program> WindowState<P> {
             width: extent.width.max(1),
             height: extent.height.max(1),
         };
-        let frame_loop = FrameLoop::new(&device, program, output.format, extent, settings)?;
+        let frame_loop = FrameLoop::new(&device, program, output.format(), extent, settings)?;
         Ok(Self {
             frame_loop,
             output,
@@ -472,7 +373,7 @@ impl<P: Program> WindowState<P> {
         self.frame_loop.device().wait_idle()?;
         self.output.recreate()?;
         let mut more = Vec::new();
-        if let Some(swapchain) = &self.output.swapchain
+        if let Some(swapchain) = self.output.swapchain()
             && swapchain.extent() != self.frame_loop.extent()
         {
             more = self.frame_loop.resize(program, swapchain.extent())?;

@@ -2,7 +2,7 @@ use std::sync::Arc;
 
 use ash::{khr, vk};
 
-use crate::{Device, ImageHandle, Result, Semaphore, Surface};
+use crate::{Device, GpuError, ImageHandle, Result, Semaphore, Surface};
 
 /// The present modes a program asks for: vsync'd, or as fast as possible.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,13 +39,16 @@ impl Swapchain {
     /// Creates a swapchain of `wanted` size (the surface's own extent wins where it
     /// has one). Returns `None` for a zero-sized (minimised) window: wait, don't
     /// create. `old` is retired by the new swapchain; the caller waits for the
-    /// device to be idle before replacing it.
+    /// device to be idle before replacing it. With `keep`, the swapchain has that
+    /// format (what the caller's pipelines were built for) or is refused with the
+    /// reason; without it, an sRGB format is preferred.
     pub fn new(
         device: &Arc<Device>,
         surface: &Surface,
         wanted: vk::Extent2D,
         preference: PresentPreference,
         old: Option<&Swapchain>,
+        keep: Option<vk::Format>,
     ) -> Result<Option<Self>> {
         // SAFETY: plain queries.
         let (caps, formats, modes) = unsafe {
@@ -65,7 +68,7 @@ impl Swapchain {
         if extent.width == 0 || extent.height == 0 {
             return Ok(None);
         }
-        let format = choose_format(&formats);
+        let format = choose_format(&formats, keep)?;
         let present_mode = choose_present_mode(&modes, preference);
         let mut image_count = caps.min_image_count + 1;
         if caps.max_image_count > 0 {
@@ -200,9 +203,26 @@ fn choose_extent(caps: &vk::SurfaceCapabilitiesKHR, wanted: vk::Extent2D) -> vk:
     }
 }
 
-fn choose_format(formats: &[vk::SurfaceFormatKHR]) -> vk::SurfaceFormatKHR {
+fn choose_format(
+    formats: &[vk::SurfaceFormatKHR],
+    keep: Option<vk::Format>,
+) -> Result<vk::SurfaceFormatKHR> {
+    if let Some(kept) = keep {
+        return formats
+            .iter()
+            .find(|f| f.format == kept)
+            .copied()
+            .ok_or_else(|| {
+                GpuError::Invalid(format!(
+                    "the window's surface no longer offers {kept:?}, the format this \
+                     program's pipelines were built for (it offers {:?}); a swapchain \
+                     does not change format while running",
+                    formats.iter().map(|f| f.format).collect::<Vec<_>>()
+                ))
+            });
+    }
     let srgb = [vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB];
-    formats
+    Ok(formats
         .iter()
         .find(|f| srgb.contains(&f.format) && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR)
         .or_else(|| formats.first())
@@ -210,7 +230,7 @@ fn choose_format(formats: &[vk::SurfaceFormatKHR]) -> vk::SurfaceFormatKHR {
         .unwrap_or(vk::SurfaceFormatKHR {
             format: vk::Format::B8G8R8A8_SRGB,
             color_space: vk::ColorSpaceKHR::SRGB_NONLINEAR,
-        })
+        }))
 }
 
 fn choose_present_mode(
@@ -322,6 +342,36 @@ mod tests {
                 color_space: vk::ColorSpaceKHR::SRGB_NONLINEAR,
             },
         ];
-        assert_eq!(choose_format(&formats).format, vk::Format::B8G8R8A8_SRGB);
+        assert_eq!(
+            choose_format(&formats, None).unwrap().format,
+            vk::Format::B8G8R8A8_SRGB
+        );
+    }
+
+    /// A recreated swapchain keeps the format the frame loop's pipelines were built
+    /// for, or refuses with the reason: it never switches format under them.
+    #[test]
+    fn a_recreated_swapchain_keeps_its_format_or_refuses() {
+        let offered = |format| vk::SurfaceFormatKHR {
+            format,
+            color_space: vk::ColorSpaceKHR::SRGB_NONLINEAR,
+        };
+        let both = [
+            offered(vk::Format::B8G8R8A8_SRGB),
+            offered(vk::Format::B8G8R8A8_UNORM),
+        ];
+        let kept = choose_format(&both, Some(vk::Format::B8G8R8A8_UNORM)).unwrap();
+        assert_eq!(
+            kept.format,
+            vk::Format::B8G8R8A8_UNORM,
+            "not the preferred sRGB"
+        );
+        let only_srgb = [offered(vk::Format::B8G8R8A8_SRGB)];
+        let refused = choose_format(&only_srgb, Some(vk::Format::B8G8R8A8_UNORM)).unwrap_err();
+        assert!(
+            refused
+                .to_string()
+                .contains("no longer offers B8G8R8A8_UNORM")
+        );
     }
 }
