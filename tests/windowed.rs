@@ -242,6 +242,69 @@ fn keys_drag_wheel_resizes_minimise_and_screenshots_in_a_real_window() {
     app.quit(&x);
 }
 
+/// The overlay in a window: its corner panel is there, a drag that starts on it is
+/// the overlay's (the view does not turn), the same drag elsewhere turns the view,
+/// and H brings up the help.
+#[test]
+fn the_overlay_takes_what_lands_on_it_and_h_shows_the_help() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let mut app = start(&x, "windowed-overlay");
+    let w = app.window.clone();
+    let drag = |from: (u32, u32)| {
+        x.xdotool(&[
+            "mousemove",
+            "--window",
+            &w,
+            &from.0.to_string(),
+            &from.1.to_string(),
+        ])
+        .unwrap();
+        x.xdotool(&["mousedown", "1"]).unwrap();
+        for step in 1..=5 {
+            let to = (from.0 + 20 * step).to_string();
+            x.xdotool(&["mousemove", "--window", &w, &to, &from.1.to_string()])
+                .unwrap();
+        }
+        x.xdotool(&["mouseup", "1"]).unwrap();
+    };
+    let first = app.screenshot(&x);
+    // The panel's dark frame over the top-left corner, where the scene is lighter.
+    let dark = (20..120)
+        .flat_map(|x| (20..60).map(move |y| (x, y)))
+        .filter(|&(x, y)| first.get_pixel(x, y)[0] < 40)
+        .count();
+    assert!(dark > 2000, "the corner panel is drawn: {dark} dark pixels");
+
+    drag((60, 30));
+    let on_panel = app.screenshot(&x);
+    // Right of the corner panel: the towers and the plane.
+    let scene = |image: &RgbaImage| image::imageops::crop_imm(image, 260, 0, 380, 360).to_image();
+    assert!(
+        mean_difference(&scene(&on_panel), &scene(&first)) < 1.0,
+        "a drag on the panel does not turn the view"
+    );
+    drag((300, 250));
+    let elsewhere = app.screenshot(&x);
+    assert!(
+        mean_difference(&scene(&elsewhere), &scene(&on_panel)) > 3.0,
+        "the same drag on the scene does"
+    );
+
+    x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
+    x.xdotool(&["key", "h"]).unwrap();
+    let help = app.screenshot(&x);
+    let right = |image: &RgbaImage| image::imageops::crop_imm(image, 400, 0, 240, 150).to_image();
+    assert!(
+        mean_difference(&right(&help), &right(&elsewhere)) > 3.0,
+        "H shows the help on the right"
+    );
+    app.quit(&x);
+}
+
 #[test]
 fn a_resize_storm_leaves_a_working_window_and_no_growth() {
     if !support::vulkan_available() {

@@ -49,6 +49,10 @@ pub struct Common {
     /// and print frame-time statistics
     #[arg(long, conflicts_with = "headless")]
     pub benchmark: bool,
+    /// Draw the overlay (the corner panel; H its help) on headless frames too; a
+    /// window always draws it
+    #[arg(long, conflicts_with = "benchmark")]
+    pub ui: bool,
     /// Image or window size in pixels, at most 16384 a side
     #[arg(long, value_name = "WxH", default_value = "1280x720")]
     pub size: Size,
@@ -115,6 +119,7 @@ impl Default for Common {
         Self {
             headless: false,
             benchmark: false,
+            ui: false,
             size: Size {
                 width: 1280,
                 height: 720,

@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use gpu::{
-    Device, FRAMES_IN_FLIGHT, Frames, ImageHandle, ImageUse, PassTimer, Readback, RenderTargets,
-    Semaphore, vk,
+    Device, FRAMES_IN_FLIGHT, Frames, ImageHandle, ImageUse, Overlay, OverlayFrame, PassTimer,
+    Readback, RenderTargets, Semaphore, vk,
 };
 
 use crate::logic::camera::{CameraView, SphericalCamera};
@@ -86,6 +86,7 @@ struct SlotState {
 /// for the GPU: the program's passes first, the device last.
 pub struct FrameLoop<P: Program> {
     pub gpu: P::Gpu,
+    overlay: Option<Overlay>,
     targets: RenderTargets,
     timer: PassTimer,
     slots: Vec<SlotState>,
@@ -96,13 +97,15 @@ pub struct FrameLoop<P: Program> {
 }
 
 impl<P: Program> FrameLoop<P> {
-    /// Builds `program`'s passes for an output of `format` and `extent`.
+    /// Builds `program`'s passes for an output of `format` and `extent`, and the
+    /// overlay's renderer when `overlay`.
     pub fn new(
         device: &Arc<Device>,
         program: &P,
         format: vk::Format,
         extent: vk::Extent2D,
         settings: Settings,
+        overlay: bool,
     ) -> anyhow::Result<Self> {
         let setup = GpuSetup {
             device,
@@ -114,6 +117,7 @@ impl<P: Program> FrameLoop<P> {
         let gpu = program.build(&setup)?;
         Ok(Self {
             gpu,
+            overlay: overlay.then(|| Overlay::new(device, format)).transpose()?,
             targets: RenderTargets::new(device, extent, format, settings.samples)?,
             timer: PassTimer::new(device, MAX_TIMED_PASSES)?,
             slots: (0..FRAMES_IN_FLIGHT)
@@ -144,16 +148,23 @@ impl<P: Program> FrameLoop<P> {
         self.device.pending_releases()
     }
 
-    /// Records and submits one frame of `program` into `output`, read back to memory
-    /// when `readback`. Returns the frame's serial and the frame that last used this
-    /// slot, if any.
+    /// Records and submits one frame of `program` into `output`, with `ui` drawn
+    /// over it when the loop has an overlay, read back to memory when `readback`.
+    /// Returns the frame's serial and the frame that last used this slot, if any.
     pub fn frame(
         &mut self,
         program: &mut P,
         output: &mut impl Output,
         view: &FrameView,
         readback: bool,
+        mut ui: Option<&mut OverlayFrame>,
     ) -> anyhow::Result<Step> {
+        if let Some(ui) = ui.as_deref_mut() {
+            match self.overlay.as_mut() {
+                Some(overlay) => overlay.apply(ui)?,
+                None => ui.textures.clear(),
+            }
+        }
         let slot = self.frames.index();
         self.frames.wait()?;
         let finished = self.collect(slot)?;
@@ -186,6 +197,9 @@ impl<P: Program> FrameLoop<P> {
                 timer: &mut self.timer,
             };
             program.record(&mut self.gpu, &mut frame)?;
+            if let (Some(overlay), Some(ui)) = (self.overlay.as_mut(), ui.as_deref()) {
+                overlay.record(&recorder, image, ImageUse::ColorAttachment, ui)?;
+            }
             let last = output.final_use();
             match self.slots[slot].readback.as_ref().filter(|_| readback) {
                 Some(copy) => {

@@ -11,6 +11,7 @@ use crate::shell::cli::Common;
 use crate::shell::context::{self, Settings, Validation};
 use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Step};
 use crate::shell::offscreen::{OFFSCREEN_FORMAT, Offscreen};
+use crate::shell::overlay::{self, Status, Ui};
 use crate::shell::program::Program;
 use crate::shell::session::Session;
 use crate::shell::signals;
@@ -24,6 +25,8 @@ pub struct Headless<P: Program> {
     log: Arc<ValidationLog>,
     fps: f64,
     frames_started: u64,
+    /// The overlay, with `--ui`.
+    ui: Option<Ui>,
 }
 
 impl<P: Program> Headless<P> {
@@ -45,7 +48,14 @@ impl<P: Program> Headless<P> {
             width: common.width(),
             height: common.height(),
         };
-        let frame_loop = FrameLoop::new(&device, &program, OFFSCREEN_FORMAT, extent, settings)?;
+        let frame_loop = FrameLoop::new(
+            &device,
+            &program,
+            OFFSCREEN_FORMAT,
+            extent,
+            settings,
+            common.ui,
+        )?;
         Ok(Self {
             frame_loop,
             output: Offscreen::new(&device, extent)?,
@@ -53,6 +63,7 @@ impl<P: Program> Headless<P> {
             log,
             fps: common.fps,
             frames_started: 0,
+            ui: common.ui.then(Ui::new),
         })
     }
 
@@ -80,9 +91,29 @@ impl<P: Program> Headless<P> {
             light: self.session.light,
             view: self.session.controls.view,
         };
-        let step =
-            self.frame_loop
-                .frame(&mut self.session.program, &mut self.output, &view, readback)?;
+        let mut ui = match self.ui.as_mut() {
+            Some(ui) => {
+                if commands.contains(&AppCommand::ToggleHelp) {
+                    ui.toggle_help();
+                }
+                let status = Status {
+                    program: P::NAME,
+                    device: self.frame_loop.device().info().name.clone(),
+                    rate: format!("{:.1} FPS (simulated)", self.fps),
+                    camera: overlay::camera_line(self.session.controls.rig.name(), view.camera.eye),
+                };
+                let raw = overlay::headless_input(extent.width, extent.height, elapsed, self.fps);
+                Some(ui.frame(raw, &status, &mut self.session.program).0)
+            }
+            None => None,
+        };
+        let step = self.frame_loop.frame(
+            &mut self.session.program,
+            &mut self.output,
+            &view,
+            readback,
+            ui.as_mut(),
+        )?;
         Ok((commands, Some(step)))
     }
 

@@ -9,6 +9,7 @@ pub mod files;
 pub mod frame_loop;
 pub mod headless;
 pub mod offscreen;
+pub mod overlay;
 pub mod program;
 pub mod run;
 pub mod screenshot;

@@ -97,6 +97,9 @@ pub trait Program: Sized {
         false
     }
 
+    /// Adds the program's own panels to the overlay (windows, and headless `--ui`).
+    fn ui(&mut self, _ctx: &egui::Context) {}
+
     /// Moves the program to simulated time `time` (seconds from the start). All that
     /// is animated is a function of time and seed, never of the frame count.
     fn update(&mut self, _time: f64) {}

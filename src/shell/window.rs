@@ -20,6 +20,7 @@ use crate::logic::input::{AppCommand, InputEvent, Script};
 use crate::shell::cli::Common;
 use crate::shell::context;
 use crate::shell::frame_loop::{Finished, FrameLoop, FrameView, Output};
+use crate::shell::overlay::{self, Status, Ui};
 use crate::shell::program::Program;
 use crate::shell::session::Session;
 use crate::shell::swapchain_output::SwapchainOutput;
@@ -93,6 +94,11 @@ impl<P: Program> App<'_, P> {
             AppCommand::Screenshot => {
                 if let Some(state) = self.state.as_mut() {
                     state.screenshot_requested = true;
+                }
+            }
+            AppCommand::ToggleHelp => {
+                if let Some(state) = self.state.as_mut() {
+                    state.ui.toggle_help();
                 }
             }
             AppCommand::FpsCap(capped) => {
@@ -173,11 +179,25 @@ impl<P: Program> App<'_, P> {
             view: self.session.controls.view,
         };
         let readback = std::mem::take(&mut state.screenshot_requested);
+        let status = Status {
+            program: P::NAME,
+            device: state.frame_loop.device().info().name.clone(),
+            rate: if self.title.shown.is_empty() {
+                "measuring the frame rate".into()
+            } else {
+                self.title.shown.clone()
+            },
+            camera: overlay::camera_line(self.session.controls.rig.name(), view.camera.eye),
+        };
+        let raw = state.egui.take_egui_input(&state.window);
+        let (mut ui, platform) = state.ui.frame(raw, &status, &mut self.session.program);
+        state.egui.handle_platform_output(&state.window, platform);
         let step = state.frame_loop.frame(
             &mut self.session.program,
             &mut state.output,
             &view,
             readback,
+            Some(&mut ui),
         )?;
         if step.submitted.is_none() && state.output.swapchain().is_none() {
             // Minimised: wait for a resize rather than spinning.
@@ -194,6 +214,7 @@ impl<P: Program> App<'_, P> {
             if let Some(stats) = frame_time.and_then(|t| self.title.frame(t)) {
                 let camera = self.session.controls.rig.name();
                 window.set_title(&format!("{} | {camera} | {stats}", P::NAME));
+                self.title.shown = stats;
             }
             if self
                 .common
@@ -238,6 +259,8 @@ impl<P: Program> ApplicationHandler for App<'_, P> {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        // What the overlay takes (a click, drag or wheel on a panel) goes no further.
+        let taken = self.state.as_mut().is_some_and(|s| s.overlay_takes(&event));
         let input = match event {
             WindowEvent::CloseRequested => {
                 event_loop.exit();
@@ -284,6 +307,7 @@ impl<P: Program> ApplicationHandler for App<'_, P> {
             _ => None,
         };
         let (width, height) = self.size();
+        let input = input.filter(|_| !taken);
         if let Some(command) = input.and_then(|e| self.session.handle(e, width, height)) {
             self.command(event_loop, command);
         }
@@ -310,6 +334,8 @@ struct TitleStats {
     since: Option<Instant>,
     frames: u32,
     total: Duration,
+    /// The last figures shown (the overlay shows them too).
+    shown: String,
 }
 
 impl TitleStats {
@@ -330,6 +356,12 @@ impl TitleStats {
 /// for the GPU), then the swapchain before its surface, and the window last.
 struct WindowState<P: Program> {
     frame_loop: FrameLoop<P>,
+    ui: Ui,
+    egui: egui_winit::State,
+    /// The cursor in window pixels.
+    cursor: (f32, f32),
+    /// A button went down on the overlay: the drag is the overlay's until it is up.
+    overlay_drag: bool,
     output: SwapchainOutput,
     log: Arc<ValidationLog>,
     window: Arc<Window>,
@@ -353,14 +385,53 @@ impl<P: Program> WindowState<P> {
             width: extent.width.max(1),
             height: extent.height.max(1),
         };
-        let frame_loop = FrameLoop::new(&device, program, output.format(), extent, settings)?;
+        let frame_loop = FrameLoop::new(&device, program, output.format(), extent, settings, true)?;
+        let ui = Ui::new();
+        let egui = egui_winit::State::new(
+            ui.context().clone(),
+            egui::ViewportId::ROOT,
+            window.as_ref(),
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
         Ok(Self {
             frame_loop,
+            ui,
+            egui,
+            cursor: (-1.0, -1.0),
+            overlay_drag: false,
             output,
             log,
             window,
             screenshot_requested: false,
         })
+    }
+
+    /// Hands `event` to egui and says whether the overlay keeps it: keys egui takes
+    /// (a focused text field), pointer input that lands on a panel, and a drag that
+    /// began on one until its button is up. The pointer is judged against the panels
+    /// laid out last, not by egui's own answer, which lags behind the events that
+    /// arrive between two frames.
+    fn overlay_takes(&mut self, event: &WindowEvent) -> bool {
+        let consumed = self.egui.on_window_event(&self.window, event).consumed;
+        let over = self.ui.covers(self.cursor.0, self.cursor.1);
+        match event {
+            WindowEvent::CursorMoved { position, .. } => {
+                self.cursor = (position.x as f32, position.y as f32);
+                self.overlay_drag
+            }
+            WindowEvent::MouseInput { state, .. } => match state {
+                ElementState::Pressed => {
+                    self.overlay_drag = over;
+                    over
+                }
+                ElementState::Released => std::mem::take(&mut self.overlay_drag),
+            },
+            WindowEvent::MouseWheel { .. } => over,
+            WindowEvent::KeyboardInput { .. } => consumed,
+            _ => false,
+        }
     }
 
     /// Recreates the swapchain and the targets when a resize, F4 or a suboptimal or

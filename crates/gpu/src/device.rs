@@ -90,7 +90,7 @@ pub struct Device {
     pub(crate) raw: ash::Device,
     pub(crate) queue_family: u32,
     queue: Mutex<vk::Queue>,
-    allocator: ManuallyDrop<Mutex<Allocator>>,
+    allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     upload_pool: Mutex<vk::CommandPool>,
     /// Signalled with each submission's serial as it finishes.
     timeline: vk::Semaphore,
@@ -244,7 +244,7 @@ impl Device {
             raw,
             queue_family,
             queue: Mutex::new(queue),
-            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             upload_pool: Mutex::new(upload_pool),
             timeline,
             releases: Mutex::default(),
@@ -262,6 +262,17 @@ impl Device {
 
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
         self.allocator.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The allocator, shared with a renderer that allocates for itself (the
+    /// overlay's). Every holder also holds the device, so it goes first.
+    pub(crate) fn shared_allocator(&self) -> Arc<Mutex<Allocator>> {
+        Arc::clone(&self.allocator)
+    }
+
+    /// The upload command pool, locked (for renderers that upload for themselves).
+    pub(crate) fn upload_pool(&self) -> MutexGuard<'_, vk::CommandPool> {
+        self.upload_pool.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     pub(crate) fn queue(&self) -> MutexGuard<'_, vk::Queue> {

@@ -32,6 +32,7 @@ mod frames;
 mod image;
 mod image_use;
 mod instance;
+mod overlay;
 mod pipeline;
 mod query;
 mod readback;
@@ -58,6 +59,7 @@ pub use gpu_allocator::MemoryLocation;
 pub use image::{Image, ImageDesc, ImageDimension, ImageHandle};
 pub use image_use::ImageUse;
 pub use instance::{Instance, InstanceDesc};
+pub use overlay::{Overlay, OverlayFrame};
 pub use pipeline::{
     Blend, ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout, VertexAttribute,
 };

@@ -252,6 +252,36 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
+    /// Starts dynamic rendering straight into `output` (no MSAA, no depth), loading
+    /// what it holds (last in use `from`): for an overlay drawn over a finished frame.
+    pub fn begin_overlay(&self, output: ImageHandle, from: ImageUse) -> Result<()> {
+        self.outside_rendering("begin_overlay")?;
+        self.transition(output, from, ImageUse::ColorAttachment);
+        let colors = [vk::RenderingAttachmentInfo::default()
+            .image_view(output.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE)];
+        let area = vk::Rect2D {
+            offset: vk::Offset2D { x: 0, y: 0 },
+            extent: output.extent,
+        };
+        let info = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&colors);
+        // SAFETY: recording state outside rendering; the output was moved to colour
+        // attachment use above.
+        unsafe { self.device.raw.cmd_begin_rendering(self.cmd, &info) };
+        self.update(|s| s.rendering = true);
+        Ok(())
+    }
+
+    /// The command buffer, for a renderer that records its own draws (the overlay's).
+    pub(crate) fn raw(&self) -> vk::CommandBuffer {
+        self.cmd
+    }
+
     /// Limits the draws that follow, until the next `begin_rendering`, to `area`; an
     /// area outside the whole target is an error.
     pub fn set_scissor(&self, area: vk::Rect2D) -> Result<()> {

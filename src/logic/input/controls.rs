@@ -25,6 +25,8 @@ pub enum AppCommand {
     Screenshot,
     /// F4: the 60 FPS cap is now on (`true`) or off.
     FpsCap(bool),
+    /// H: the overlay's help on or off.
+    ToggleHelp,
 }
 
 /// The interface of docs/CONTROLS.md as plain state: which keys and buttons are held,
@@ -123,6 +125,7 @@ impl Controls {
         match key {
             Key::Escape => return Some(AppCommand::Quit),
             Key::F12 => return Some(AppCommand::Screenshot),
+            Key::H => return Some(AppCommand::ToggleHelp),
             Key::F4 => {
                 self.fps_cap = !self.fps_cap;
                 return Some(AppCommand::FpsCap(self.fps_cap));

@@ -42,6 +42,7 @@ macro_rules! with_keys {
             U [KeyU],
             F5 [F5],
             F9 [F9],
+            H [KeyH],
         }
     };
 }

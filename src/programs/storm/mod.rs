@@ -526,6 +526,40 @@ impl Program for Storm {
         true
     }
 
+    fn ui(&mut self, ctx: &egui::Context) {
+        let editor = &self.editor;
+        egui::Area::new(egui::Id::new("storm"))
+            .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(8.0, -8.0))
+            .movable(false)
+            .show(ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.strong("cloud mode");
+                    for (i, cloud) in editor.clouds().enumerate() {
+                        let mark = if i == editor.selected_cloud() {
+                            ">"
+                        } else {
+                            " "
+                        };
+                        ui.monospace(format!(
+                            "{mark} cloud {i}: {} balls, grid {}, threshold {:.3}",
+                            cloud.balls.len(),
+                            cloud.grid,
+                            cloud.threshold(),
+                        ));
+                    }
+                    let selected = match editor.selection() {
+                        Some(s) => format!("ball {} of cloud {} selected", s.ball, s.cloud),
+                        None => "no ball selected (right-click picks one)".into(),
+                    };
+                    ui.label(selected);
+                    ui.small(
+                        "J grow · R random ball · T/Shift+T threshold · click place · \
+                         +/- or wheel resize · Del · U undo · Tab next cloud · F5 save · F9 load",
+                    );
+                });
+            });
+    }
+
     fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         Ok(pass.record(frame, &self.scene)?)
     }
