@@ -273,3 +273,20 @@ fn the_device_is_chosen_by_index_or_name_and_a_bad_choice_exits_2() {
         );
     }
 }
+
+/// The loader's own note that VK_INSTANCE_LAYERS enabled the validation layer is not
+/// a validation message: a clean run still exits 0.
+#[test]
+fn layers_enabled_from_the_environment_are_not_a_validation_failure() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("instance-layers");
+    let out = bin::command("ex1")
+        .args(["--headless", "--size", "16x16", "--out"])
+        .arg(&dir)
+        .env("VK_INSTANCE_LAYERS", "VK_LAYER_KHRONOS_validation")
+        .output()
+        .unwrap();
+    bin::assert_success(&out);
+}

@@ -397,6 +397,22 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
 /// `--animate N` writes N frames of the bolt growing from its start to the still
 /// image, each with its `render_ms` line; with `--no-scene` no pixel ever darkens as
 /// segments are added. `--video` makes a video with ffmpeg, or says it cannot.
+/// raytrace checks the environment as every program does: a bad FRANKENLAB_MSAA or
+/// FRANKENLAB_DETAIL is bad input, before any work.
+#[test]
+fn a_bad_environment_value_is_refused_as_by_every_program() {
+    for (name, value) in [("FRANKENLAB_MSAA", "7"), ("FRANKENLAB_DETAIL", "bogus")] {
+        let out = support::bin::command("raytrace")
+            .args(["--scene", "paper", "--size", "8x8", "--out", "/dev/null"])
+            .env(name, value)
+            .output()
+            .unwrap();
+        let err = support::bin::stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{name}={value}: {err}");
+        assert!(err.contains(name), "{err}");
+    }
+}
+
 /// A bolt made by another tool: plain segments, with nothing but their ends (and a
 /// byte-order mark), render as the channel on black.
 #[test]

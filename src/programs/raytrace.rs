@@ -299,6 +299,8 @@ impl Renderer {
 
 /// Runs `raytrace` with `args`.
 pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
+    // The same environment checks as every other program, before any work.
+    context::check_environment()?;
     let (mut params, bolts) = prepare(args).map_err(BadParameters)?;
     if params.scene.is_none() {
         params.light_samples = 1;

@@ -130,9 +130,16 @@ fn messenger_create_info(
         .user_data(Arc::as_ptr(log) as *mut c_void)
 }
 
+/// The loader's own note that layers were enabled from the environment
+/// (`VK_INSTANCE_LAYERS`, `VK_LOADER_LAYERS_ENABLE`): general, not a validation finding.
+fn is_environment_note(types: vk::DebugUtilsMessageTypeFlagsEXT, message: &str) -> bool {
+    types == vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+        && (message.contains("VK_INSTANCE_LAYERS") || message.contains("VK_LOADER_LAYERS"))
+}
+
 unsafe extern "system" fn on_message(
     severity: vk::DebugUtilsMessageSeverityFlagsEXT,
-    _types: vk::DebugUtilsMessageTypeFlagsEXT,
+    types: vk::DebugUtilsMessageTypeFlagsEXT,
     data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
     user_data: *mut c_void,
 ) -> vk::Bool32 {
@@ -146,6 +153,10 @@ unsafe extern "system" fn on_message(
             .unwrap_or_default();
         (message, &*(user_data as *const ValidationLog))
     };
+    if is_environment_note(types, &message) {
+        eprintln!("vulkan loader note: {message}");
+        return vk::FALSE;
+    }
     let is_error = severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR);
     eprintln!(
         "vulkan validation {}: {message}",
@@ -164,5 +175,25 @@ impl Drop for Instance {
             }
             self.raw.destroy_instance(None);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_loaders_note_on_environment_layers_is_not_a_finding() {
+        let general = vk::DebugUtilsMessageTypeFlagsEXT::GENERAL;
+        let note = "Layer VK_LAYER_KHRONOS_validation enabled because VK_INSTANCE_LAYERS is set";
+        assert!(is_environment_note(general, note));
+        assert!(!is_environment_note(
+            vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION,
+            note
+        ));
+        assert!(!is_environment_note(
+            general,
+            "vkCreateDevice: something failed"
+        ));
     }
 }
