@@ -517,6 +517,27 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
+    /// A copy between `image` and `buffer`, rows `row_texels` apart: outside rendering,
+    /// the buffer holding the whole image and having `usage`.
+    fn check_image_copy(
+        &self,
+        image: ImageHandle,
+        buffer: &Buffer,
+        row_texels: u32,
+        usage: vk::BufferUsageFlags,
+        what: &str,
+    ) -> Result<()> {
+        self.outside_rendering(what)?;
+        let bytes = Self::image_bytes(image, row_texels)?;
+        if bytes > buffer.size() {
+            return invalid(format!(
+                "{what}: an image of {bytes} bytes and a buffer of {}",
+                buffer.size()
+            ));
+        }
+        Self::usage(buffer, usage, what)
+    }
+
     /// The bytes a copy between `image` and a buffer spans, rows `row_texels` apart.
     fn image_bytes(image: ImageHandle, row_texels: u32) -> Result<u64> {
         let texel = crate::image::texel_bytes(image.format)?;
@@ -539,16 +560,10 @@ impl<'a> Recorder<'a> {
         buffer: &Buffer,
         row_texels: u32,
     ) -> Result<()> {
-        self.outside_rendering("an image copy")?;
-        let bytes = Self::image_bytes(image, row_texels)?;
-        if bytes > buffer.size() {
-            return invalid(format!(
-                "an image of {bytes} bytes copied into a buffer of {}",
-                buffer.size()
-            ));
-        }
-        Self::usage(
+        self.check_image_copy(
+            image,
             buffer,
+            row_texels,
             vk::BufferUsageFlags::TRANSFER_DST,
             "an image readback",
         )?;
@@ -585,16 +600,10 @@ impl<'a> Recorder<'a> {
     /// Copies tightly packed texels from `buffer` into the whole of `image` (2-D or
     /// 3-D, colour) in `CopyDestination` use: uploads of textures and volumes.
     pub fn copy_buffer_to_image(&self, buffer: &Buffer, image: ImageHandle) -> Result<()> {
-        self.outside_rendering("an image upload")?;
-        let bytes = Self::image_bytes(image, image.extent3d.width)?;
-        if bytes > buffer.size() {
-            return invalid(format!(
-                "an image of {bytes} bytes filled from a buffer of {}",
-                buffer.size()
-            ));
-        }
-        Self::usage(
+        self.check_image_copy(
+            image,
             buffer,
+            image.extent3d.width,
             vk::BufferUsageFlags::TRANSFER_SRC,
             "an image upload",
         )?;
