@@ -167,6 +167,21 @@ fn raytrace_command(args: &[&str]) -> Output {
     support::bin::run("raytrace", args)
 }
 
+/// `bolt` alone on black at 64x64, seen from 7 units in front, written to `png`.
+fn render_bolt(bolt: &std::path::Path, png: &std::path::Path) -> Output {
+    raytrace_command(&[
+        "--bolt",
+        bolt.to_str().unwrap(),
+        "--no-scene",
+        "--size",
+        "64x64",
+        "--camera",
+        "0,0,7:0,0,0:0,1,0:45",
+        "--out",
+        png.to_str().unwrap(),
+    ])
+}
+
 /// `--shared-light` takes 4 samples a pixel unless told otherwise, on the GPU as on the
 /// CPU.
 #[test]
@@ -272,17 +287,7 @@ fn bolt_files_from_bolt_render_and_bad_input_writes_nothing() {
         .unwrap();
     std::fs::write(&bolt, &printed.stdout).unwrap();
     let out_path = dir.join("bolt.png");
-    let out = raytrace_command(&[
-        "--bolt",
-        bolt.to_str().unwrap(),
-        "--no-scene",
-        "--size",
-        "64x64",
-        "--camera",
-        "0,0,7:0,0,0:0,1,0:45",
-        "--out",
-        out_path.to_str().unwrap(),
-    ]);
+    let out = render_bolt(&bolt, &out_path);
     support::bin::assert_success(&out);
     assert!(out_path.exists());
 
@@ -429,17 +434,7 @@ fn a_file_of_plain_segments_renders() {
     )
     .unwrap();
     let png = dir.join("plain.png");
-    let out = raytrace_command(&[
-        "--bolt",
-        bolt.to_str().unwrap(),
-        "--no-scene",
-        "--size",
-        "64x64",
-        "--camera",
-        "0,0,7:0,0,0:0,1,0:45",
-        "--out",
-        png.to_str().unwrap(),
-    ]);
+    let out = render_bolt(&bolt, &png);
     support::bin::assert_success(&out);
     let image = image::open(&png).unwrap().to_rgb8();
     let lit = image.pixels().filter(|p| p[0] > 128).count();

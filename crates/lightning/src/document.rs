@@ -79,7 +79,7 @@ impl From<Segment> for FileSegment {
 #[derive(Debug, thiserror::Error)]
 pub enum DocumentError {
     #[error("not a bolt file (JSON with a \"segments\" list of {{\"start\", \"end\"}}): {0}")]
-    Json(#[from] serde_json::Error),
+    Json(serde_json::Error),
     #[error("segment {index} has a number that is not finite, or past {MAX_COORDINATE:e}")]
     Coordinate { index: usize },
     #[error("segment {index} has a radius of {radius}, which is not finite or not more than 0")]
@@ -105,7 +105,9 @@ impl BoltDocument {
 
     /// Parses and checks a bolt file's text (a UTF-8 byte-order mark is skipped).
     pub fn parse(text: &str) -> Result<Self, DocumentError> {
-        let document: Self = serde_json::from_str(text.trim_start_matches('\u{feff}'))?;
+        // The serde error is part of the message, not a source: shown once.
+        let document: Self = serde_json::from_str(text.trim_start_matches('\u{feff}'))
+            .map_err(DocumentError::Json)?;
         document.check()?;
         Ok(document)
     }
