@@ -465,8 +465,9 @@ fn frame_buffers_grow_and_dropped_resources_wait_for_their_frames() {
             r.copy_buffer(buffer, &copy, bytes).unwrap();
         }
         drop(copy);
-        frames.submit(false, None).unwrap();
+        // Counted before the submission: after it, lavapipe may be done at once.
         most_pending = most_pending.max(device.pending_releases());
+        frames.submit(false, None).unwrap();
     }
     // Each buffer is two objects (the buffer and its memory); the frame buffers that
     // grew wait too.
