@@ -360,6 +360,22 @@ impl Device {
         Ok(())
     }
 
+    /// Waits until every submission made so far has signalled the timeline (a fence
+    /// may be seen signalled a moment before its batch's semaphore), then destroys
+    /// what they were the last to use.
+    pub(crate) fn finish_submitted(&self) -> Result<()> {
+        let serial = self.releases().submitted_serial();
+        let semaphores = [self.timeline];
+        let values = [serial];
+        let wait = vk::SemaphoreWaitInfo::default()
+            .semaphores(&semaphores)
+            .values(&values);
+        // SAFETY: the timeline semaphore belongs to this device; every serial up to
+        // `serial` was submitted, so the wait ends.
+        unsafe { self.raw.wait_semaphores(&wait, u64::MAX)? };
+        self.collect()
+    }
+
     /// Released objects not yet destroyed.
     pub fn pending_releases(&self) -> usize {
         self.releases().len()

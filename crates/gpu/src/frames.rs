@@ -173,7 +173,7 @@ impl Frames {
     /// and destroys what the finished frames were the last to use.
     pub fn wait_all(&mut self) -> Result<()> {
         self.slots.iter().try_for_each(|s| s.fence.wait())?;
-        self.device.collect()
+        self.device.finish_submitted()
     }
 }
 
