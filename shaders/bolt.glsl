@@ -1,13 +1,8 @@
 // The lightning paper's per-segment terms, shared by raytrace.comp and spark_glow.comp
 // (crates/raytrace/src/formulas.rs has the same on the CPU).
 
-const float GLOW_PEAK = 0.08;
-const float MIN_GLOW_WIDTH = 0.08;
-
-struct Segment {
-    vec4 a; // w: radius w
-    vec4 b; // w: reach, beyond which the segment adds nothing
-};
+// GLOW_PEAK, MIN_GLOW_WIDTH and `Segment` (a.w: the radius w; b.w: the reach).
+#include "interface/common.glsl"
 
 // Distance between the ray o + t d (t >= 0) and the segment a..b; .y is t. Written
 // with selects (`mix` on a bool picks, it does not blend) rather than branches: on a

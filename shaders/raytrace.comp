@@ -8,44 +8,25 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_vote : require
 #include "bolt.glsl"
+#include "interface/raytrace.glsl"
+#include "hash.glsl"
+#include "intersect.glsl"
+#include "tone.glsl"
 
 // A workgroup per 16 x 16 tile, of 8 x 8 invocations that each shade a 2 x 2 quad of
 // its pixels: every segment the tile stages in shared memory is then read once for
 // four pixels (lavapipe reads shared memory one lane at a time, and those reads were
 // most of the channel and glow's cost), and with SHARED_LIGHT the quad's pixels share
 // their light estimates (crates/raytrace/src/quad.rs).
-const uint TILE = 16u; // raytrace::TILE
 layout(local_size_x = TILE / 2u, local_size_y = TILE / 2u) in;
 
-const uint BRUTE_FORCE = 1u;
-const uint SCENE = 2u;
-const uint SRGB = 4u;
-const uint EXPOSURE = 8u;
-// This dispatch's tiles hold no segment: the segment loop is left out (lavapipe would
-// run it once, masked, for each of them).
-const uint NO_SEGMENTS = 16u;
-const uint SHARED_LIGHT = 32u;
-// This dispatch's tiles see no primitive and hold no segment (crates/raytrace
-// seen_tiles.rs): their pixels are black, stored without shading them.
-const uint EMPTY = 64u;
-const float EPSILON = 1e-3;
-
-struct Params {
-    vec4 eye;            // w: unused
-    vec4 forward;        // w: tan(fovy / 2)
-    vec4 right;          // w: aspect
-    vec4 up;
-    vec4 channel_color;
-    vec4 glow_color;
-    vec4 light_color;    // w: light power
-    vec4 ambient;        // w: total bolt length
-    uvec4 size;          // width, height, tiles_x, segment count
-    uvec4 counts;        // x: bands, y: light samples, z: seed
-    vec4 tone;           // x: exposure, y: 1 / light samples
-    vec4 pool_origin;    // the packed pool's origin and step (crates/raytrace
-    vec4 pool_step;      // packed_pool.rs)
-};
-layout(set = 0, binding = 0) uniform Given { Params given; };
+// TILE, the flags (BRUTE_FORCE, SCENE, SRGB, EXPOSURE; NO_SEGMENTS: this dispatch's
+// tiles hold no segment, so the segment loop is left out, as lavapipe would run it
+// once, masked, for each; SHARED_LIGHT; EMPTY: this dispatch's tiles see no primitive
+// and hold no segment (crates/raytrace seen_tiles.rs), so their pixels are stored
+// black without shading them), POOL, EPSILON, `Params`, `Primitive` and the binding
+// numbers come from shaders/interface.rs, as src/render/bolt_trace.rs sees them.
+layout(set = 0, binding = PARAMS_BINDING) uniform Given { Params given; };
 // The parameters, copied once at the top of `main` (as the primitives are, below).
 Params p;
 
@@ -58,12 +39,12 @@ layout(constant_id = 2) const uint BOXES = 0u;
 // constant too, as lavapipe runs both sides of a branch on a uniform value.
 layout(constant_id = 3) const uint FLAGS = 0u;
 
-layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
+layout(set = 0, binding = SEGMENTS_BINDING) readonly buffer Segments { Segment segments[]; };
 // The segments that can reach each band of TILE x 2 pixels (a row of the workgroup's
 // invocations), then those of each tile: a band's list is `indices[offsets[b] ..
 // offsets[b + 1]]`, tile t's at b = the band count + t (crates/raytrace tiles.rs).
-layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
-layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
+layout(set = 0, binding = OFFSETS_BINDING) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = INDICES_BINDING) readonly buffer Indices { uint indices[]; };
 // POOL points drawn along the bolt in proportion to length, in k-d order
 // (crates/raytrace/light.rs, kd_order.rs), in a uniform block (lavapipe reads a
 // storage buffer one lane at a time, even at an index every lane shares:
@@ -71,30 +52,24 @@ layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
 // across the pool's box (crates/raytrace/packed_pool.rs). A
 // pixel's points differ from lane to lane, so each word is a load a lane: one word
 // instead of three floats cut the sample loop from 246 to 211 instructions.
-const uint POOL = 1024u;
-layout(set = 0, binding = 4) uniform Pool { uvec4 pool[POOL / 4u]; };
+layout(set = 0, binding = LIGHT_POOL_BINDING) uniform Pool { uvec4 pool[POOL / 4u]; };
 
 vec3 pool_point(uint i) {
     uint w = pool[i >> 2u][i & 3u];
     return p.pool_origin.xyz + p.pool_step.xyz * vec3(uvec3(w & 2047u, (w >> 11u) & 2047u, w >> 22u));
 }
-struct Primitive {
-    vec4 a;      // sphere: centre, radius; plane: normal, offset; box: min
-    vec4 b;      // box: max
-    vec4 albedo; // w: 0 sphere, 1 plane, 2 box
-};
 // In a uniform block: lavapipe reads a storage buffer one lane at a time, even where
 // every lane reads the same primitive (src/render/bolt_trace.rs). One more entry than
 // primitives: a GLSL array cannot be empty.
 const uint PRIMITIVES = SPHERES + PLANES + BOXES;
-layout(set = 0, binding = 5) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
+layout(set = 0, binding = PRIMITIVES_BINDING) uniform Primitives { Primitive primitives[PRIMITIVES + 1u]; };
 // The tiles in dispatch order, those with segments first. A dispatch shades `count`
 // of them from `first` on, in rows of gl_NumWorkGroups.x workgroups (one row up to
 // 65535 tiles, the least a device allows a dimension); the spare workgroups of the
 // last row store nothing.
-layout(set = 0, binding = 6) readonly buffer Order { uint order[]; };
+layout(set = 0, binding = ORDER_BINDING) readonly buffer Order { uint order[]; };
 layout(push_constant) uniform Dispatch { uint first; uint count; } dispatch;
-layout(set = 0, binding = 7) writeonly buffer Pixels { uint pixels[]; };
+layout(set = 0, binding = PIXELS_BINDING) writeonly buffer Pixels { uint pixels[]; };
 
 // The primitives, copied once per invocation at the top of `main`: lavapipe reads a
 // buffer once for all lanes only in straight-line code at a constant index, and one
@@ -109,60 +84,6 @@ vec3 primitive_albedo[PRIMITIVES + 1u];
 // lavapipe's 8 subgroups of 8 lanes, 256 on a GPU's 2 of 32): 16 KiB.
 const uint STAGED = 512u;
 shared Segment staged[STAGED];
-
-uint hash(uint v) {
-    uint state = v * 747796405u + 2891336453u;
-    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
-
-float unit_float(uint h) {
-    return float(h >> 8u) * (1.0 / 16777216.0);
-}
-
-// Nearest t > EPSILON on a primitive, and the outward normal there; t < 0 for none.
-vec4 intersect_sphere(vec4 s, vec3 o, vec3 d) {
-    vec3 oc = o - s.xyz;
-    float b = dot(oc, d);
-    float c = dot(oc, oc) - s.w * s.w;
-    float disc = b * b - c;
-    float root = sqrt(max(disc, 0.0));
-    float t = -b - root > EPSILON ? -b - root : -b + root;
-    return disc < 0.0 || t <= EPSILON ? vec4(-1.0) : vec4((o + d * t - s.xyz) / s.w, t);
-}
-
-vec4 intersect_plane(vec4 q, vec3 o, vec3 d) {
-    float denom = dot(q.xyz, d);
-    float t = (q.w - dot(q.xyz, o)) / denom;
-    return abs(denom) < 1e-9 || !(t > EPSILON) ? vec4(-1.0) : vec4(q.xyz, t);
-}
-
-vec4 intersect_box(vec3 lo, vec3 hi, vec3 o, vec3 d) {
-    vec3 inv = 1.0 / d;
-    vec3 t0 = (lo - o) * inv;
-    vec3 t1 = (hi - o) * inv;
-    vec3 near = min(t0, t1);
-    vec3 far = max(t0, t1);
-    float t_near = max(max(near.x, near.y), near.z);
-    float t_far = min(min(far.x, far.y), far.z);
-    if (t_near > t_far || t_far <= EPSILON) {
-        return vec4(-1.0);
-    }
-    float t = t_near > EPSILON ? t_near : t_far;
-    vec3 centre = (lo + hi) * 0.5;
-    vec3 half_size = max((hi - lo) * 0.5, vec3(1e-9));
-    vec3 local = (o + d * t - centre) / half_size;
-    vec3 m = abs(local);
-    vec3 n;
-    if (m.x >= m.y && m.x >= m.z) {
-        n = vec3(sign(local.x), 0.0, 0.0);
-    } else if (m.y >= m.z) {
-        n = vec3(0.0, sign(local.y), 0.0);
-    } else {
-        n = vec3(0.0, 0.0, sign(local.z));
-    }
-    return vec4(n, t);
-}
 
 // The primitives as seen from a shaded point `from`: the terms of the shadow tests that
 // do not change from one light sample to the next (lavapipe does not hoist them out of
@@ -290,10 +211,6 @@ void light_step(uint q, uint k, bool lit) {
     light[q].sum += lit && c > 0.0 && !blocked ? c / (1.0 + d2) : 0.0;
 }
 
-float srgb(float c) {
-    return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-}
-
 // What one pixel needs through the shader: where it is, its ray, the scene's hit
 // along it (limit is infinite for none: the primitive it hit, its normal and albedo)
 // and the channel and glow summed so far.
@@ -391,8 +308,7 @@ void finish(Pixel px, float mean) {
         colour += px.albedo * (p.ambient.xyz + p.light_color.xyz * energy);
     }
     if ((FLAGS & EXPOSURE) != 0u) {
-        vec3 v = max(colour * p.tone.x, vec3(0.0));
-        colour = (v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14);
+        colour = filmic(colour * p.tone.x);
     }
     colour = clamp(colour, vec3(0.0), vec3(1.0));
     if ((FLAGS & SRGB) != 0u) {

@@ -2,33 +2,32 @@
 // frame's camera, summed over the segments binned into the workgroup's 16 x 16 tile,
 // stopped at the raster depth (a segment behind a surface adds nothing), written as
 // linear colour into a storage image that a full-screen pass adds to the frame. Only
-// the tiles a segment can reach are dispatched; the image is cleared to black first.
+// the tiles of the bolt's span are dispatched, and those no segment reaches store black.
 // Included by spark_glow.comp and, with MULTISAMPLED defined, spark_glow_ms.comp.
 #extension GL_GOOGLE_include_directive : require
 #include "bolt.glsl"
+// `GlowUniforms`, TILE and the binding numbers (shaders/interface.rs).
+#include "interface/spark_glow.glsl"
 
-layout(local_size_x = 16, local_size_y = 16) in;
+layout(local_size_x = TILE, local_size_y = TILE) in;
 
-layout(set = 0, binding = 0) uniform Glow {
-    mat4 inverse_view_proj;
-    vec4 eye;
-    vec4 channel_color;
-    vec4 glow_color;
-    uvec4 size; // width, height, tiles_x, segment count
-} g;
-layout(set = 0, binding = 1) readonly buffer Segments { Segment segments[]; };
-layout(set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
-layout(set = 0, binding = 3) readonly buffer Indices { uint indices[]; };
+// g.size: the width, height, tiles across and the segment count.
+layout(set = 0, binding = UNIFORMS_BINDING) uniform Glow { GlowUniforms g; };
+layout(set = 0, binding = SEGMENTS_BINDING) readonly buffer Segments { Segment segments[]; };
+layout(set = 0, binding = OFFSETS_BINDING) readonly buffer Offsets { uint offsets[]; };
+layout(set = 0, binding = INDICES_BINDING) readonly buffer Indices { uint indices[]; };
 #ifdef MULTISAMPLED
-layout(set = 0, binding = 4) uniform sampler2DMS depth_image;
+layout(set = 0, binding = DEPTH_BINDING) uniform sampler2DMS depth_image;
 #else
-layout(set = 0, binding = 4) uniform sampler2D depth_image;
+layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 #endif
-layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D glow_image;
-// The tiles that hold a segment: one workgroup each (the image is cleared elsewhere).
-layout(set = 0, binding = 6) readonly buffer Active { uint active_tiles[]; };
+layout(set = 0, binding = GLOW_BINDING, rgba16f) uniform writeonly image2D glow_image;
+// The tiles of the bolt's span: one workgroup each (those no segment reaches store
+// black, so the image needs no clearing).
+layout(set = 0, binding = ACTIVE_BINDING) readonly buffer Active { uint active_tiles[]; };
 
-shared Segment staged[256];
+const uint STAGED = TILE * TILE;
+shared Segment staged[STAGED];
 
 vec3 world(vec2 ndc, float depth) {
     vec4 p = g.inverse_view_proj * vec4(ndc, depth, 1.0);
@@ -37,7 +36,7 @@ vec3 world(vec2 ndc, float depth) {
 
 void main() {
     uint tile = active_tiles[gl_WorkGroupID.x];
-    uvec2 pixel = uvec2(tile % g.size.z, tile / g.size.z) * 16u + gl_LocalInvocationID.xy;
+    uvec2 pixel = uvec2(tile % g.size.z, tile / g.size.z) * TILE + gl_LocalInvocationID.xy;
     bool inside = pixel.x < g.size.x && pixel.y < g.size.y;
     uint begin = offsets[tile];
     uint end = offsets[tile + 1u];
@@ -60,13 +59,13 @@ void main() {
         }
     }
     vec2 sum = vec2(0.0);
-    for (uint base = begin; base < end; base += 256u) {
+    for (uint base = begin; base < end; base += STAGED) {
         uint k = base + gl_LocalInvocationIndex;
         if (k < end) {
             staged[gl_LocalInvocationIndex] = segments[indices[k]];
         }
         barrier();
-        uint n = min(256u, end - base);
+        uint n = min(STAGED, end - base);
         if (inside) {
             for (uint m = 0u; m < n; m++) {
                 sum += channel_glow(staged[m], o, d, limit);

@@ -12,10 +12,11 @@ use std::sync::Arc;
 use frankenlab::render::shaders;
 use frankenlab::shell::context::{self, Validation};
 use gpu::{
-    Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, FrameBuffer,
-    Frames, GpuError, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp,
-    MemoryLocation, PassTimer, PipelineLayout, Readback, RenderTargets, Requirements, Sampler,
-    SamplerDesc, ShaderModule, ValidationLog, vk,
+    Access, Binding, Buffer, ComputePass, ComputePipeline, DescriptorKind, DescriptorPool,
+    DescriptorSetLayout, Device, FrameBuffer, Frames, GpuError, GraphicsPipeline,
+    GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp, MemoryLocation, PassTimer,
+    PipelineLayout, Readback, RenderTargets, Requirements, Resource, Sampler, SamplerDesc,
+    ShaderModule, ValidationLog, vk,
 };
 
 struct Gpu {
@@ -61,47 +62,32 @@ impl Gpu {
 
 const COUNT: u32 = 256;
 
-/// The fill shader's pipeline over one storage buffer.
+/// The fill shader's binding: one storage buffer.
+const FILL_TABLE: &[Binding] = &[Binding {
+    name: "VALUES",
+    number: 0,
+    kind: DescriptorKind::StorageBuffer,
+}];
+
+/// The fill shader's pipeline over one storage buffer, on the compute-pass skeleton.
 struct Fill {
+    pass: ComputePass,
     pipeline: ComputePipeline,
-    layout: PipelineLayout,
-    set: gpu::DescriptorSet,
-    _pool: DescriptorPool,
-    _set_layout: DescriptorSetLayout,
 }
 
 impl Fill {
     fn new(device: &Arc<Device>, buffer: &Buffer) -> Self {
-        let set_layout = DescriptorSetLayout::new(
-            device,
-            &[(
-                0,
-                vk::DescriptorType::STORAGE_BUFFER,
-                vk::ShaderStageFlags::COMPUTE,
-            )],
-        )
-        .unwrap();
-        let pool =
-            DescriptorPool::new(device, 1, &[(vk::DescriptorType::STORAGE_BUFFER, 1)]).unwrap();
-        let set = pool.allocate(&set_layout).unwrap();
-        pool.write_buffer(set, 0, vk::DescriptorType::STORAGE_BUFFER, buffer);
-        let layout =
-            PipelineLayout::new(device, &[&set_layout], 12, vk::ShaderStageFlags::COMPUTE).unwrap();
+        let pass = ComputePass::new(device, FILL_TABLE, 1, 12).unwrap();
+        pass.sets().write(0, 0, Resource::Buffer(buffer)).unwrap();
         let shader = ShaderModule::new(device, shaders::CHECK_FILL_COMP).unwrap();
-        Self {
-            pipeline: ComputePipeline::new(device, &layout, &shader).unwrap(),
-            layout,
-            set,
-            _pool: pool,
-            _set_layout: set_layout,
-        }
+        let pipeline = pass.pipeline(&shader, &[]).unwrap();
+        Self { pass, pipeline }
     }
 
     fn dispatch(&self, r: &gpu::Recorder<'_>, mode: u32) -> gpu::Result<()> {
-        r.bind_compute_pipeline(&self.pipeline);
-        r.bind_compute_set(&self.layout, 0, self.set);
-        r.push_constants(&self.layout, &[COUNT, 3, mode])?;
-        r.dispatch(COUNT / 64, 1, 1)
+        let groups = [COUNT / 64, 1, 1];
+        self.pass
+            .dispatch(r, &self.pipeline, 0, &[COUNT, 3, mode], groups)
     }
 }
 
@@ -599,7 +585,9 @@ fn recorder_misuse_is_an_error_not_a_command() {
             let dispatch = r.dispatch(1, 1, 1).unwrap_err();
             assert!(message(dispatch).contains("no compute pipeline"));
 
-            let push = r.push_constants(&fill.layout, &[0u32; 4]).unwrap_err();
+            let push = r
+                .push_constants(fill.pass.layout(), &[0u32; 4])
+                .unwrap_err();
             assert!(message(push).contains("16 bytes of push constants"));
 
             if let Some(q) = &queries {
@@ -696,6 +684,111 @@ fn named_passes_are_timed_in_order() {
         .collect();
     assert_eq!(names, ["first", "second"]);
     drop((frames, fill, values, timer));
+    gpu.assert_silent();
+}
+
+/// A binding table builds the pass's layout, and every write is checked against it:
+/// the wrong kind, usage, binding number or set is an error, and nothing is written.
+#[test]
+fn a_compute_pass_checks_every_write_against_its_table() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    const TABLE: &[Binding] = &[
+        Binding {
+            name: "VALUES",
+            number: 0,
+            kind: DescriptorKind::StorageBuffer,
+        },
+        Binding {
+            name: "PARAMS",
+            number: 1,
+            kind: DescriptorKind::UniformBuffer,
+        },
+        Binding {
+            name: "OUT",
+            number: 2,
+            kind: DescriptorKind::StorageImage,
+        },
+    ];
+    let pass = ComputePass::new(device, TABLE, 2, 12).unwrap();
+    let values = storage_buffer(device);
+    let uniform = host_buffer(device, 64, vk::BufferUsageFlags::UNIFORM_BUFFER);
+    let sampled_only = image_2d(device, "sampled only", 4, vk::ImageUsageFlags::SAMPLED);
+    let sets = pass.sets();
+    let refused = [
+        sets.write(0, 0, Resource::Buffer(&uniform)),
+        sets.write(0, 1, Resource::Buffer(&values)),
+        sets.write(0, 2, Resource::Buffer(&values)),
+        sets.write(0, 2, Resource::StorageImage(sampled_only.handle())),
+        sets.write(0, 7, Resource::Buffer(&values)),
+        sets.write(2, 0, Resource::Buffer(&values)),
+    ];
+    for result in refused {
+        assert!(matches!(result, Err(GpuError::Invalid(_))), "{result:?}");
+    }
+    sets.write(1, 0, Resource::Buffer(&values)).unwrap();
+    sets.write(1, 1, Resource::Buffer(&uniform)).unwrap();
+    let twice = [TABLE[0], TABLE[0]];
+    let twice: &'static [Binding] = Box::leak(Box::new(twice));
+    assert!(ComputePass::new(device, twice, 1, 0).is_err());
+
+    // The pass dispatches with set 1 (binding 2 is never read by the shader).
+    let shader = ShaderModule::new(device, shaders::CHECK_FILL_COMP).unwrap();
+    let pipeline = pass.pipeline(&shader, &[]).unwrap();
+    let host = host_buffer(
+        device,
+        u64::from(COUNT) * 4,
+        vk::BufferUsageFlags::TRANSFER_DST,
+    );
+    device
+        .immediate_submit(|r| {
+            pass.dispatch(r, &pipeline, 1, &[COUNT, 5, 0], [COUNT / 64, 1, 1])?;
+            assert!(pass.dispatch(r, &pipeline, 3, &[], [1, 1, 1]).is_err());
+            r.buffer_barrier(&values, Access::ComputeWrite, Access::TransferRead);
+            r.copy_buffer(&values, &host, u64::from(COUNT) * 4)?;
+            r.memory_barrier(Access::TransferWrite, Access::HostRead);
+            Ok(())
+        })
+        .unwrap();
+    let expected: Vec<u32> = (0..COUNT).map(|i| i * 5 + 1).collect();
+    assert_eq!(words(&host), expected);
+    drop((pipeline, pass, values, uniform, sampled_only, host));
+    gpu.assert_silent();
+}
+
+/// An image remembers the use it was last recorded in: `use_image` moves it from
+/// there, so a pass names only where the image goes next.
+#[test]
+fn an_image_knows_its_last_use() {
+    let Some(gpu) = Gpu::new() else { return };
+    let device = &gpu.device;
+    let usage = vk::ImageUsageFlags::TRANSFER_DST
+        | vk::ImageUsageFlags::TRANSFER_SRC
+        | vk::ImageUsageFlags::SAMPLED;
+    let image = image_2d(device, "tracked", 8, usage);
+    assert_eq!(image.last_use(), ImageUse::Undefined);
+    let host = host_buffer(device, 8 * 8 * 4, vk::BufferUsageFlags::TRANSFER_DST);
+    for round in 0..2 {
+        device
+            .immediate_submit(|r| {
+                r.use_image(&image, ImageUse::CopyDestination);
+                r.clear_color_image(image.handle(), [1.0, 0.5, 0.0, 1.0])?;
+                r.use_image(&image, ImageUse::ShaderRead);
+                r.use_image(&image, ImageUse::ShaderRead);
+                r.use_image(&image, ImageUse::CopySource);
+                r.copy_image_to_buffer(image.handle(), &host, 8)?;
+                r.memory_barrier(Access::TransferWrite, Access::HostRead);
+                Ok(())
+            })
+            .unwrap();
+        assert_eq!(image.last_use(), ImageUse::CopySource, "round {round}");
+    }
+    assert_eq!(&host.mapped().unwrap()[..4], &[255, 128, 0, 255]);
+    image.upload(&texels(64, 0), ImageUse::ShaderRead).unwrap();
+    assert_eq!(image.last_use(), ImageUse::ShaderRead);
+    image.forget_contents();
+    assert_eq!(image.last_use(), ImageUse::Undefined);
+    drop((image, host));
     gpu.assert_silent();
 }
 

@@ -268,7 +268,7 @@ pub fn nearest_point(primitives: &[Primitive], p: Vec3) -> Vec3 {
 }
 
 enum Renderer {
-    Gpu(BoltTracer, std::sync::Arc<gpu::Device>),
+    Gpu(Box<BoltTracer>, std::sync::Arc<gpu::Device>),
     Cpu(Option<usize>),
 }
 
@@ -362,7 +362,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         let instance = context::create_instance(Vec::new(), Validation::from_env()?)?;
         let device =
             context::create_device(&instance, None, "raytrace", &BoltTracer::REQUIREMENTS)?;
-        Renderer::Gpu(BoltTracer::new(&device)?, device)
+        Renderer::Gpu(Box::new(BoltTracer::new(&device)?), device)
     };
     match args.animate {
         None => {

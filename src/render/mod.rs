@@ -2,9 +2,11 @@
 //! into ([`frame`]), the raster pass that draws a scene ([`raster`]), and the
 //! lightning paper's renderer as a compute pass ([`bolt_trace`]).
 
+mod bolt_plan;
 pub mod bolt_trace;
 pub mod frame;
 mod gpu_mesh;
+pub mod interface;
 pub mod raster;
 pub mod shaders;
 pub mod spark_glow;

@@ -9,31 +9,17 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use gpu::{
-    Blend, ComputePipeline, DescriptorPool, DescriptorSet, DescriptorSetLayout, Device,
-    FRAMES_IN_FLIGHT, FrameBuffer, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc,
-    ImageUse, LoadOp, PipelineLayout, Sampler, SamplerDesc, ShaderModule, vk,
+    BindingSets, Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer,
+    GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp, PipelineLayout,
+    Resource, Sampler, SamplerDesc, ShaderModule, vk,
 };
 use raytrace::{Camera, TraceSegment, bin};
 
 use super::frame::{Frame, GpuSetup};
+use super::interface::common::Segment;
+use super::interface::glow_composite;
+use super::interface::spark_glow::{BINDINGS, GlowUniforms, binding};
 use super::shaders;
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct GlowUniforms {
-    inverse_view_proj: [[f32; 4]; 4],
-    eye: [f32; 4],
-    channel_color: [f32; 4],
-    glow_color: [f32; 4],
-    size: [u32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct GpuSegment {
-    a: [f32; 4],
-    b: [f32; 4],
-}
 
 const GLOW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
@@ -46,31 +32,22 @@ pub enum Glowed {
     LeftOut(String),
 }
 
-/// A frame slot's descriptor sets, rewritten each frame after its fence.
-struct Sets {
-    compute: DescriptorSet,
-    composite: DescriptorSet,
-}
-
 pub struct SparkGlow {
     device: Arc<Device>,
     uniforms: FrameBuffer<GlowUniforms>,
-    segments: FrameBuffer<GpuSegment>,
+    segments: FrameBuffer<Segment>,
     offsets: FrameBuffer<u32>,
     indices: FrameBuffer<u32>,
     active: FrameBuffer<u32>,
-    sets: Vec<Sets>,
-    /// The glow image and whether a frame has used it yet (its last use was then a
-    /// fragment-shader read).
-    image: Option<(Image, bool)>,
-    sampler: Sampler,
+    /// The compute pass, a descriptor set per frame in flight.
+    pass: ComputePass,
     compute: ComputePipeline,
-    compute_layout: PipelineLayout,
+    /// The composite's sets, one per frame in flight.
+    composite_sets: BindingSets,
+    image: Option<Image>,
+    sampler: Sampler,
     composite: GraphicsPipeline,
     composite_layout: PipelineLayout,
-    _pool: DescriptorPool,
-    _compute_sets: DescriptorSetLayout,
-    _composite_sets: DescriptorSetLayout,
     pub channel_color: Vec3,
     pub glow_color: Vec3,
 }
@@ -78,60 +55,18 @@ pub struct SparkGlow {
 impl SparkGlow {
     pub fn new(setup: &GpuSetup<'_>) -> gpu::Result<Self> {
         let device = setup.device;
-        let compute_stage = vk::ShaderStageFlags::COMPUTE;
-        let compute_sets = DescriptorSetLayout::new(
-            device,
-            &[
-                (0, vk::DescriptorType::UNIFORM_BUFFER, compute_stage),
-                (1, vk::DescriptorType::STORAGE_BUFFER, compute_stage),
-                (2, vk::DescriptorType::STORAGE_BUFFER, compute_stage),
-                (3, vk::DescriptorType::STORAGE_BUFFER, compute_stage),
-                (4, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, compute_stage),
-                (5, vk::DescriptorType::STORAGE_IMAGE, compute_stage),
-                (6, vk::DescriptorType::STORAGE_BUFFER, compute_stage),
-            ],
-        )?;
-        let composite_sets = DescriptorSetLayout::new(
-            device,
-            &[(
-                0,
-                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                vk::ShaderStageFlags::FRAGMENT,
-            )],
-        )?;
-        let n = FRAMES_IN_FLIGHT as u32;
-        let pool = DescriptorPool::new(
-            device,
-            2 * n,
-            &[
-                (vk::DescriptorType::UNIFORM_BUFFER, n),
-                (vk::DescriptorType::STORAGE_BUFFER, 4 * n),
-                (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2 * n),
-                (vk::DescriptorType::STORAGE_IMAGE, n),
-            ],
-        )?;
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let mut sets = Vec::new();
-        for _ in 0..FRAMES_IN_FLIGHT {
-            sets.push(Sets {
-                compute: pool.allocate(&compute_sets)?,
-                composite: pool.allocate(&composite_sets)?,
-            });
-        }
-        let compute_layout = PipelineLayout::new(device, &[&compute_sets], 0, compute_stage)?;
+        let pass = ComputePass::new(device, BINDINGS, FRAMES_IN_FLIGHT, 0)?;
         let shader = if setup.samples == vk::SampleCountFlags::TYPE_1 {
             shaders::SPARK_GLOW_COMP
         } else {
             shaders::SPARK_GLOW_MS_COMP
         };
-        let compute =
-            ComputePipeline::new(device, &compute_layout, &ShaderModule::new(device, shader)?)?;
-        let composite_layout = PipelineLayout::new(
-            device,
-            &[&composite_sets],
-            0,
-            vk::ShaderStageFlags::FRAGMENT,
-        )?;
+        let compute = pass.pipeline(&ShaderModule::new(device, shader)?, &[])?;
+        let fragment = vk::ShaderStageFlags::FRAGMENT;
+        let composite_sets =
+            BindingSets::new(device, glow_composite::BINDINGS, fragment, FRAMES_IN_FLIGHT)?;
+        let composite_layout =
+            PipelineLayout::new(device, &[composite_sets.layout()], 0, fragment)?;
         let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT)?;
         let frag = ShaderModule::new(device, shaders::GLOW_COMPOSITE_FRAG)?;
         let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
@@ -140,6 +75,7 @@ impl SparkGlow {
             .depth(false, false)
             .blend(Blend::Additive);
         let composite = GraphicsPipeline::new(device, &composite_layout, &desc)?;
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         Ok(Self {
             device: device.clone(),
             uniforms: FrameBuffer::new(
@@ -152,16 +88,13 @@ impl SparkGlow {
             offsets: FrameBuffer::new(device, "glow tile offsets", storage, 256),
             indices: FrameBuffer::new(device, "glow tile indices", storage, 256),
             active: FrameBuffer::new(device, "glow active tiles", storage, 256),
-            sets,
+            pass,
+            compute,
+            composite_sets,
             image: None,
             sampler: Sampler::new(device, SamplerDesc::NEAREST_CLAMP)?,
-            compute,
-            compute_layout,
             composite,
             composite_layout,
-            _pool: pool,
-            _compute_sets: compute_sets,
-            _composite_sets: composite_sets,
             channel_color: Vec3::new(0.85, 0.9, 1.0),
             glow_color: Vec3::new(0.45, 0.5, 1.0),
         })
@@ -179,7 +112,7 @@ impl SparkGlow {
         if self
             .image
             .as_ref()
-            .is_none_or(|(image, _)| image.handle().extent() != extent)
+            .is_none_or(|image| image.handle().extent() != extent)
         {
             let desc = ImageDesc::new_2d(
                 extent.width,
@@ -189,10 +122,9 @@ impl SparkGlow {
                     | vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_DST,
             );
-            let fresh = Image::new(&self.device, "spark glow", desc)?;
-            self.image = Some((fresh, false));
+            self.image = Some(Image::new(&self.device, "spark glow", desc)?);
         }
-        let (image, used) = self.image.as_mut().expect("made above");
+        let image = self.image.as_ref().expect("made above");
         let glow = image.handle();
         let eye = frame.camera.eye;
         let view = frame.camera.view;
@@ -213,7 +145,6 @@ impl SparkGlow {
         // write black), so nothing else needs clearing: the composite reads only the
         // span.
         let active = tiles.span_tiles();
-        let sets = &self.sets[frame.slot];
         let uniforms = GlowUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
@@ -226,13 +157,7 @@ impl SparkGlow {
                 segments.len() as u32,
             ],
         };
-        let gpu_segments: Vec<GpuSegment> = segments
-            .iter()
-            .map(|s| GpuSegment {
-                a: s.a.extend(s.w).to_array(),
-                b: s.b.extend(s.reach).to_array(),
-            })
-            .collect();
+        let gpu_segments: Vec<Segment> = segments.iter().map(Segment::of).collect();
         let fits = [
             self.segments.check(gpu_segments.len()),
             self.offsets.check(tiles.offsets.len()),
@@ -242,66 +167,63 @@ impl SparkGlow {
         if let Some(too_large) = fits.into_iter().find_map(Result::err) {
             return Ok(Glowed::LeftOut(too_large.to_string()));
         }
-        let pool = &self._pool;
-        let set = sets.compute;
-        let (uniform, storage) = (
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::DescriptorType::STORAGE_BUFFER,
-        );
-        pool.write_buffer(
-            set,
-            0,
-            uniform,
-            self.uniforms.write(frame.slot, &[uniforms])?,
-        );
-        pool.write_buffer(
-            set,
-            1,
-            storage,
-            self.segments.write(frame.slot, &gpu_segments)?,
-        );
-        pool.write_buffer(
-            set,
-            2,
-            storage,
-            self.offsets.write(frame.slot, &tiles.offsets)?,
-        );
-        pool.write_buffer(
-            set,
-            3,
-            storage,
-            self.indices.write(frame.slot, &tiles.indices)?,
-        );
-        pool.write_buffer(set, 6, storage, self.active.write(frame.slot, &active)?);
+        let slot = frame.slot;
         let depth = frame.targets.depth();
-        pool.write_combined_image_sampler(set, 4, depth, &self.sampler, ImageUse::DepthShaderRead);
-        pool.write_storage_image(set, 5, glow);
-        pool.write_combined_image_sampler(
-            sets.composite,
-            0,
-            glow,
-            &self.sampler,
-            ImageUse::ShaderRead,
-        );
+        self.pass.sets().write_all(
+            slot,
+            &[
+                (
+                    binding::UNIFORMS,
+                    Resource::Buffer(self.uniforms.write(slot, &[uniforms])?),
+                ),
+                (
+                    binding::SEGMENTS,
+                    Resource::Buffer(self.segments.write(slot, &gpu_segments)?),
+                ),
+                (
+                    binding::OFFSETS,
+                    Resource::Buffer(self.offsets.write(slot, &tiles.offsets)?),
+                ),
+                (
+                    binding::INDICES,
+                    Resource::Buffer(self.indices.write(slot, &tiles.indices)?),
+                ),
+                (
+                    binding::ACTIVE,
+                    Resource::Buffer(self.active.write(slot, &active)?),
+                ),
+                (
+                    binding::DEPTH,
+                    Resource::Sampled {
+                        image: depth,
+                        sampler: &self.sampler,
+                        layout_use: ImageUse::DepthShaderRead,
+                    },
+                ),
+                (binding::GLOW, Resource::StorageImage(glow)),
+            ],
+        )?;
+        self.composite_sets.write(
+            slot,
+            glow_composite::binding::GLOW,
+            Resource::Sampled {
+                image: glow,
+                sampler: &self.sampler,
+                layout_use: ImageUse::ShaderRead,
+            },
+        )?;
 
         let r = frame.recorder;
         frame.begin_pass("glow")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
-        let before = if *used {
-            ImageUse::ShaderRead
-        } else {
-            ImageUse::Undefined
-        };
-        r.transition(glow, before, ImageUse::General);
+        r.use_image(image, ImageUse::General);
         if !active.is_empty() {
-            r.bind_compute_pipeline(&self.compute);
-            r.bind_compute_set(&self.compute_layout, 0, set);
-            r.dispatch(active.len() as u32, 1, 1)?;
+            let groups = [active.len() as u32, 1, 1];
+            self.pass.dispatch(r, &self.compute, slot, &[], groups)?;
         }
-        r.transition(glow, ImageUse::General, ImageUse::ShaderRead);
+        r.use_image(image, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
-        *used = true;
 
         // Only the span is composited (on lavapipe a full-screen pass costs several
         // milliseconds).
@@ -322,7 +244,7 @@ impl SparkGlow {
                 extent: vk::Extent2D { width, height },
             })?;
             r.bind_graphics_pipeline(&self.composite);
-            r.bind_graphics_set(&self.composite_layout, 0, sets.composite);
+            r.bind_graphics_set(&self.composite_layout, 0, self.composite_sets.set(slot)?);
             r.draw(3, 0)?;
             r.end_rendering()?;
         }

@@ -1,30 +1,15 @@
-//! The byte layouts shared with `shaders/frame.glsl` (std140 uniform block and the
-//! 128-byte push-constant block).
+//! The raster scene's uniform block and push constants (laid out in
+//! shaders/interface.rs, which asserts their offsets), made from lights and materials.
 
 use glam::{Mat4, Vec3};
 
 use crate::logic::light::PointLight;
 use crate::logic::material::Material;
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct GpuLight {
-    pub position: [f32; 4],
-    pub color: [f32; 4],
-}
+pub use super::interface::common::{DrawPush, FrameUniforms, GpuLight};
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct FrameUniforms {
-    pub view_proj: [[f32; 4]; 4],
-    pub camera_position: [f32; 4],
-    pub lights: [GpuLight; 3],
-    pub spark_lights: [GpuLight; MAX_SPARK_LIGHTS],
-    pub spark_light_count: [i32; 4],
-}
-
-/// The most spark lights a frame has (`MAX_SPARK_LIGHTS` in frame.glsl).
-pub const MAX_SPARK_LIGHTS: usize = 16;
+/// The most spark lights a frame has.
+pub const MAX_SPARK_LIGHTS: usize = super::interface::common::MAX_SPARK_LIGHTS as usize;
 
 fn gpu_light(l: &PointLight) -> GpuLight {
     GpuLight {
@@ -59,17 +44,6 @@ impl FrameUniforms {
     }
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct DrawPush {
-    pub model: [[f32; 4]; 4],
-    pub ambient: [f32; 4],
-    pub diffuse: [f32; 4],
-    /// rgb, shininess in w.
-    pub specular: [f32; 4],
-    pub emission: [f32; 4],
-}
-
 impl DrawPush {
     pub fn new(model: Mat4, material: &Material) -> Self {
         Self {
@@ -82,20 +56,5 @@ impl DrawPush {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn layouts_match_the_shader() {
-        assert_eq!(
-            std::mem::size_of::<FrameUniforms>(),
-            64 + 16 + 3 * 32 + MAX_SPARK_LIGHTS * 32 + 16
-        );
-        assert_eq!(
-            std::mem::size_of::<DrawPush>(),
-            128,
-            "the guaranteed push-constant minimum"
-        );
-    }
-}
+// The draw's push constants fit the 128 bytes every device offers.
+const _: () = assert!(std::mem::size_of::<DrawPush>() == 128);

@@ -1,3 +1,4 @@
+use std::cell::Cell;
 use std::sync::Arc;
 
 use ash::vk;
@@ -62,6 +63,7 @@ pub struct ImageHandle {
     pub(crate) view: vk::ImageView,
     pub(crate) aspect: vk::ImageAspectFlags,
     pub(crate) format: vk::Format,
+    pub(crate) usage: vk::ImageUsageFlags,
     pub(crate) extent: vk::Extent2D,
     pub(crate) extent3d: vk::Extent3D,
 }
@@ -72,13 +74,16 @@ impl ImageHandle {
     }
 }
 
-/// An image with its memory and one view of the whole of it.
+/// An image with its memory and one view of the whole of it, and the use it was last
+/// recorded in (`Recorder::use_image` moves it from there), so that passes do not
+/// track it themselves.
 pub struct Image {
     device: Arc<Device>,
     raw: vk::Image,
     view: vk::ImageView,
     allocation: Option<Allocation>,
     desc: ImageDesc,
+    last_use: Cell<ImageUse>,
 }
 
 impl Image {
@@ -130,6 +135,7 @@ impl Image {
             view: vk::ImageView::null(),
             allocation: Some(allocation),
             desc,
+            last_use: Cell::new(ImageUse::Undefined),
         };
         let allocation = image.allocation.as_ref().expect("allocated above");
         // SAFETY: the allocation fits this image's requirements.
@@ -150,12 +156,28 @@ impl Image {
         &self.desc
     }
 
+    /// The use the last recorded command left the image in (`Undefined` when new).
+    pub fn last_use(&self) -> ImageUse {
+        self.last_use.get()
+    }
+
+    /// Makes the next `Recorder::use_image` start from `Undefined`: the contents
+    /// are discarded (after an abandoned recording, or when nothing of them is read).
+    pub fn forget_contents(&self) {
+        self.last_use.set(ImageUse::Undefined);
+    }
+
+    pub(crate) fn set_last_use(&self, next: ImageUse) {
+        self.last_use.set(next);
+    }
+
     pub fn handle(&self) -> ImageHandle {
         ImageHandle {
             raw: self.raw,
             view: self.view,
             aspect: aspect_of(self.desc.format),
             format: self.desc.format,
+            usage: self.desc.usage,
             extent: vk::Extent2D {
                 width: self.desc.extent.width,
                 height: self.desc.extent.height,
@@ -193,7 +215,9 @@ impl Image {
             r.copy_buffer_to_image(&staging, handle)?;
             r.transition(handle, ImageUse::CopyDestination, next);
             Ok(())
-        })
+        })?;
+        self.set_last_use(next);
+        Ok(())
     }
 }
 

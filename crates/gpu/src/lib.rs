@@ -9,6 +9,9 @@
 //!   the base (dynamic rendering, synchronization2, maintenance4, timeline
 //!   semaphores, host query reset) and what the program asked for, and owns the one
 //!   queue and the gpu-allocator.
+//! - A pass's bindings are a table of [`Binding`]s: [`BindingSets`] builds the set
+//!   layout and pool from it and checks every write; [`ComputePass`] adds the
+//!   pipeline layout, pipelines and a checked dispatch.
 //! - Resources ([`Buffer`], [`Image`], [`ShaderModule`], [`GraphicsPipeline`],
 //!   [`ComputePipeline`], descriptor sets, [`TimestampQueries`]) each hold an
 //!   `Arc<Device>`, so the device outlives them and the instance outlives the device.
@@ -23,6 +26,7 @@
 //!   (MSAA colour and depth).
 
 mod access;
+mod binding;
 mod buffer;
 mod descriptor;
 mod device;
@@ -49,6 +53,7 @@ mod validation;
 
 pub use access::Access;
 pub use ash::vk;
+pub use binding::{Binding, BindingSets, ComputePass, DescriptorKind, Resource};
 pub use buffer::Buffer;
 pub use descriptor::{DescriptorPool, DescriptorSet, DescriptorSetLayout};
 pub use device::{Device, DeviceChoice, DeviceInfo};

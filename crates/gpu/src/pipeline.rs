@@ -276,6 +276,8 @@ impl Drop for GraphicsPipeline {
 pub struct ComputePipeline {
     device: Arc<Device>,
     pub(crate) raw: vk::Pipeline,
+    /// The layout it was made with.
+    pub(crate) layout: vk::PipelineLayout,
 }
 
 impl ComputePipeline {
@@ -326,6 +328,7 @@ impl ComputePipeline {
         Ok(Self {
             device: device.clone(),
             raw,
+            layout: layout.raw,
         })
     }
 }

@@ -3,7 +3,7 @@ use std::cell::Cell;
 use ash::vk;
 
 use crate::{
-    Access, Buffer, ComputePipeline, DescriptorSet, Device, GpuError, GraphicsPipeline,
+    Access, Buffer, ComputePipeline, DescriptorSet, Device, GpuError, GraphicsPipeline, Image,
     ImageHandle, ImageUse, PipelineLayout, RenderTargets, Result, TimestampQueries,
 };
 
@@ -79,6 +79,20 @@ impl<'a> Recorder<'a> {
     /// Moves `image` from one use to the next with the barrier the pair implies.
     pub fn transition(&self, image: ImageHandle, from: ImageUse, to: ImageUse) {
         self.barriers(&[(image, from, to)]);
+    }
+
+    /// Moves `image` from the use it was last recorded in to `next` (no barrier
+    /// between two reads in the same use). The image remembers `next` for the
+    /// command after; a recording that is abandoned, not submitted, leaves it
+    /// remembering a use the GPU never saw, so an abandoned frame's images start
+    /// again from `Undefined` (`Image::forget_contents`).
+    pub fn use_image(&self, image: &Image, next: ImageUse) {
+        let last = image.last_use();
+        let read_only = matches!(last, ImageUse::ShaderRead | ImageUse::DepthShaderRead);
+        if !(last == next && read_only) {
+            self.transition(image.handle(), last, next);
+        }
+        image.set_last_use(next);
     }
 
     fn barriers(&self, transitions: &[(ImageHandle, ImageUse, ImageUse)]) {
@@ -373,7 +387,15 @@ impl<'a> Recorder<'a> {
         layout: &PipelineLayout,
         value: &T,
     ) -> Result<()> {
-        let bytes = bytemuck::bytes_of(value);
+        self.push_bytes(layout, bytemuck::bytes_of(value))
+    }
+
+    /// `push_constants` of a run of 32-bit words.
+    pub fn push_words(&self, layout: &PipelineLayout, words: &[u32]) -> Result<()> {
+        self.push_bytes(layout, bytemuck::cast_slice(words))
+    }
+
+    fn push_bytes(&self, layout: &PipelineLayout, bytes: &[u8]) -> Result<()> {
         if bytes.len() as u64 > u64::from(layout.push_size()) || !bytes.len().is_multiple_of(4) {
             return invalid(format!(
                 "{} bytes of push constants for a layout whose range is {}",

@@ -4,6 +4,11 @@ use ash::{khr, vk};
 
 use crate::{Device, GpuError, ImageHandle, Result, Semaphore, Surface};
 
+/// What swapchain images are made for: drawn into, and copied from for screenshots.
+const SWAPCHAIN_USAGE: vk::ImageUsageFlags = vk::ImageUsageFlags::from_raw(
+    vk::ImageUsageFlags::COLOR_ATTACHMENT.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw(),
+);
+
 /// The present modes a program asks for: vsync'd, or as fast as possible.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PresentPreference {
@@ -81,7 +86,7 @@ impl Swapchain {
             .image_color_space(format.color_space)
             .image_extent(extent)
             .image_array_layers(1)
-            .image_usage(vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC)
+            .image_usage(SWAPCHAIN_USAGE)
             .image_sharing_mode(vk::SharingMode::EXCLUSIVE)
             .pre_transform(caps.current_transform)
             .composite_alpha(vk::CompositeAlphaFlagsKHR::OPAQUE)
@@ -115,6 +120,7 @@ impl Swapchain {
                 view,
                 aspect: vk::ImageAspectFlags::COLOR,
                 format: format.format,
+                usage: SWAPCHAIN_USAGE,
                 extent,
                 extent3d: vk::Extent3D {
                     width: extent.width,

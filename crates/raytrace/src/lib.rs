@@ -42,13 +42,15 @@ mod tone;
 
 pub use camera::{Camera, CameraError};
 pub use cpu::{Method, render};
-pub use formulas::{CUTOFF, channel, glow, glow_width, ray_segment, reach};
+pub use formulas::{
+    CUTOFF, GLOW_PEAK, MIN_GLOW_WIDTH, channel, glow, glow_width, ray_segment, reach,
+};
 pub use growth::{Growth, arrival};
 pub use light::{LightSampler, POOL, hash, unit_float};
 pub use packed_pool::PackedPool;
 pub use params::{CHANNEL_COLOR, GLOW_COLOR, RenderParams, TraceError};
 pub use quad::{quad_slot, same_surface, shared_light};
-pub use scene::{Hit, Primitive, Scene};
+pub use scene::{EPSILON, Hit, Primitive, Scene};
 pub use seen_tiles::seen_tiles;
 pub use segments::{TraceSegment, segments_of};
 pub use tiles::{TILE, TileLists, bin, bin_cells};

@@ -1,0 +1,188 @@
+// What the shaders share with the Rust that drives them, written once: constants,
+// the layout of every block they read, and each compute pass's bindings.
+//
+// Two readers expand the `interface!` below with their own macro:
+// - build.rs writes `interface/<module>.glsl` for each module, which the shaders
+//   include (`#include "interface/raytrace.glsl"`): `const` declarations, the
+//   structs, and a `<NAME>_BINDING` define for each binding;
+// - src/render/interface.rs writes Rust: the constants, `#[repr(C)]` structs with
+//   compile-time assertions that each field's offset is the std140 and std430 one, and
+//   a `gpu::Binding` table that builds the pass's descriptor set layout.
+//
+// Fields are `vec4`, `uvec4`, `ivec4`, `mat4` or a struct above, optionally as an array
+// `[N]`: types whose size is a multiple of 16 bytes, so that `#[repr(C)]` packs them
+// exactly as both GLSL layouts do.
+
+interface! {
+    /// Shared by every shader.
+    mod common {
+        consts {
+            /// A screen tile's side in pixels: the glow's workgroup is TILE x TILE,
+            /// raytrace's TILE / 2 x TILE / 2 invocations of 2 x 2 pixels
+            /// (`raytrace::TILE`).
+            TILE: uint = 16;
+            /// The paper's glow: its peak (`raytrace::GLOW_PEAK`).
+            GLOW_PEAK: float = 0.08;
+            /// The glow's least width (`raytrace::MIN_GLOW_WIDTH`).
+            MIN_GLOW_WIDTH: float = 0.08;
+            /// The spark's own lights a frame has at most.
+            MAX_SPARK_LIGHTS: int = 16;
+        }
+        structs {
+            /// A bolt segment from a to b.
+            Segment {
+                /// w: the radius.
+                a: vec4,
+                /// w: the reach, beyond which the segment adds nothing.
+                b: vec4,
+            }
+            /// A point light of the raster scene.
+            GpuLight {
+                /// xyz: the world position.
+                position: vec4,
+                /// rgb: the intensity.
+                color: vec4,
+            }
+            /// The raster scene's per-frame uniforms (set 0, binding 0).
+            FrameUniforms {
+                view_proj: mat4,
+                camera_position: vec4,
+                lights: GpuLight[3],
+                spark_lights: GpuLight[MAX_SPARK_LIGHTS],
+                /// x: how many spark lights are on.
+                spark_light_count: ivec4,
+            }
+            /// The raster scene's per-draw push constants: 128 bytes, the least every
+            /// Vulkan device offers.
+            DrawPush {
+                model: mat4,
+                ambient: vec4,
+                diffuse: vec4,
+                /// rgb, shininess in w.
+                specular: vec4,
+                emission: vec4,
+            }
+        }
+        bindings {}
+    }
+    /// The lightning paper's renderer (raytrace.comp).
+    mod raytrace {
+        consts {
+            /// Every pixel visits every segment.
+            BRUTE_FORCE: uint = 1;
+            /// The scene's primitives are shaded and lit.
+            SCENE: uint = 2;
+            /// sRGB-encoded output.
+            SRGB: uint = 4;
+            /// A filmic tone curve of the exposed value.
+            EXPOSURE: uint = 8;
+            /// The dispatch's tiles hold no segment: the segment loop is left out.
+            NO_SEGMENTS: uint = 16;
+            /// Each pixel's light is shared in its 2 x 2 quad (`raytrace::shared_light`).
+            SHARED_LIGHT: uint = 32;
+            /// The dispatch's tiles see no primitive and hold no segment: black, unshaded.
+            EMPTY: uint = 64;
+            /// The rows of pixels a row of the workgroup's invocations shades.
+            BAND: uint = 2;
+            /// Light points in the pool (`raytrace::POOL`).
+            POOL: uint = 1024;
+            /// Shadow and hit tests ignore distances below this (`raytrace::EPSILON`).
+            EPSILON: float = 1e-3;
+        }
+        structs {
+            /// The render's parameters.
+            Params {
+                /// w: unused.
+                eye: vec4,
+                /// w: tan(fovy / 2).
+                forward: vec4,
+                /// w: the aspect ratio.
+                right: vec4,
+                up: vec4,
+                channel_color: vec4,
+                glow_color: vec4,
+                /// w: the light's power.
+                light_color: vec4,
+                /// w: the bolt's total length.
+                ambient: vec4,
+                /// The width, height, tiles across and the segment count.
+                size: uvec4,
+                /// x: the bands, y: light samples, z: the seed.
+                counts: uvec4,
+                /// x: the exposure, y: 1 / light samples.
+                tone: vec4,
+                /// The packed pool's origin (crates/raytrace packed_pool.rs).
+                pool_origin: vec4,
+                /// The packed pool's step.
+                pool_step: vec4,
+            }
+            /// A scene primitive.
+            Primitive {
+                /// A sphere's centre and radius, a plane's normal and offset, a box's min.
+                a: vec4,
+                /// A box's max.
+                b: vec4,
+                /// w: 0 sphere, 1 plane, 2 box.
+                albedo: vec4,
+            }
+        }
+        bindings {
+            /// `Params`.
+            PARAMS = 0: uniform;
+            /// The segments.
+            SEGMENTS = 1: storage;
+            /// Where each band's, then each tile's, list of segments starts.
+            OFFSETS = 2: storage;
+            /// The lists of segments.
+            INDICES = 3: storage;
+            /// POOL light points, a packed word each.
+            LIGHT_POOL = 4: uniform;
+            /// The primitives, sorted by kind.
+            PRIMITIVES = 5: uniform;
+            /// The tiles in dispatch order.
+            ORDER = 6: storage;
+            /// The packed RGBA8 pixels.
+            PIXELS = 7: storage;
+        }
+    }
+    /// The live glow of a spark (spark_glow.glsl).
+    mod spark_glow {
+        consts {}
+        structs {
+            /// The glow's uniforms.
+            GlowUniforms {
+                inverse_view_proj: mat4,
+                eye: vec4,
+                channel_color: vec4,
+                glow_color: vec4,
+                /// The width, height, tiles across and the segment count.
+                size: uvec4,
+            }
+        }
+        bindings {
+            /// `GlowUniforms`.
+            UNIFORMS = 0: uniform;
+            /// The segments.
+            SEGMENTS = 1: storage;
+            /// Where each tile's list of segments starts.
+            OFFSETS = 2: storage;
+            /// The lists of segments.
+            INDICES = 3: storage;
+            /// The raster frame's depth.
+            DEPTH = 4: sampled;
+            /// The glow, written.
+            GLOW = 5: storage_image;
+            /// The tiles of the bolt's span, one workgroup each.
+            ACTIVE = 6: storage;
+        }
+    }
+    /// The full-screen pass that adds the glow to the frame (glow_composite.frag).
+    mod glow_composite {
+        consts {}
+        structs {}
+        bindings {
+            /// The glow image.
+            GLOW = 0: sampled;
+        }
+    }
+}
