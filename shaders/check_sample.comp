@@ -1,10 +1,12 @@
 #version 460
 // Checks of the gpu crate: reads every texel of a 2-D and a 3-D image through
 // combined image-samplers (nearest, at texel centres) into a buffer.
+#extension GL_GOOGLE_include_directive : require
+#include "interface/check_sample.glsl"
 layout(local_size_x = 1) in;
-layout(set = 0, binding = 0) uniform sampler2D flat_image;
-layout(set = 0, binding = 1) uniform sampler3D volume;
-layout(set = 0, binding = 2) buffer Texels { vec4 texels[]; };
+layout(set = 0, binding = FLAT_BINDING) uniform sampler2D flat_image;
+layout(set = 0, binding = VOLUME_BINDING) uniform sampler3D volume;
+layout(set = 0, binding = TEXELS_BINDING) buffer Texels { vec4 texels[]; };
 layout(push_constant) uniform Push {
     uvec4 flat_size;
     uvec4 volume_size;

@@ -176,6 +176,15 @@ interface! {
             ACTIVE = 6: storage;
         }
     }
+    /// The raster scene's shaders (frame.glsl).
+    mod raster {
+        consts {}
+        structs {}
+        bindings {
+            /// `FrameUniforms`, in the vertex and fragment shaders.
+            FRAME = 0: uniform;
+        }
+    }
     /// The full-screen pass that adds the glow to the frame (glow_composite.frag).
     mod glow_composite {
         consts {}
@@ -183,6 +192,36 @@ interface! {
         bindings {
             /// The glow image.
             GLOW = 0: sampled;
+        }
+    }
+    /// The gpu crate's checks (tests/gpu_features.rs): check_fill.comp.
+    mod check_fill {
+        consts {}
+        structs {}
+        bindings {
+            /// The values filled and doubled.
+            VALUES = 0: storage;
+        }
+    }
+    /// check_sample.comp: 2-D and 3-D images read through samplers.
+    mod check_sample {
+        consts {}
+        structs {}
+        bindings {
+            FLAT = 0: sampled;
+            VOLUME = 1: sampled;
+            /// The texels read.
+            TEXELS = 2: storage;
+        }
+    }
+    /// check_fragment.frag: a fragment shader that samples an image and writes a
+    /// storage image.
+    mod check_fragment {
+        consts {}
+        structs {}
+        bindings {
+            SOURCE = 0: sampled;
+            WRITTEN = 1: storage_image;
         }
     }
 }

@@ -9,14 +9,14 @@ mod support;
 
 use std::sync::Arc;
 
+use frankenlab::render::interface::{check_fill, check_fragment, check_sample};
 use frankenlab::render::shaders;
 use frankenlab::shell::context::{self, Validation};
 use gpu::{
-    Access, Binding, Buffer, ComputePass, ComputePipeline, DescriptorKind, DescriptorPool,
-    DescriptorSetLayout, Device, FrameBuffer, Frames, GpuError, GraphicsPipeline,
-    GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp, MemoryLocation, PassTimer,
-    PipelineLayout, Readback, RenderTargets, Requirements, Resource, Sampler, SamplerDesc,
-    ShaderModule, ValidationLog, vk,
+    Access, Binding, BindingSets, Buffer, ComputePass, ComputePipeline, DescriptorKind, Device,
+    FrameBuffer, Frames, GpuError, GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc,
+    ImageUse, LoadOp, MemoryLocation, PassTimer, PipelineLayout, Readback, RenderTargets,
+    Requirements, Resource, Sampler, SamplerDesc, ShaderModule, ValidationLog, vk,
 };
 
 struct Gpu {
@@ -62,13 +62,6 @@ impl Gpu {
 
 const COUNT: u32 = 256;
 
-/// The fill shader's binding: one storage buffer.
-const FILL_TABLE: &[Binding] = &[Binding {
-    name: "VALUES",
-    number: 0,
-    kind: DescriptorKind::StorageBuffer,
-}];
-
 /// The fill shader's pipeline over one storage buffer, on the compute-pass skeleton.
 struct Fill {
     pass: ComputePass,
@@ -77,8 +70,11 @@ struct Fill {
 
 impl Fill {
     fn new(device: &Arc<Device>, buffer: &Buffer) -> Self {
-        let pass = ComputePass::new(device, FILL_TABLE, 1, 12).unwrap();
-        pass.sets().write(0, 0, Resource::Buffer(buffer)).unwrap();
+        let pass = ComputePass::new(device, check_fill::BINDINGS, 1, 12).unwrap();
+        let values = Resource::Buffer(buffer);
+        pass.sets()
+            .write(0, check_fill::binding::VALUES, values)
+            .unwrap();
         let shader = ShaderModule::new(device, shaders::CHECK_FILL_COMP).unwrap();
         let pipeline = pass.pipeline(&shader, &[]).unwrap();
         Self { pass, pipeline }
@@ -209,38 +205,24 @@ fn images_upload_in_2d_and_3d_and_read_through_samplers() {
     let sampler = Sampler::new(device, SamplerDesc::NEAREST_CLAMP).unwrap();
     let out = host_buffer(device, 24 * 16, vk::BufferUsageFlags::STORAGE_BUFFER);
 
-    let stage = vk::ShaderStageFlags::COMPUTE;
-    let set_layout = DescriptorSetLayout::new(
-        device,
-        &[
-            (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage),
-            (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage),
-            (2, vk::DescriptorType::STORAGE_BUFFER, stage),
-        ],
-    )
-    .unwrap();
-    let pool = DescriptorPool::new(
-        device,
-        1,
-        &[
-            (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2),
-            (vk::DescriptorType::STORAGE_BUFFER, 1),
-        ],
-    )
-    .unwrap();
-    let set = pool.allocate(&set_layout).unwrap();
-    pool.write_combined_image_sampler(set, 0, flat.handle(), &sampler, ImageUse::ShaderRead);
-    pool.write_combined_image_sampler(set, 1, volume.handle(), &sampler, ImageUse::ShaderRead);
-    pool.write_buffer(set, 2, vk::DescriptorType::STORAGE_BUFFER, &out);
-    let layout = PipelineLayout::new(device, &[&set_layout], 32, stage).unwrap();
+    let pass = ComputePass::new(device, check_sample::BINDINGS, 1, 32).unwrap();
+    let read = |image: &Image| Resource::Sampled {
+        image: image.handle(),
+        sampler: &sampler,
+        layout_use: ImageUse::ShaderRead,
+    };
+    let b = check_sample::binding::FLAT;
+    pass.sets().write(0, b, read(&flat)).unwrap();
+    let b = check_sample::binding::VOLUME;
+    pass.sets().write(0, b, read(&volume)).unwrap();
+    let b = check_sample::binding::TEXELS;
+    pass.sets().write(0, b, Resource::Buffer(&out)).unwrap();
     let shader = ShaderModule::new(device, shaders::CHECK_SAMPLE_COMP).unwrap();
-    let pipeline = ComputePipeline::new(device, &layout, &shader).unwrap();
+    let pipeline = pass.pipeline(&shader, &[]).unwrap();
     device
         .immediate_submit(|r| {
-            r.bind_compute_pipeline(&pipeline);
-            r.bind_compute_set(&layout, 0, set);
-            r.push_constants(&layout, &[fw, fh, 0, 0, 3u32, 2, 2, 0])?;
-            r.dispatch(1, 1, 1)?;
+            let push = [fw, fh, 0, 0, 3, 2, 2, 0];
+            pass.dispatch(r, &pipeline, 0, &push, [1, 1, 1])?;
             r.memory_barrier(Access::ComputeWrite, Access::HostRead);
             Ok(())
         })
@@ -249,9 +231,7 @@ fn images_upload_in_2d_and_3d_and_read_through_samplers() {
     let bytes: Vec<u8> = read.iter().map(|v| (v * 255.0).round() as u8).collect();
     assert_eq!(&bytes[..flat_data.len()], &flat_data[..], "the 2-D image");
     assert_eq!(&bytes[flat_data.len()..], &volume_data[..], "the 3-D image");
-    drop((
-        pipeline, shader, layout, pool, set_layout, out, sampler, flat, volume,
-    ));
+    drop((pipeline, shader, pass, out, sampler, flat, volume));
     gpu.assert_silent();
 }
 
@@ -295,27 +275,18 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
     let targets = RenderTargets::new(device, extent, format, vk::SampleCountFlags::TYPE_1).unwrap();
     let sampler = Sampler::new(device, SamplerDesc::LINEAR_CLAMP).unwrap();
     let stage = vk::ShaderStageFlags::FRAGMENT;
-    let set_layout = DescriptorSetLayout::new(
-        device,
-        &[
-            (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage),
-            (1, vk::DescriptorType::STORAGE_IMAGE, stage),
-        ],
-    )
-    .unwrap();
-    let pool = DescriptorPool::new(
-        device,
-        1,
-        &[
-            (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 1),
-            (vk::DescriptorType::STORAGE_IMAGE, 1),
-        ],
-    )
-    .unwrap();
-    let set = pool.allocate(&set_layout).unwrap();
-    pool.write_combined_image_sampler(set, 0, source.handle(), &sampler, ImageUse::ShaderRead);
-    pool.write_storage_image(set, 1, written.handle());
-    let layout = PipelineLayout::new(device, &[&set_layout], 0, stage).unwrap();
+    let sets = BindingSets::new(device, check_fragment::BINDINGS, stage, 1).unwrap();
+    let sampled = Resource::Sampled {
+        image: source.handle(),
+        sampler: &sampler,
+        layout_use: ImageUse::ShaderRead,
+    };
+    sets.write(0, check_fragment::binding::SOURCE, sampled)
+        .unwrap();
+    let storage = Resource::StorageImage(written.handle());
+    sets.write(0, check_fragment::binding::WRITTEN, storage)
+        .unwrap();
+    let layout = PipelineLayout::new(device, &[sets.layout()], 0, stage).unwrap();
     let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT).unwrap();
     let frag = ShaderModule::new(device, shaders::CHECK_FRAGMENT_FRAG).unwrap();
     let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
@@ -338,7 +309,7 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
             );
             r.begin_rendering(&targets, output.handle(), LoadOp::Clear([0.0; 4]))?;
             r.bind_graphics_pipeline(&pipeline);
-            r.bind_graphics_set(&layout, 0, set);
+            r.bind_graphics_set(&layout, 0, sets.set(0)?);
             r.draw(3, 0)?;
             r.end_render(output.handle(), ImageUse::CopySource)?;
             r.transition(
@@ -369,7 +340,7 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
             );
         }
     }
-    drop((pipeline, vert, frag, layout, pool, set_layout, sampler));
+    drop((pipeline, vert, frag, layout, sets, sampler));
     drop((targets, output, written, source, colour_back, written_back));
     gpu.assert_silent();
 }

@@ -11,6 +11,7 @@ use frankenlab::logic::input::{InputEvent, Key, Script};
 use frankenlab::logic::material::Material;
 use frankenlab::logic::scene::{MeshId, ObjectId, Scene};
 use frankenlab::programs::tower_show::{Ex2, GlowFlags};
+use frankenlab::render::interface::check_fill;
 use frankenlab::render::{Frame, GpuSetup, RasterPass, shaders};
 use frankenlab::shell::benchmark::Benchmark;
 use frankenlab::shell::context::Validation;
@@ -18,8 +19,8 @@ use frankenlab::shell::session::Session;
 use frankenlab::shell::{InputContext, NoFlags, Program, Stage};
 use glam::{Mat4, Vec3};
 use gpu::{
-    Access, Buffer, ComputePipeline, DescriptorPool, DescriptorSet, DescriptorSetLayout, LoadOp,
-    MemoryLocation, PipelineLayout, ShaderModule, vk,
+    Access, Buffer, ComputePass, ComputePipeline, LoadOp, MemoryLocation, Resource, ShaderModule,
+    vk,
 };
 
 const SIZE: u32 = 64;
@@ -229,11 +230,8 @@ struct Passes {
 struct PassesGpu {
     raster: RasterPass,
     values: Buffer,
+    pass: ComputePass,
     pipeline: ComputePipeline,
-    layout: PipelineLayout,
-    set: DescriptorSet,
-    _pool: DescriptorPool,
-    _set_layout: DescriptorSetLayout,
 }
 
 impl Program for Passes {
@@ -261,28 +259,15 @@ impl Program for Passes {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuOnly,
         )?;
-        let set_layout = DescriptorSetLayout::new(
-            device,
-            &[(
-                0,
-                vk::DescriptorType::STORAGE_BUFFER,
-                vk::ShaderStageFlags::COMPUTE,
-            )],
-        )?;
-        let pool = DescriptorPool::new(device, 1, &[(vk::DescriptorType::STORAGE_BUFFER, 1)])?;
-        let set = pool.allocate(&set_layout)?;
-        pool.write_buffer(set, 0, vk::DescriptorType::STORAGE_BUFFER, &values);
-        let layout =
-            PipelineLayout::new(device, &[&set_layout], 12, vk::ShaderStageFlags::COMPUTE)?;
+        let pass = ComputePass::new(device, check_fill::BINDINGS, 1, 12)?;
+        let bound = Resource::Buffer(&values);
+        pass.sets().write(0, check_fill::binding::VALUES, bound)?;
         let shader = ShaderModule::new(device, shaders::CHECK_FILL_COMP)?;
         Ok(PassesGpu {
             raster: self.inner.build(setup)?,
-            pipeline: ComputePipeline::new(device, &layout, &shader)?,
+            pipeline: pass.pipeline(&shader, &[])?,
+            pass,
             values,
-            layout,
-            set,
-            _pool: pool,
-            _set_layout: set_layout,
         })
     }
 
@@ -295,10 +280,8 @@ impl Program for Passes {
         frame.begin_pass("compute")?;
         // The previous frame's dispatch wrote the same buffer.
         r.buffer_barrier(&gpu.values, Access::ComputeWrite, Access::ComputeWrite);
-        r.bind_compute_pipeline(&gpu.pipeline);
-        r.bind_compute_set(&gpu.layout, 0, gpu.set);
-        r.push_constants(&gpu.layout, &[256u32, 3, 0])?;
-        r.dispatch(4, 1, 1)?;
+        gpu.pass
+            .dispatch(r, &gpu.pipeline, 0, &[256, 3, 0], [4, 1, 1])?;
         frame.end_pass()?;
         gpu.raster.record(frame, &self.inner.scene)?;
         frame.begin_pass("overlay")?;

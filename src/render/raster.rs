@@ -8,17 +8,17 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
 use gpu::{
-    Blend, Buffer, DescriptorPool, DescriptorSet, DescriptorSetLayout, Device, FRAMES_IN_FLIGHT,
-    FrameBuffer, GraphicsPipeline, GraphicsPipelineDesc, LoadOp, MemoryLocation, PipelineLayout,
-    Recorder, ShaderModule, VertexAttribute, vk,
+    BindingSets, Blend, Buffer, Device, FRAMES_IN_FLIGHT, FrameBuffer, GraphicsPipeline,
+    GraphicsPipelineDesc, LoadOp, MemoryLocation, PipelineLayout, Recorder, Resource, ShaderModule,
+    VertexAttribute, vk,
 };
 use mesh::{LineVertex, Vertex};
 use slotmap::SecondaryMap;
 
 use super::frame::{Frame, GpuSetup};
 use super::gpu_mesh::GpuMesh;
-use super::shaders;
 use super::uniforms::{DrawPush, FrameUniforms};
+use super::{interface, shaders};
 use crate::logic::detail::Detail;
 use crate::logic::material::Material;
 use crate::logic::scene::{MeshId, PolygonMode, Scene};
@@ -99,13 +99,12 @@ pub struct RasterPass {
     axes: Buffer,
     axes_vertex_count: u32,
     uniforms: Vec<Buffer>,
-    sets: Vec<DescriptorSet>,
+    /// The frame uniforms' set for each frame in flight.
+    sets: BindingSets,
     lines: FrameBuffer<LineVertex>,
     lit: LitPipelines,
     line_pipeline: GraphicsPipeline,
     layout: PipelineLayout,
-    _pool: DescriptorPool,
-    _set_layout: DescriptorSetLayout,
 }
 
 impl RasterPass {
@@ -139,22 +138,15 @@ impl RasterPass {
             &axes_lines,
         )?;
 
-        let set_layout = DescriptorSetLayout::new(
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let sets = BindingSets::new(
             device,
-            &[(
-                0,
-                vk::DescriptorType::UNIFORM_BUFFER,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-            )],
-        )?;
-        let pool = DescriptorPool::new(
-            device,
-            FRAMES_IN_FLIGHT as u32,
-            &[(vk::DescriptorType::UNIFORM_BUFFER, FRAMES_IN_FLIGHT as u32)],
+            interface::raster::BINDINGS,
+            stages,
+            FRAMES_IN_FLIGHT,
         )?;
         let mut uniforms = Vec::new();
-        let mut sets = Vec::new();
-        for _ in 0..FRAMES_IN_FLIGHT {
+        for slot in 0..FRAMES_IN_FLIGHT {
             let buffer = Buffer::new(
                 device,
                 "frame uniforms",
@@ -162,16 +154,18 @@ impl RasterPass {
                 vk::BufferUsageFlags::UNIFORM_BUFFER,
                 MemoryLocation::CpuToGpu,
             )?;
-            let set = pool.allocate(&set_layout)?;
-            pool.write_buffer(set, 0, vk::DescriptorType::UNIFORM_BUFFER, &buffer);
+            sets.write(
+                slot,
+                interface::raster::binding::FRAME,
+                Resource::Buffer(&buffer),
+            )?;
             uniforms.push(buffer);
-            sets.push(set);
         }
         let layout = PipelineLayout::new(
             device,
-            &[&set_layout],
+            &[sets.layout()],
             std::mem::size_of::<DrawPush>() as u32,
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            stages,
         )?;
         let (lit, line_pipeline) = pipelines(setup, &layout)?;
         Ok(Self {
@@ -192,8 +186,6 @@ impl RasterPass {
             lit,
             line_pipeline,
             layout,
-            _pool: pool,
-            _set_layout: set_layout,
         })
     }
 
@@ -268,7 +260,7 @@ impl RasterPass {
         let recorder = frame.recorder;
         let view = frame.view;
         recorder.begin_rendering(frame.targets, frame.output, load)?;
-        recorder.bind_graphics_set(&self.layout, 0, self.sets[slot]);
+        recorder.bind_graphics_set(&self.layout, 0, self.sets.set(slot)?);
 
         if view.outline {
             // A flat fill in each object's own colour, its edges drawn over it.

@@ -10,9 +10,10 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::descriptor::DescriptorPool;
 use crate::{
-    Buffer, ComputePipeline, DescriptorPool, DescriptorSet, DescriptorSetLayout, Device, GpuError,
-    ImageHandle, ImageUse, PipelineLayout, Recorder, Result, Sampler, ShaderModule,
+    Buffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, GpuError, ImageHandle,
+    ImageUse, PipelineLayout, Recorder, Result, Sampler, ShaderModule,
 };
 
 /// What a binding holds.

@@ -5,14 +5,15 @@ use ash::vk;
 use crate::release::Raw;
 use crate::{Buffer, Device, ImageHandle, ImageUse, Result, Sampler};
 
-/// A descriptor set layout from `(binding, type, stages)` triples.
+/// A descriptor set layout, made by `BindingSets` from a binding table.
 pub struct DescriptorSetLayout {
     device: Arc<Device>,
     pub(crate) raw: vk::DescriptorSetLayout,
 }
 
 impl DescriptorSetLayout {
-    pub fn new(
+    /// The layout of `(binding, type, stages)` triples.
+    pub(crate) fn new(
         device: &Arc<Device>,
         bindings: &[(u32, vk::DescriptorType, vk::ShaderStageFlags)],
     ) -> Result<Self> {
@@ -42,20 +43,21 @@ impl Drop for DescriptorSetLayout {
     }
 }
 
-/// A descriptor set, allocated from a `DescriptorPool` and freed with it.
+/// A descriptor set of a `BindingSets`, freed with it.
 #[derive(Clone, Copy, Debug)]
 pub struct DescriptorSet {
     pub(crate) raw: vk::DescriptorSet,
 }
 
-/// A pool sized at start-up for the sets a program needs.
-pub struct DescriptorPool {
+/// A pool sized for the sets of one `BindingSets`. Its writes are unchecked: only
+/// `BindingSets::write` calls them, after checking the resource against the table.
+pub(crate) struct DescriptorPool {
     device: Arc<Device>,
     raw: vk::DescriptorPool,
 }
 
 impl DescriptorPool {
-    pub fn new(
+    pub(crate) fn new(
         device: &Arc<Device>,
         max_sets: u32,
         sizes: &[(vk::DescriptorType, u32)],
@@ -78,7 +80,7 @@ impl DescriptorPool {
         })
     }
 
-    pub fn allocate(&self, layout: &DescriptorSetLayout) -> Result<DescriptorSet> {
+    pub(crate) fn allocate(&self, layout: &DescriptorSetLayout) -> Result<DescriptorSet> {
         let layouts = [layout.raw];
         let info = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(self.raw)
@@ -89,7 +91,7 @@ impl DescriptorPool {
     }
 
     /// Points `binding` of `set` at the whole of `buffer` (uniform or storage).
-    pub fn write_buffer(
+    pub(crate) fn write_buffer(
         &self,
         set: DescriptorSet,
         binding: u32,
@@ -111,7 +113,7 @@ impl DescriptorPool {
     }
 
     /// Points `binding` of `set` at a storage image in the GENERAL layout.
-    pub fn write_storage_image(&self, set: DescriptorSet, binding: u32, image: ImageHandle) {
+    pub(crate) fn write_storage_image(&self, set: DescriptorSet, binding: u32, image: ImageHandle) {
         let info = [vk::DescriptorImageInfo {
             sampler: vk::Sampler::null(),
             image_view: image.view,
@@ -131,7 +133,7 @@ impl DescriptorPool {
     /// Points `binding` of `set` at `image` seen through `sampler`, the image being in
     /// `layout_use` (`ImageUse::ShaderRead`, or `DepthShaderRead` for depth) when the
     /// shader reads it.
-    pub fn write_combined_image_sampler(
+    pub(crate) fn write_combined_image_sampler(
         &self,
         set: DescriptorSet,
         binding: u32,

@@ -55,7 +55,7 @@ pub use access::Access;
 pub use ash::vk;
 pub use binding::{Binding, BindingSets, ComputePass, DescriptorKind, Resource};
 pub use buffer::Buffer;
-pub use descriptor::{DescriptorPool, DescriptorSet, DescriptorSetLayout};
+pub use descriptor::{DescriptorSet, DescriptorSetLayout};
 pub use device::{Device, DeviceChoice, DeviceInfo};
 pub use error::{GpuError, Result};
 pub use frame_buffer::FrameBuffer;
