@@ -3,7 +3,7 @@
 //! pixels; without `--ui` a frame has no overlay. Validation stays silent throughout
 //! (windows draw the overlay in every window test too).
 
-mod support;
+use crate::support;
 
 use frankenlab::programs::towers::Ex1;
 use frankenlab::shell::cli::Common;

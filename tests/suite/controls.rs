@@ -2,7 +2,7 @@
 //! changes the rendered frame the way it should. Expected cameras come from the same
 //! session logic run without a GPU.
 
-mod support;
+use crate::support;
 
 use frankenlab::logic::camera::CameraView;
 use frankenlab::logic::input::Script;

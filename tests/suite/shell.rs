@@ -4,7 +4,7 @@
 //! programs declare their own flags; a frame can record compute work before the
 //! raster pass and a pass after it that loads the raster output, each timed by name.
 
-mod support;
+use crate::support;
 
 use frankenlab::logic::camera::SphericalCamera;
 use frankenlab::logic::input::{InputEvent, Key, Script};

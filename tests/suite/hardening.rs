@@ -3,7 +3,7 @@
 //! no bolt has a non-finite number; a closed pipe ends a run quietly and a full
 //! device is an error; concurrent runs, full disks and Ctrl+C leave only whole PNGs.
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};

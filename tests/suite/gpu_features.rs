@@ -5,7 +5,7 @@
 //! named pass timings and the compute limits. Each test requires the layer to stay
 //! silent; one shows that it does speak up when a barrier is missing.
 
-mod support;
+use crate::support;
 
 use std::sync::Arc;
 

@@ -1,7 +1,7 @@
 //! The `bolt` program: JSON and OBJ for every model; bad input is an error on
 //! stderr, a non-zero exit and nothing on stdout.
 
-mod support;
+use crate::support;
 
 use std::process::Output;
 

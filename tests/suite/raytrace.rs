@@ -4,7 +4,7 @@
 //! segments included; PNG and PPM hold the same pixels; the growth animation grows
 //! to the still image; bad input is refused with nothing written.
 
-mod support;
+use crate::support;
 
 use std::process::{Command, Output};
 

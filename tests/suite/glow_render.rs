@@ -1,7 +1,7 @@
 //! ex2 to ex4 rendered: the glow climbs by simulated time, beams appear where and
 //! when they should, and the beam is one mesh on the GPU.
 
-mod support;
+use crate::support;
 
 use frankenlab::logic::camera::Projection;
 use frankenlab::logic::glow::GlowSchedule;

@@ -1,6 +1,6 @@
 //! ex1 rendered offscreen on the real Vulkan driver (lavapipe in CI), validation on.
 
-mod support;
+use crate::support;
 
 use frankenlab::logic::camera::Projection;
 use frankenlab::logic::detail::Detail;

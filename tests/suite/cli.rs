@@ -1,7 +1,7 @@
 //! The programs' command line: bad input gets a clear message and a non-zero exit,
 //! never a panic; a headless run writes its PNGs and prints where.
 
-mod support;
+use crate::support;
 
 use std::process::{Command, Output};
 

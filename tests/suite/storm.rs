@@ -1,7 +1,7 @@
 //! storm's cloud mode as a program: headless frames before and after growth rounds,
 //! the keys that edit the cloud, save and export, and hostile cloud files.
 
-mod support;
+use crate::support;
 
 use std::process::{Command, Output};
 

@@ -1,7 +1,7 @@
 //! ex5a to ex5c rendered: a bright spark joins the spheres, seeds pick different
 //! sparks, and ex5c's spark is gone while it is off.
 
-mod support;
+use crate::support;
 
 use frankenlab::logic::camera::Projection;
 use frankenlab::logic::detail::Detail;
