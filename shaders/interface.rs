@@ -88,6 +88,9 @@ interface! {
             POOL: uint = 1024;
             /// Shadow and hit tests ignore distances below this (`raytrace::EPSILON`).
             EPSILON: float = 1e-3;
+            /// Exposed values are bounded by this before the filmic curve
+            /// (`raytrace::FILMIC_SATURATION`).
+            FILMIC_SATURATION: float = 1e6;
         }
         structs {
             /// The render's parameters.

@@ -6,8 +6,10 @@ float srgb(float c) {
 }
 
 // The filmic curve (Narkowicz's fit of ACES) of an exposed linear colour: 0 stays 0,
-// and large values approach 2.51 / 2.43.
+// and large values approach 2.51 / 2.43. Values are bounded first, past where the
+// curve exceeds 1 (FILMIC_SATURATION, interface/raytrace.glsl), so that their squares
+// stay finite.
 vec3 filmic(vec3 exposed) {
-    vec3 v = max(exposed, vec3(0.0));
+    vec3 v = clamp(exposed, vec3(0.0), vec3(FILMIC_SATURATION));
     return (v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14);
 }

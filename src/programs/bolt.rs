@@ -350,33 +350,60 @@ impl BoltArgs {
         }
     }
 
-    /// The bytes to write: the JSON document or OBJ lines (ending in a newline), or
-    /// the glTF export.
+    /// The bytes to write (`Output::bytes`).
     pub fn output(&self) -> Result<Vec<u8>, BoltError> {
+        let mut bytes = Vec::new();
+        self.prepare()?
+            .write_to(&mut bytes)
+            .expect("writing to memory");
+        Ok(bytes)
+    }
+
+    /// The bolt, generated, ready to be written in the asked format.
+    pub fn prepare(&self) -> Result<Output, BoltError> {
         let format = self.format()?;
         let document = self.generate()?;
-        let bolt = document.bolt();
         Ok(match format {
-            Format::Obj => bolt.to_obj().into_bytes(),
-            Format::Json => {
-                let mut text =
-                    serde_json::to_string(&document).expect("a bolt document always serialises");
-                text.push('\n');
-                text.into_bytes()
-            }
+            Format::Obj => Output::Obj(document.bolt()),
+            Format::Json => Output::Json(document),
             Format::Glb | Format::Gltf => {
+                let bolt = document.bolt();
                 let style = self
                     .gltf
                     .style(raytrace::CHANNEL_COLOR, raytrace::GLOW_COLOR);
                 let mut scene = export::Export::new();
                 scene.bolt("bolt", &bolt, &style)?;
-                scene.finish(if format == Format::Glb {
+                Output::Bytes(scene.finish(if format == Format::Glb {
                     export::Format::Glb
                 } else {
                     export::Format::Gltf
-                })?
+                })?)
             }
         })
+    }
+}
+
+/// A generated bolt in its output format, written by streaming: the JSON document or
+/// OBJ lines go straight to the file, never whole into memory.
+pub enum Output {
+    Obj(lightning::Bolt),
+    Json(lightning::document::BoltDocument),
+    /// A glTF export.
+    Bytes(Vec<u8>),
+}
+
+impl Output {
+    /// Writes the output into `w`: the JSON document or OBJ lines (ending in a
+    /// newline), or the glTF export.
+    pub fn write_to(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        match self {
+            Self::Obj(bolt) => bolt.write_obj(w),
+            Self::Json(document) => {
+                serde_json::to_writer(&mut *w, document)?;
+                writeln!(w)
+            }
+            Self::Bytes(bytes) => w.write_all(bytes),
+        }
     }
 }
 
@@ -393,17 +420,20 @@ pub fn run(args: &BoltArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let bytes = args.output().map_err(|e| bad(e.into()))?;
+    let output = args.prepare().map_err(|e| bad(e.into()))?;
     match &args.out {
-        Some(path) => crate::shell::files::write_bytes(path, &bytes)
+        Some(path) => crate::shell::files::write_atomic(path, |w| Ok(output.write_to(w)?))
             .map_err(|e| e.context("writing the bolt")),
-        None => match std::io::stdout().lock().write_all(&bytes) {
-            Ok(()) => Ok(()),
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-                Err(crate::shell::stdout::StdoutClosed.into())
+        None => {
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            match output.write_to(&mut out).and_then(|()| out.flush()) {
+                Ok(()) => Ok(()),
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                    Err(crate::shell::stdout::StdoutClosed.into())
+                }
+                Err(e) => Err(anyhow::Error::from(e).context("writing the bolt")),
             }
-            Err(e) => Err(anyhow::Error::from(e).context("writing the bolt")),
-        },
+        }
     }
 }
 

@@ -84,9 +84,10 @@ pub struct RaytraceArgs {
     /// Render on the CPU (the reference, all threads) instead of the GPU
     #[arg(long)]
     pub cpu: bool,
-    /// Threads of the CPU reference (0: all) [default: all]
-    #[arg(long, value_name = "N", requires = "cpu")]
-    pub threads: Option<usize>,
+    /// Threads of the CPU reference (0: all), at most 256 [default: all]
+    #[arg(long, value_name = "N", requires = "cpu",
+          value_parser = clap::value_parser!(u16).range(0..=i64::from(MAX_THREADS)))]
+    pub threads: Option<u16>,
     /// Every pixel visits every segment (no tiles), for comparison
     #[arg(long)]
     pub brute_force: bool,
@@ -151,10 +152,13 @@ fn camera(text: &str) -> Result<Camera, String> {
     Ok(camera)
 }
 
+/// The most threads `--threads` takes: more than any machine these renders are for
+/// has cores (thousands of threads cost far more than they share out).
+pub const MAX_THREADS: u16 = 256;
+
 /// Reads a bolt file, with every number checked.
 pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = crate::shell::input_file::read_text(path)?;
     let document = lightning::document::BoltDocument::parse(&text)
         .with_context(|| format!("{}", path.display()))?;
     Ok(document.bolt())
@@ -357,7 +361,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         Method::Tiled
     };
     let renderer = if args.cpu {
-        Renderer::Cpu(args.threads)
+        Renderer::Cpu(args.threads.map(usize::from))
     } else {
         let instance = context::create_instance(Vec::new(), Validation::from_env()?)?;
         let device =
@@ -377,17 +381,26 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
                     stdout::say(line)
                 }
             };
-            // Ctrl+C between repeats stops them; the last image is still written.
+            // Ctrl+C between repeats stops them; the last image is still written. Each
+            // render's time is printed as the next one starts, the last once its image
+            // is written: a single render that cannot be written prints nothing.
             let mut rgb = Vec::new();
+            let mut last = None;
             for _ in 0..args.repeat {
+                if let Some(line) = last.take() {
+                    report(line)?;
+                }
                 let (image, ms) = renderer.render(&params, &segments, method)?;
-                report(format!("render_ms={ms:.3}"))?;
+                last = Some(format!("render_ms={ms:.3}"));
                 rgb = image;
                 if crate::shell::signals::stop_requested() {
                     break;
                 }
             }
             files::write_rgb(out, params.width, params.height, &rgb)?;
+            if let Some(line) = last {
+                report(line)?;
+            }
             report(out.display().to_string())?;
             if crate::shell::signals::stop_requested() {
                 return Err(crate::shell::signals::Interrupted.into());

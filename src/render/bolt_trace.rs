@@ -16,13 +16,13 @@ use gpu::{
     Access, Buffer, ComputePass, ComputePipeline, Device, FrameBuffer, MemoryLocation, Resource,
     ShaderModule, TimestampQueries, vk,
 };
-use raytrace::{Method, RenderParams, TraceSegment};
+use raytrace::{Method, RenderParams, TILE, TraceSegment, count_entries};
 
 pub use super::bolt_plan::MAX_GPU_PRIMITIVES;
 use super::bolt_plan::{Plan, plan};
 use super::interface::common::Segment;
 use super::interface::raytrace::{
-    BINDINGS, BRUTE_FORCE, EMPTY, NO_SEGMENTS, Params, Primitive, binding,
+    BAND, BINDINGS, BRUTE_FORCE, EMPTY, NO_SEGMENTS, Params, Primitive, binding,
 };
 use super::shaders;
 
@@ -199,11 +199,24 @@ impl BoltTracer {
         self.fits(&format!("a {width}x{height} image"), pixel_bytes, |most| {
             format!("at most {} pixels", most / 4)
         })?;
-        let plan = plan(params, segments, method, warm)?;
-        let pairs = plan.indices.len() as u64;
+        // The lists' entries counted first, with nothing allocated: a bolt of very
+        // many segments near the eye is refused before its lists are made.
+        let basis = params.camera.basis()?;
+        let count = |cell_height| {
+            count_entries(
+                segments,
+                params.camera.eye,
+                &basis,
+                width,
+                height,
+                cell_height,
+            )
+        };
+        let pairs = count(TILE) + count(BAND);
         self.fits(&format!("{pairs} tile-segment pairs"), pairs * 4, |most| {
             format!("at most {}", most / 4)
         })?;
+        let plan = plan(params, segments, method, warm)?;
         // Every pipeline first: one made now warms up on a render of its own.
         let pipelines = plan
             .dispatches

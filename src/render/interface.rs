@@ -130,5 +130,6 @@ const _: () = {
     assert!(common::MIN_GLOW_WIDTH == ::raytrace::MIN_GLOW_WIDTH);
     assert!(raytrace::POOL as usize == ::raytrace::POOL);
     assert!(raytrace::EPSILON == ::raytrace::EPSILON);
+    assert!(raytrace::FILMIC_SATURATION == ::raytrace::FILMIC_SATURATION);
     assert!(common::MAX_SPARK_LIGHTS > 0);
 };

@@ -15,6 +15,11 @@ use crate::shell::headless::Headless;
 use crate::shell::program::Program;
 
 /// Frames dropped before measuring: a fifth of the run, at most 30.
+/// The fewest frames `--benchmark` takes: fewer leave no frame-to-frame time with
+/// the frames in flight (1 frame measured none, 2 measured one that was not waited
+/// for).
+pub const MIN_BENCHMARK_FRAMES: u32 = 10;
+
 pub fn warmup_frames(frames: u32) -> u32 {
     (frames / 5).min(30)
 }
@@ -182,6 +187,13 @@ pub fn run<P: Program>(
     validation: Validation,
 ) -> anyhow::Result<String> {
     let frames = common.frames.unwrap_or(BENCHMARK_FRAMES);
+    if frames < MIN_BENCHMARK_FRAMES {
+        return Err(crate::shell::run::BadParameters(anyhow::anyhow!(
+            "--benchmark measures frame to frame once two frames are in flight: give \
+             --frames {MIN_BENCHMARK_FRAMES} or more (got {frames})"
+        ))
+        .into());
+    }
     let mut bench = Benchmark::new(program, common, validation, None, warmup_frames(frames))?;
     bench.run(frames)?;
     let log = bench.headless().validation_log();

@@ -77,6 +77,34 @@ fn write_pixels(
     })
 }
 
+/// A writer that notes whether a write met a pipe whose reader had gone (encoders
+/// wrap the I/O error in their own, so the error itself may not say).
+struct PipeWatch<W> {
+    inner: W,
+    broken: bool,
+}
+
+impl<W: Write> PipeWatch<W> {
+    fn watch<T>(&mut self, result: std::io::Result<T>) -> std::io::Result<T> {
+        if let Err(e) = &result {
+            self.broken |= e.kind() == std::io::ErrorKind::BrokenPipe;
+        }
+        result
+    }
+}
+
+impl<W: Write> Write for PipeWatch<W> {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        let result = self.inner.write(bytes);
+        self.watch(result)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        let result = self.inner.flush();
+        self.watch(result)
+    }
+}
+
 /// Writes `bytes` to `path` through `write_atomic` (OBJ, JSON, PPM).
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     write_atomic(path, |w| Ok(w.write_all(bytes)?))
@@ -95,17 +123,28 @@ pub fn write_atomic(
     write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
     let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+    if crate::shell::stdout::is_stdout(path) {
+        crate::shell::stdout::claim();
+    }
     if special {
         let file = std::fs::OpenOptions::new()
             .write(true)
             .open(path)
             .with_context(|| format!("opening {}", path.display()))?;
-        let mut writer = BufWriter::new(file);
-        write(&mut writer).with_context(|| format!("writing {}", path.display()))?;
-        writer
-            .flush()
-            .with_context(|| format!("writing {}", path.display()))?;
-        return Ok(());
+        let mut writer = BufWriter::new(PipeWatch {
+            inner: file,
+            broken: false,
+        });
+        let written = write(&mut writer).and_then(|()| Ok(writer.flush()?));
+        let broken = writer.get_ref().broken;
+        return match written {
+            // The reader of stdout went away (`--out /dev/stdout | head -c 10`): a quiet
+            // end, as for the programs' lines.
+            Err(_) if broken && crate::shell::stdout::is_stdout(path) => {
+                Err(crate::shell::stdout::StdoutClosed.into())
+            }
+            written => written.with_context(|| format!("writing {}", path.display())),
+        };
     }
     let resolved = std::fs::canonicalize(path);
     let target = resolved.as_deref().unwrap_or(path);

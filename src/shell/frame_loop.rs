@@ -260,7 +260,7 @@ impl<P: Program> FrameLoop<P> {
         };
         let image = match (&state.readback, pending.readback) {
             (Some(readback), true) => {
-                Some(to_rgba(readback.rgba8(), readback.extent(), self.format)?)
+                Some(to_rgba(readback.rgba8()?, readback.extent(), self.format)?)
             }
             _ => None,
         };

@@ -8,6 +8,7 @@ pub mod context;
 pub mod files;
 pub mod frame_loop;
 pub mod headless;
+pub mod input_file;
 pub mod offscreen;
 pub mod overlay;
 pub mod program;

@@ -16,6 +16,7 @@ use gpu::ValidationLog;
 use crate::logic::input::{Script, ScriptError};
 use crate::shell::cli::{self, Common};
 use crate::shell::context::{self, EnvError, Validation};
+use crate::shell::input_file::{self, InputError};
 use crate::shell::program::Program;
 use crate::shell::stdout::{self, StdoutClosed};
 use crate::shell::{benchmark, headless, screenshot, signals, window};
@@ -79,7 +80,17 @@ fn init_logging() {
 
 /// The exit code of an error that ended a run (see the module's list).
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    if e.is::<ValidationFailed>() {
+    let interrupted = |c: &(dyn std::error::Error + 'static)| {
+        c.is::<signals::Interrupted>()
+            || matches!(c.downcast_ref(), Some(InputError::Interrupted(_)))
+    };
+    let interrupted_in = |e: &anyhow::Error| e.chain().any(interrupted);
+    if interrupted_in(e)
+        || e.downcast_ref::<BadParameters>()
+            .is_some_and(|b| interrupted_in(&b.0))
+    {
+        130
+    } else if e.is::<ValidationFailed>() {
         3
     } else if e.is::<ScriptError>()
         || e.is::<BadParameters>()
@@ -88,8 +99,6 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
         || e.is::<context::DeviceLacks>()
     {
         2
-    } else if e.is::<signals::Interrupted>() {
-        130
     } else {
         1
     }
@@ -107,12 +116,19 @@ pub fn run_program<P: Program>(program: P, common: &Common) -> anyhow::Result<()
     }
 }
 
-/// The `--script` file, parsed before anything is rendered.
+/// The `--script` file, read bounded and interruptible (`input_file`) and parsed
+/// before anything is rendered.
 pub fn load_script(common: &Common) -> anyhow::Result<Script> {
-    Ok(match &common.script {
-        Some(path) => Script::load(path)?,
-        None => Script::default(),
-    })
+    let Some(path) = &common.script else {
+        return Ok(Script::default());
+    };
+    let name = path.display().to_string();
+    let bytes = match input_file::read_input(path) {
+        Ok(bytes) => bytes,
+        Err(InputError::Interrupted(stop)) => return Err(stop.into()),
+        Err(e) => return Err(ScriptError::Io(e.reason(), name).into()),
+    };
+    Ok(Script::parse_bytes(&bytes, &name)?)
 }
 
 /// An error if the validation layer said anything.

@@ -4,14 +4,29 @@
 
 use std::io::Write;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Whether a file's data went to stdout (`--export-obj /dev/stdout`).
+static CLAIMED: AtomicBool = AtomicBool::new(false);
+
+/// Marks stdout as carrying a file's data: from then on `say` prints on stderr, so
+/// that the data is all that stdout carries.
+pub fn claim() {
+    CLAIMED.store(true, Ordering::SeqCst);
+}
 
 /// Stdout was closed by its reader.
 #[derive(Debug, thiserror::Error)]
 #[error("stdout was closed")]
 pub struct StdoutClosed;
 
-/// Prints `text` and a newline on stdout, flushed.
+/// Prints `text` and a newline on stdout, flushed; on stderr once a file's data went
+/// to stdout (`claim`).
 pub fn say(text: impl std::fmt::Display) -> anyhow::Result<()> {
+    if CLAIMED.load(Ordering::SeqCst) {
+        note(text);
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     match writeln!(out, "{text}").and_then(|()| out.flush()) {
         Ok(()) => Ok(()),

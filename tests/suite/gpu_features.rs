@@ -323,13 +323,13 @@ fn a_fragment_shader_samples_an_image_and_writes_a_storage_image() {
             Ok(())
         })
         .unwrap();
-    let colours = colour_back.rgba8();
+    let colours = colour_back.rgba8().unwrap();
     assert!(
         colours.chunks(4).all(|p| p == colour),
         "the sampled colour everywhere: {:?}",
         &colours[..8]
     );
-    let stored = written_back.rgba8();
+    let stored = written_back.rgba8().unwrap();
     for y in 0..size {
         for x in 0..size {
             let i = ((y * size + x) * 4) as usize;
@@ -383,7 +383,12 @@ fn a_load_pass_keeps_what_the_clear_pass_drew() {
             Ok(())
         })
         .unwrap();
-    assert!(back.rgba8().chunks(4).all(|p| p == [255, 0, 0, 255]));
+    assert!(
+        back.rgba8()
+            .unwrap()
+            .chunks(4)
+            .all(|p| p == [255, 0, 0, 255])
+    );
     drop((targets, output, back));
     gpu.assert_silent();
 }

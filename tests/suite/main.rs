@@ -14,6 +14,7 @@ mod ex1_render;
 mod glow_render;
 mod gpu_features;
 mod hardening;
+mod hardening_second;
 mod overlay;
 mod raytrace;
 mod shell;

@@ -58,6 +58,10 @@ pub enum CloudError {
     Invalid(String),
 }
 
+/// The most bytes `Cloud::load` reads: a cloud of `MAX_BALLS` balls is about 8 MB
+/// of JSON.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
 impl Cloud {
     pub fn new(function: FieldFunction) -> Self {
         Self {
@@ -112,32 +116,36 @@ impl Cloud {
     }
 
     /// Parses and validates a cloud's JSON; `file` names it in errors.
+    /// The cloud of JSON `text` (a UTF-8 byte-order mark first is skipped), checked;
+    /// every error names `file`.
     pub fn from_json(text: &str, file: &str) -> Result<Self, CloudError> {
-        let cloud: Cloud = serde_json::from_str(text).map_err(|e| CloudError::File {
+        let in_file = |message: String| CloudError::File {
             file: file.to_string(),
-            message: e.to_string(),
-        })?;
-        cloud.validate()?;
+            message,
+        };
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let cloud: Cloud = serde_json::from_str(text).map_err(|e| in_file(e.to_string()))?;
+        cloud.validate().map_err(|e| in_file(e.to_string()))?;
         Ok(cloud)
     }
 
+    /// The cloud in the file at `path`: at most `MAX_FILE_BYTES` are read, whatever
+    /// the file is (a device such as /dev/zero gives an error, not a full memory).
     pub fn load(path: &Path) -> Result<Self, CloudError> {
+        use std::io::Read;
         let file = path.display().to_string();
-        let meta = std::fs::metadata(path).map_err(|e| CloudError::File {
+        let in_file = |message: String| CloudError::File {
             file: file.clone(),
-            message: e.to_string(),
-        })?;
-        // A cloud of MAX_BALLS balls is about 8 MB of JSON.
-        if meta.len() > 64 << 20 {
-            return Err(CloudError::File {
-                file,
-                message: "larger than 64 MiB".into(),
-            });
+            message,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| in_file(e.to_string()))?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(in_file(format!("larger than {} MiB", MAX_FILE_BYTES >> 20)));
         }
-        let text = std::fs::read_to_string(path).map_err(|e| CloudError::File {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
+        let text = String::from_utf8(bytes).map_err(|e| in_file(e.to_string()))?;
         Self::from_json(&text, &file)
     }
 

@@ -23,7 +23,7 @@ mod mesh;
 mod mesher;
 mod tables;
 
-pub use cloud::{Cloud, CloudError, MAX_BALLS, MAX_GRID, MAX_POINTS, Metaball};
+pub use cloud::{Cloud, CloudError, MAX_BALLS, MAX_FILE_BYTES, MAX_GRID, MAX_POINTS, Metaball};
 pub use field::FieldFunction;
 pub use growth::{GrowthParams, grow};
 pub use mesh::CloudMesh;

@@ -3,7 +3,7 @@ use std::sync::Arc;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::{Buffer, Device, ImageHandle, Recorder, Result};
+use crate::{Buffer, Device, GpuError, ImageHandle, Recorder, Result};
 
 /// Row pitch alignment for readbacks: copies land at a pitch that is a multiple of
 /// this, as real GPUs prefer, and `rgba8` strips the padding.
@@ -43,8 +43,9 @@ impl Readback {
     }
 
     /// The pixels, tightly packed, top row first. Valid once the copy's submission
-    /// has finished.
-    pub fn rgba8(&self) -> Vec<u8> {
+    /// has finished. Host memory that cannot be had for them is an error, not an
+    /// abort.
+    pub fn rgba8(&self) -> Result<Vec<u8>> {
         let data = self.buffer.mapped().unwrap_or(&[]);
         unpack_rows(data, self.extent.width, self.extent.height, self.row_pitch)
     }
@@ -54,14 +55,16 @@ pub(crate) fn row_pitch(width: u32) -> u32 {
     (width * 4).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT
 }
 
-fn unpack_rows(data: &[u8], width: u32, height: u32, pitch: u32) -> Vec<u8> {
+fn unpack_rows(data: &[u8], width: u32, height: u32, pitch: u32) -> Result<Vec<u8>> {
     let row = (width * 4) as usize;
-    let mut out = Vec::with_capacity(row * height as usize);
+    let mut out = Vec::new();
+    out.try_reserve_exact(row * height as usize)
+        .map_err(|e| GpuError::Invalid(format!("reading back a {width}x{height} image: {e}")))?;
     for y in 0..height as usize {
         let start = y * pitch as usize;
         out.extend_from_slice(&data[start..start + row]);
     }
-    out
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -83,7 +86,7 @@ mod tests {
         let mut data = vec![0xAAu8; (pitch * 2) as usize];
         data[..12].copy_from_slice(&[1; 12]);
         data[pitch as usize..pitch as usize + 12].copy_from_slice(&[2; 12]);
-        let out = unpack_rows(&data, 3, 2, pitch);
+        let out = unpack_rows(&data, 3, 2, pitch).unwrap();
         assert_eq!(out.len(), 24);
         assert!(out[..12].iter().all(|&b| b == 1));
         assert!(out[12..].iter().all(|&b| b == 2));

@@ -47,17 +47,26 @@ impl Bolt {
 
     /// Wavefront OBJ: one `v` per segment end and one `l` per segment.
     pub fn to_obj(&self) -> String {
-        let mut out = String::from("# frankenlab lightning bolt\n");
+        let mut out = Vec::new();
+        self.write_obj(&mut out).expect("writing to memory");
+        String::from_utf8(out).expect("OBJ is ASCII")
+    }
+
+    /// `to_obj`, streamed into `w` (a bolt of millions of segments is never one
+    /// string in memory).
+    pub fn write_obj(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        writeln!(w, "# frankenlab lightning bolt")?;
         for s in &self.segments {
-            out.push_str(&format!(
-                "v {} {} {}\nv {} {} {}\n",
+            writeln!(
+                w,
+                "v {} {} {}\nv {} {} {}",
                 s.start.x, s.start.y, s.start.z, s.end.x, s.end.y, s.end.z
-            ));
+            )?;
         }
         for i in 0..self.segments.len() {
-            out.push_str(&format!("l {} {}\n", 2 * i + 1, 2 * i + 2));
+            writeln!(w, "l {} {}", 2 * i + 1, 2 * i + 2)?;
         }
-        out
+        Ok(())
     }
 }
 

@@ -11,7 +11,7 @@ use crate::params::{RenderParams, TraceError};
 use crate::quad::{quad_slot, shared_light};
 use crate::scene::{Hit, Scene};
 use crate::segments::TraceSegment;
-use crate::tiles::{TILE, TileLists, bin};
+use crate::tiles::{TILE, TileLists, bin, bin_tile_row, count_entries};
 use crate::tone::encode;
 
 /// Which segments a pixel visits.
@@ -127,6 +127,21 @@ impl Frame<'_> {
     }
 }
 
+/// The most tile-segment entries the CPU renderer lists at once (4 bytes each, 256
+/// MiB): past it, it bins and renders one row of tiles at a time, so that many
+/// segments near the eye cost time, not an allocation the machine cannot make.
+pub const CPU_ENTRY_BUDGET: u64 = 1 << 26;
+
+/// What the pixels of a render visit.
+enum Lists {
+    /// Every segment (brute force).
+    All,
+    /// Each tile's list.
+    Tiles(TileLists),
+    /// Too many entries for `Tiles`: each row of tiles' lists, binned in turn.
+    Rows,
+}
+
 /// Renders `segments` as `params` says into tightly packed RGB8, on `threads` threads
 /// (all when `None`).
 pub fn render(
@@ -135,6 +150,17 @@ pub fn render(
     method: Method,
     threads: Option<usize>,
 ) -> Result<Vec<u8>, TraceError> {
+    render_within(params, segments, method, threads, CPU_ENTRY_BUDGET)
+}
+
+/// `render`, binning a row of tiles at a time past `budget` entries.
+fn render_within(
+    params: &RenderParams,
+    segments: &[TraceSegment],
+    method: Method,
+    threads: Option<usize>,
+    budget: u64,
+) -> Result<Vec<u8>, TraceError> {
     params.validate(segments)?;
     let frame = Frame {
         params,
@@ -142,23 +168,25 @@ pub fn render(
         segments,
         sampler: LightSampler::new(segments, params.seed),
     };
-    let tiles: Option<TileLists> = (method == Method::Tiled).then(|| {
-        bin(
-            segments,
-            params.camera.eye,
-            &frame.basis,
-            params.width,
-            params.height,
-        )
-    });
-    // A row of quads at a time: two rows of pixels, the last maybe one.
-    let band = |r: u32| -> Vec<u8> {
-        let parts: Vec<Vec<Part>> = (2 * r..(2 * r + 2).min(params.height))
+    let (eye, width, height) = (params.camera.eye, params.width, params.height);
+    let lists = match method {
+        Method::BruteForce => Lists::All,
+        Method::Tiled
+            if count_entries(segments, eye, &frame.basis, width, height, TILE) > budget =>
+        {
+            Lists::Rows
+        }
+        Method::Tiled => Lists::Tiles(bin(segments, eye, &frame.basis, width, height)),
+    };
+    // A row of quads at a time: two rows of pixels, the last maybe one. `tiles`
+    // holds its tile row's lists (as row `row` of them).
+    let band = |r: u32, tiles: Option<(&TileLists, u32)>| -> Vec<u8> {
+        let parts: Vec<Vec<Part>> = (2 * r..(2 * r + 2).min(height))
             .map(|j| {
-                (0..params.width)
-                    .map(|i| match &tiles {
-                        Some(t) => {
-                            let list = t.tile(i / TILE, j / TILE);
+                (0..width)
+                    .map(|i| match tiles {
+                        Some((t, row)) => {
+                            let list = t.tile(i / TILE, row);
                             frame.shade(i, j, list.iter().map(|&k| k as usize))
                         }
                         None => frame.shade(i, j, 0..segments.len()),
@@ -172,12 +200,27 @@ pub fn render(
             .flat_map(|c| encode(c, params.exposure, params.srgb))
             .collect()
     };
+    let quad_rows = height.div_ceil(2);
     let rows = |pool: &rayon::ThreadPool| -> Vec<Vec<u8>> {
-        pool.install(|| {
-            (0..params.height.div_ceil(2))
+        pool.install(|| match &lists {
+            Lists::All => (0..quad_rows)
                 .into_par_iter()
-                .map(band)
-                .collect()
+                .map(|r| band(r, None))
+                .collect(),
+            Lists::Tiles(t) => (0..quad_rows)
+                .into_par_iter()
+                .map(|r| band(r, Some((t, 2 * r / TILE))))
+                .collect(),
+            Lists::Rows => (0..height.div_ceil(TILE))
+                .flat_map(|ty| {
+                    let row = bin_tile_row(segments, eye, &frame.basis, width, height, ty);
+                    let first = ty * TILE / 2;
+                    (first..(first + TILE / 2).min(quad_rows))
+                        .into_par_iter()
+                        .map(|r| band(r, Some((&row, 0))))
+                        .collect::<Vec<_>>()
+                })
+                .collect(),
         })
     };
     let pool = rayon::ThreadPoolBuilder::new()
@@ -241,6 +284,9 @@ mod tests {
         let brute = render(&p, &segments, Method::BruteForce, None).unwrap();
         let tiled = render(&p, &segments, Method::Tiled, None).unwrap();
         assert_eq!(brute, tiled);
+        // Past the entry budget, a row of tiles at a time: the same image.
+        let rows = render_within(&p, &segments, Method::Tiled, None, 0).unwrap();
+        assert_eq!(rows, tiled);
     }
 
     /// Shared in quads, four samples a pixel come clearly closer to a converged render

@@ -53,5 +53,5 @@ pub use quad::{quad_slot, same_surface, shared_light};
 pub use scene::{EPSILON, Hit, Primitive, Scene};
 pub use seen_tiles::seen_tiles;
 pub use segments::{TraceSegment, segments_of};
-pub use tiles::{TILE, TileLists, bin, bin_cells};
-pub use tone::{encode, ppm};
+pub use tiles::{TILE, TileLists, bin, bin_cells, bin_tile_row, count_entries};
+pub use tone::{FILMIC_SATURATION, encode, ppm};

@@ -142,6 +142,68 @@ pub(crate) fn tile_range(
     ))
 }
 
+/// The cells across and down of a `width` x `height` image, TILE pixels wide and
+/// `cell_height` tall, as many down as whole tiles cover the image.
+fn cell_grid(width: u32, height: u32, cell_height: u32) -> (u32, u32) {
+    (
+        width.div_ceil(TILE),
+        height.div_ceil(TILE) * (TILE / cell_height),
+    )
+}
+
+/// How many entries `bin_cells` would list (a segment once in each cell it may
+/// touch), counted without listing them or allocating: a render checks this against
+/// its memory before it bins.
+pub fn count_entries(
+    segments: &[TraceSegment],
+    eye: Vec3,
+    basis: &Basis,
+    width: u32,
+    height: u32,
+    cell_height: u32,
+) -> u64 {
+    let tiles = cell_grid(width, height, cell_height);
+    segments
+        .iter()
+        .filter_map(|s| tile_range(s, eye, basis, width, height, tiles, cell_height))
+        .map(|(x0, y0, x1, y1)| u64::from(x1 - x0 + 1) * u64::from(y1 - y0 + 1))
+        .sum()
+}
+
+/// The lists of row `ty` of the tiles only (`tile(tx, 0)` is tile (tx, ty)): what a
+/// render that cannot hold every tile's lists at once bins one row at a time.
+pub fn bin_tile_row(
+    segments: &[TraceSegment],
+    eye: Vec3,
+    basis: &Basis,
+    width: u32,
+    height: u32,
+    ty: u32,
+) -> TileLists {
+    let tiles = cell_grid(width, height, TILE);
+    let mut lists = vec![Vec::new(); tiles.0 as usize];
+    for (index, s) in segments.iter().enumerate() {
+        if let Some((x0, y0, x1, y1)) = tile_range(s, eye, basis, width, height, tiles, TILE)
+            && (y0..=y1).contains(&ty)
+        {
+            for list in &mut lists[x0 as usize..=x1 as usize] {
+                list.push(index as u32);
+            }
+        }
+    }
+    let mut offsets = vec![0u32];
+    for list in &lists {
+        offsets.push(offsets.last().copied().unwrap_or(0) + list.len() as u32);
+    }
+    TileLists {
+        tiles_x: tiles.0,
+        tiles_y: 1,
+        cell_height: TILE,
+        offsets,
+        indices: lists.concat(),
+    }
+}
+
 /// Bins `segments` into the tiles of a `width` x `height` image seen from `eye`.
 pub fn bin(
     segments: &[TraceSegment],
@@ -169,10 +231,7 @@ pub fn bin_cells(
         cell_height > 0 && TILE.is_multiple_of(cell_height),
         "a cell's height divides the tile's"
     );
-    let tiles = (
-        width.div_ceil(TILE),
-        height.div_ceil(TILE) * (TILE / cell_height),
-    );
+    let tiles = cell_grid(width, height, cell_height);
     let count = (tiles.0 * tiles.1) as usize;
     let ranges: Vec<_> = segments
         .iter()
@@ -296,5 +355,35 @@ mod tests {
         assert_eq!(column.span_tiles(), vec![1, 4]);
         assert_eq!(column.active_rect(40, 20), Some((16, 0, 16, 20)));
         assert!(lists([0; 6]).span_tiles().is_empty());
+    }
+
+    #[test]
+    fn entries_are_counted_as_binned_and_a_row_binned_alone_is_that_row() {
+        let camera = Camera {
+            eye: Vec3::new(0.0, 1.0, 6.0),
+            target: Vec3::new(0.0, 1.0, 0.0),
+            up: Vec3::Y,
+            fovy_deg: 45.0,
+        };
+        let basis = camera.basis().unwrap();
+        let segments: Vec<TraceSegment> = (0..20)
+            .map(|k| {
+                let x = k as f32 * 0.2 - 2.0;
+                TraceSegment::new(Vec3::new(x, 0.0, 0.0), Vec3::new(-x, 2.0, 0.5), 0.03)
+            })
+            .collect();
+        let (w, h) = (150, 90);
+        for cell_height in [TILE, 2] {
+            let lists = bin_cells(&segments, camera.eye, &basis, w, h, cell_height);
+            let counted = count_entries(&segments, camera.eye, &basis, w, h, cell_height);
+            assert_eq!(counted, lists.indices.len() as u64);
+        }
+        let all = bin(&segments, camera.eye, &basis, w, h);
+        for ty in 0..all.tiles_y {
+            let row = bin_tile_row(&segments, camera.eye, &basis, w, h, ty);
+            for tx in 0..all.tiles_x {
+                assert_eq!(row.tile(tx, 0), all.tile(tx, ty), "tile {tx},{ty}");
+            }
+        }
     }
 }

@@ -1,12 +1,17 @@
 use glam::Vec3;
 
+/// The exposed values above which the filmic curve is 1 after clamping: bounding them
+/// keeps its squares finite (an exposure of 1e25 made them infinite, the curve NaN and
+/// the image black).
+pub const FILMIC_SATURATION: f32 = 1e6;
+
 /// The 8-bit value of a linear colour: clamped to [0, 1] (so the paper's PPM overflow
 /// cannot happen), or with `exposure` the filmic curve of Narkowicz's ACES fit of
 /// `exposure x value`; then sRGB-encoded when `srgb`. The shader does the same.
 pub fn encode(value: Vec3, exposure: Option<f32>, srgb: bool) -> [u8; 3] {
     let mapped = match exposure {
         Some(e) => {
-            let x = (value * e).max(Vec3::ZERO);
+            let x = (value * e).clamp(Vec3::ZERO, Vec3::splat(FILMIC_SATURATION));
             (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)
         }
         None => value,
@@ -50,6 +55,17 @@ mod tests {
         let filmic = encode(Vec3::splat(100.0), Some(1.0), false);
         assert!(filmic[0] >= 250);
         assert!(encode(Vec3::splat(0.1), Some(1.0), false)[0] < 40);
+    }
+
+    #[test]
+    fn a_huge_exposure_saturates_instead_of_turning_black() {
+        for exposure in [1e4, 1e20, 1e25, 1e30, f32::MAX] {
+            assert_eq!(
+                encode(Vec3::new(0.5, 0.01, 0.0), Some(exposure), false),
+                [255, 255, 0],
+                "{exposure}"
+            );
+        }
     }
 
     #[test]

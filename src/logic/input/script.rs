@@ -13,8 +13,6 @@
 //! 3.0 wheel -2          # notches; positive is away from the user
 //! ```
 
-use std::path::Path;
-
 use super::{InputEvent, Key, MouseButton};
 
 /// An event and when it happens, in seconds from the start of the run.
@@ -62,13 +60,6 @@ fn echo(text: &str) -> String {
 }
 
 impl Script {
-    pub fn load(path: &Path) -> Result<Self, ScriptError> {
-        let name = path.display().to_string();
-        let bytes =
-            std::fs::read(path).map_err(|e| ScriptError::Io(e.to_string(), name.clone()))?;
-        Self::parse_bytes(&bytes, &name)
-    }
-
     /// Parses `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScriptError> {
         Self::parse_bytes(text.as_bytes(), file)
@@ -227,14 +218,6 @@ mod tests {
             message.contains("bad.txt line 1") && message.contains("unknown key"),
             "{message}"
         );
-    }
-
-    #[test]
-    fn a_missing_file_is_an_error() {
-        assert!(matches!(
-            Script::load(Path::new("/nonexistent/script")),
-            Err(ScriptError::Io(..))
-        ));
     }
 
     #[test]

@@ -266,7 +266,7 @@ impl Program for Storm {
             flags
                 .clouds
                 .iter()
-                .map(|p| Cloud::load(p).map_err(anyhow::Error::from))
+                .map(|p| world::load_cloud(p))
                 .collect::<anyhow::Result<_>>()?
         };
         let bolts = flags
@@ -308,6 +308,16 @@ impl Program for Storm {
         let mut editor = Editor::new(&clouds, seed)?;
         for _ in 0..flags.grow {
             editor.grow_round(GROWTH)?;
+        }
+        for (k, mesher) in editor.meshers().iter().enumerate() {
+            let cloud = mesher.cloud();
+            if !cloud.balls.is_empty() && mesher.mesh().indices.is_empty() {
+                crate::shell::stdout::note(format_args!(
+                    "storm: cloud {k} has no surface at grid {}: its balls are smaller than \
+                     the grid's cells (raise \"grid\" in the cloud file)",
+                    cloud.grid
+                ));
+            }
         }
         let save_path = flags
             .save

@@ -94,7 +94,9 @@ impl World {
     }
 
     /// Writes every cloud as JSON: the first to `path`, cloud k (from 2) beside it
-    /// with `-k` before the extension. Returns the paths written.
+    /// with `-k` before the extension, and removes the numbered files past the last
+    /// cloud that an earlier save of more clouds left, so that the set `load` reads
+    /// is the one saved. Returns the paths written.
     pub fn save(&self, path: &Path) -> anyhow::Result<Vec<PathBuf>> {
         let mut written = Vec::new();
         for (k, cloud) in self.editor.clouds().enumerate() {
@@ -103,15 +105,23 @@ impl World {
                 .with_context(|| format!("saving {}", target.display()))?;
             written.push(target);
         }
+        for k in written.len().. {
+            let stale = numbered(path, k);
+            if !stale.is_file() {
+                break;
+            }
+            std::fs::remove_file(&stale)
+                .with_context(|| format!("removing the stale {}", stale.display()))?;
+        }
         Ok(written)
     }
 
     /// Loads the clouds `save` wrote to `path` (the first must be there; the numbered
     /// ones are read while they exist) in place of the current ones.
     pub fn load(&mut self, path: &Path) -> anyhow::Result<usize> {
-        let mut clouds = vec![Cloud::load(path)?];
+        let mut clouds = vec![load_cloud(path)?];
         while let Some(next) = Some(numbered(path, clouds.len())).filter(|p| p.exists()) {
-            clouds.push(Cloud::load(&next)?);
+            clouds.push(load_cloud(&next)?);
         }
         self.editor.replace_all(&clouds)?;
         self.refresh();
@@ -187,6 +197,13 @@ impl World {
         }
         Ok(scene)
     }
+}
+
+/// The cloud in the file at `path`, read bounded and interruptible
+/// (`shell::input_file`).
+pub fn load_cloud(path: &Path) -> anyhow::Result<Cloud> {
+    let text = crate::shell::input_file::read_text(path)?;
+    Ok(Cloud::from_json(&text, &path.display().to_string())?)
 }
 
 /// `path` for cloud 0; `stem-(k+1).ext` beside it for cloud k.

@@ -1,0 +1,351 @@
+//! The second round of hostile use (issue "Hardening, second round"): reads bounded
+//! whatever the file is, refusals before the work that would exhaust memory, exit codes
+//! that say what happened, and stdout that carries only the data asked for.
+
+use std::io::Read;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::support;
+use crate::support::bin::{command, run, stderr};
+
+fn arg(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[track_caller]
+fn assert_code(out: &Output, code: i32, expected: &str) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(code), "{err}");
+    assert!(err.contains(expected), "expected {expected:?} in {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// A device as an input file stops at the 64 MiB cap, quickly and with exit 2, for
+/// every kind of input: a cloud, a bolt, a script.
+#[test]
+fn a_device_as_an_input_file_is_read_only_up_to_the_cap() {
+    let dir = support::temp_dir("second-devices");
+    let started = Instant::now();
+    let out = run(
+        "storm",
+        &["--headless", "--cloud", "/dev/zero", "--out", arg(&dir)],
+    );
+    assert_code(&out, 2, "larger than 64 MiB");
+    let out = run(
+        "raytrace",
+        &["--bolt", "/dev/zero", "--out", arg(&dir.join("z.png"))],
+    );
+    assert_code(&out, 2, "larger than 64 MiB");
+    let out = run(
+        "ex1",
+        &["--headless", "--script", "/dev/zero", "--out", arg(&dir)],
+    );
+    assert_code(&out, 2, "larger than 64 MiB");
+    assert!(started.elapsed() < Duration::from_secs(60));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A FIFO that no one writes blocks its open; SIGINT ends the wait with exit 130.
+#[test]
+fn sigint_ends_the_wait_for_a_fifo_with_no_writer() {
+    let dir = support::temp_dir("second-fifo");
+    let fifo = dir.join("cloud.fifo");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let mut child = command("storm")
+        .args(["--headless", "--cloud", arg(&fifo), "--out", arg(&dir)])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(child.try_wait().unwrap().is_none(), "waiting for a writer");
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(started.elapsed() < Duration::from_secs(5), "SIGINT ignored");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(status.code(), Some(130));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// 22,774 segments through the eye at 2048 x 2048: the lists' entries are counted
+/// first and the render is refused before they are made.
+#[test]
+fn raytrace_refuses_lists_past_the_device_limit_before_making_them() {
+    let dir = support::temp_dir("second-pairs");
+    let bolt = dir.join("eye.json");
+    let out = run(
+        "bolt",
+        &[
+            "--model",
+            "spark",
+            "--start",
+            "0,0.5,8",
+            "--end",
+            "0,0.5,6",
+            "--mean-length",
+            "1e-4",
+            "--seed",
+            "1",
+            "--out",
+            arg(&bolt),
+        ],
+    );
+    support::bin::assert_success(&out);
+    let started = Instant::now();
+    let image = dir.join("x.png");
+    let out = run(
+        "raytrace",
+        &[
+            "--bolt",
+            arg(&bolt),
+            "--size",
+            "2048x2048",
+            "--out",
+            arg(&image),
+        ],
+    );
+    let err = stderr(&out);
+    if out.status.success() {
+        // A device whose storage buffers hold the lists renders them.
+        assert!(image.exists(), "{err}");
+    } else {
+        assert!(err.contains("tile-segment pairs"), "{err}");
+        assert!(!image.exists());
+        assert!(started.elapsed() < Duration::from_secs(20), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn thread_counts_past_the_cap_are_refused() {
+    let out = run(
+        "raytrace",
+        &[
+            "--scene",
+            "paper",
+            "--cpu",
+            "--threads",
+            "10000",
+            "--out",
+            "/dev/null",
+        ],
+    );
+    assert_code(&out, 2, "256");
+}
+
+/// An image to a pipe whose reader goes away ends quietly with exit 0.
+#[test]
+fn an_image_to_a_closed_pipe_ends_quietly() {
+    let mut child = command("raytrace")
+        .args([
+            "--scene",
+            "paper",
+            "--size",
+            "300x300",
+            "--out",
+            "/dev/stdout",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 10];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    assert_eq!(&head[1..4], b"PNG");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("error"), "{}", stderr(&out));
+}
+
+/// A full device is a runtime failure (1), not bad input (2), for every output.
+#[test]
+fn storm_write_failures_are_runtime_errors() {
+    let dir = support::temp_dir("second-full");
+    for flag in ["--save", "--export-obj"] {
+        let out = run(
+            "storm",
+            &["--headless", flag, "/dev/full", "--out", arg(&dir)],
+        );
+        assert_code(&out, 1, "No space left on device");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A save of fewer clouds than the last one removes the numbered files past them, so
+/// that loading the save gives the clouds saved.
+#[test]
+fn a_save_replaces_the_whole_numbered_set() {
+    let dir = support::temp_dir("second-save");
+    let cloud = dir.join("one.json");
+    std::fs::write(
+        &cloud,
+        r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": 1}]}"#,
+    )
+    .unwrap();
+    let save = dir.join("s.json");
+    let frames = dir.join("frames");
+    let three = [arg(&cloud); 3];
+    let mut args = vec!["--headless", "--save", arg(&save), "--out", arg(&frames)];
+    for c in three {
+        args.extend(["--cloud", c]);
+    }
+    support::bin::assert_success(&run("storm", &args));
+    assert!(dir.join("s-2.json").exists() && dir.join("s-3.json").exists());
+    let out = run(
+        "storm",
+        &["--headless", "--save", arg(&save), "--out", arg(&frames)],
+    );
+    support::bin::assert_success(&out);
+    assert!(save.exists());
+    assert!(!dir.join("s-2.json").exists() && !dir.join("s-3.json").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Exposures up to f32's range saturate the bright parts: the image never turns black.
+#[test]
+fn a_huge_exposure_saturates_on_the_gpu() {
+    let dir = support::temp_dir("second-exposure");
+    let mut bright = Vec::new();
+    for exposure in ["1", "1e25", "1e30"] {
+        let path = dir.join(format!("e{exposure}.png"));
+        let out = run(
+            "raytrace",
+            &[
+                "--scene",
+                "paper",
+                "--size",
+                "96x96",
+                "--exposure",
+                exposure,
+                "--out",
+                arg(&path),
+            ],
+        );
+        support::bin::assert_success(&out);
+        let image = image::open(&path).unwrap().to_rgb8();
+        bright.push(image.pixels().filter(|p| p.0[0] > 200).count());
+    }
+    assert!(bright[0] > 0, "{bright:?}");
+    assert!(
+        bright[1] >= bright[0] && bright[2] == bright[1],
+        "{bright:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_benchmark_of_too_few_frames_is_refused() {
+    for frames in ["1", "2"] {
+        let out = run("ex5b", &["--glow", "--benchmark", "--frames", frames]);
+        assert_code(&out, 2, "--frames 10 or more");
+        assert!(out.stdout.is_empty());
+    }
+}
+
+/// Errors name the cloud file; a byte-order mark is fine, as in scripts.
+#[test]
+fn cloud_errors_name_their_file_and_a_byte_order_mark_is_accepted() {
+    let dir = support::temp_dir("second-names");
+    let good = dir.join("good.json");
+    std::fs::write(
+        &good,
+        "\u{feff}{\"function\": \"wyvill\", \"balls\": [{\"center\": [0, 0, 0], \"radius\": 1}]}",
+    )
+    .unwrap();
+    let bad = dir.join("third-bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": -1}]}"#,
+    )
+    .unwrap();
+    let frames = dir.join("frames");
+    let out = run(
+        "storm",
+        &["--headless", "--cloud", arg(&good), "--out", arg(&frames)],
+    );
+    support::bin::assert_success(&out);
+    let out = run(
+        "storm",
+        &[
+            "--headless",
+            "--cloud",
+            arg(&good),
+            "--cloud",
+            arg(&good),
+            "--cloud",
+            arg(&bad),
+            "--out",
+            arg(&frames),
+        ],
+    );
+    assert_code(&out, 2, "third-bad.json");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An OBJ on stdout is all that stdout carries: the frame's path goes to stderr.
+#[test]
+fn an_export_on_stdout_is_all_stdout_carries() {
+    let dir = support::temp_dir("second-stdout");
+    let out = run(
+        "storm",
+        &[
+            "--headless",
+            "--export-obj",
+            "/dev/stdout",
+            "--out",
+            arg(&dir),
+        ],
+    );
+    support::bin::assert_success(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let last = text.lines().last().unwrap_or_default();
+    assert!(last.starts_with("f "), "the OBJ ends with a face: {last:?}");
+    assert!(!text.contains(".png"));
+    assert!(stderr(&out).contains("storm-0000.png"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Nothing goes to stdout when the image cannot be written.
+#[test]
+fn a_failed_image_write_prints_nothing_on_stdout() {
+    let out = run(
+        "raytrace",
+        &["--scene", "paper", "--size", "64x64", "--out", "/dev/full"],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+/// A ball far below the grid's resolution gives an empty mesh, and storm says why.
+#[test]
+fn a_cloud_with_no_surface_is_explained() {
+    let dir = support::temp_dir("second-tiny");
+    let cloud = dir.join("tiny.json");
+    std::fs::write(
+        &cloud,
+        r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": 1e-30}]}"#,
+    )
+    .unwrap();
+    let out = run(
+        "storm",
+        &["--headless", "--cloud", arg(&cloud), "--out", arg(&dir)],
+    );
+    support::bin::assert_success(&out);
+    assert!(stderr(&out).contains("no surface"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
