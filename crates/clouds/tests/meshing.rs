@@ -187,6 +187,8 @@ fn incremental_edits_give_the_mesh_of_meshing_from_scratch() {
 fn growth_is_deterministic_on_the_surface_and_keeps_the_mesh_closed() {
     let mut c = bumpy(FieldFunction::Wyvill);
     c.seed = 7;
+    // Coarser than the other tests' grid: four rounds of growth re-mesh ball by ball.
+    c.grid = 64;
     let params = GrowthParams {
         share: 0.05,
         factor: 0.5,

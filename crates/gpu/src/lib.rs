@@ -52,6 +52,9 @@ mod targets;
 mod validation;
 
 pub use access::Access;
+// Not inlined: rustdoc documenting all of ash's `vk` here took 29 of the 33 s the
+// crate's docs took.
+#[doc(no_inline)]
 pub use ash::vk;
 pub use binding::{Binding, BindingSets, ComputePass, DescriptorKind, Resource};
 pub use buffer::Buffer;
