@@ -329,6 +329,14 @@ impl RasterPass {
     }
 }
 
+// A line vertex's position and colour sit where a mesh vertex's position and normal
+// do, so that the line pipeline takes the lit pipeline's attributes.
+const _: () = assert!(
+    std::mem::offset_of!(LineVertex, position) == std::mem::offset_of!(Vertex, position)
+        && std::mem::offset_of!(LineVertex, color) == std::mem::offset_of!(Vertex, normal)
+        && std::mem::size_of::<LineVertex>() == std::mem::size_of::<Vertex>()
+);
+
 /// The lit pipelines and the line pipeline.
 fn pipelines(
     setup: &GpuSetup<'_>,
@@ -360,12 +368,12 @@ fn pipelines(
         VertexAttribute {
             location: 0,
             format: vk::Format::R32G32B32_SFLOAT,
-            offset: 0,
+            offset: std::mem::offset_of!(Vertex, position) as u32,
         },
         VertexAttribute {
             location: 1,
             format: vk::Format::R32G32B32_SFLOAT,
-            offset: 12,
+            offset: std::mem::offset_of!(Vertex, normal) as u32,
         },
     ];
     let lit = GraphicsPipelineDesc::new(
@@ -394,7 +402,7 @@ fn pipelines(
                 .depth_bias(true),
         )?,
     };
-    // Line vertices share the lit layout: position at 0, colour at 12.
+    // Line vertices share the lit layout (a const assertion above checks it).
     let lines_desc = GraphicsPipelineDesc::new(
         &lines_vert,
         &lines_frag,
