@@ -21,8 +21,9 @@ pub enum InputError {
     Read { file: String, message: String },
     #[error("{file}: larger than {}", size(*cap))]
     TooLarge { file: String, cap: u64 },
-    #[error(transparent)]
-    Interrupted(#[from] signals::Interrupted),
+    /// SIGINT or SIGTERM came while the file was being read (exit 130).
+    #[error("reading {file}: interrupted")]
+    Interrupted { file: String },
 }
 
 /// `bytes` as MiB where it is a whole number of them.
@@ -40,7 +41,7 @@ impl InputError {
         match self {
             Self::Read { message, .. } => message.clone(),
             Self::TooLarge { cap, .. } => format!("larger than {}", size(*cap)),
-            Self::Interrupted(stop) => stop.to_string(),
+            Self::Interrupted { .. } => "interrupted".into(),
         }
     }
 }
@@ -69,7 +70,7 @@ pub fn read_bounded(path: &Path, cap: u64) -> Result<Vec<u8>, InputError> {
         match receive.recv_timeout(Duration::from_millis(50)) {
             Ok(read) => break read,
             Err(mpsc::RecvTimeoutError::Timeout) if signals::stop_requested() => {
-                return Err(signals::Interrupted.into());
+                return Err(InputError::Interrupted { file });
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {}
             Err(mpsc::RecvTimeoutError::Disconnected) => {

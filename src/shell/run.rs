@@ -82,7 +82,7 @@ fn init_logging() {
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     let interrupted = |c: &(dyn std::error::Error + 'static)| {
         c.is::<signals::Interrupted>()
-            || matches!(c.downcast_ref(), Some(InputError::Interrupted(_)))
+            || matches!(c.downcast_ref(), Some(InputError::Interrupted { .. }))
     };
     let interrupted_in = |e: &anyhow::Error| e.chain().any(interrupted);
     if interrupted_in(e)
@@ -125,7 +125,7 @@ pub fn load_script(common: &Common) -> anyhow::Result<Script> {
     let name = path.display().to_string();
     let bytes = match input_file::read_input(path) {
         Ok(bytes) => bytes,
-        Err(InputError::Interrupted(stop)) => return Err(stop.into()),
+        Err(e @ InputError::Interrupted { .. }) => return Err(e.into()),
         Err(e) => return Err(ScriptError::Io(e.reason(), name).into()),
     };
     Ok(Script::parse_bytes(&bytes, &name)?)
