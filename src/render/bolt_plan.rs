@@ -62,16 +62,6 @@ pub struct Plan {
     pub pairs: u64,
 }
 
-impl Segment {
-    /// The shader's form of a segment: the radius in `a.w`, the reach in `b.w`.
-    pub fn of(s: &TraceSegment) -> Self {
-        Self {
-            a: s.a.extend(s.w).to_array(),
-            b: s.b.extend(s.reach).to_array(),
-        }
-    }
-}
-
 fn primitive(p: &ScenePrimitive) -> Primitive {
     let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
     match *p {

@@ -123,6 +123,16 @@ include!("../../shaders/interface.rs");
 #[allow(unused_imports)]
 use common::*;
 
+impl common::Segment {
+    /// The shader's form of a segment: the radius in `a.w`, the reach in `b.w`.
+    pub fn of(s: &::raytrace::TraceSegment) -> Self {
+        Self {
+            a: s.a.extend(s.w).to_array(),
+            b: s.b.extend(s.reach).to_array(),
+        }
+    }
+}
+
 // The constants the CPU reference defines, equal to the shaders'.
 const _: () = {
     assert!(common::TILE == ::raytrace::TILE);

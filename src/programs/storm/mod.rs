@@ -309,9 +309,13 @@ impl Program for Storm {
         for _ in 0..flags.grow {
             editor.grow_round(GROWTH)?;
         }
-        for (k, mesher) in editor.meshers().iter().enumerate() {
-            let cloud = mesher.cloud();
-            if !cloud.balls.is_empty() && mesher.mesh().indices.is_empty() {
+        let save_path = flags
+            .save
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("storm-cloud.json"));
+        let world = World::new(scene, editor, bolts, save_path);
+        for (k, cloud) in world.editor.clouds().enumerate() {
+            if !cloud.balls.is_empty() && !world.has_surface(k) {
                 crate::shell::stdout::note(format_args!(
                     "storm: cloud {k} has no surface at grid {}: its balls are smaller than \
                      the grid's cells (raise \"grid\" in the cloud file)",
@@ -319,12 +323,8 @@ impl Program for Storm {
                 ));
             }
         }
-        let save_path = flags
-            .save
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("storm-cloud.json"));
         Ok(Self {
-            world: World::new(scene, editor, bolts, save_path),
+            world,
             mode: ModeState::new(flags.mode),
             pointer: Pointer::default(),
             outputs: StormOutputs {

@@ -181,6 +181,13 @@ impl World {
         self.scene.lines.extend_from_slice(&self.bolt_lines);
     }
 
+    /// Whether cloud `k`'s mesh has any triangle (a chunk part in the scene).
+    pub fn has_surface(&self, k: usize) -> bool {
+        self.parts
+            .get(k)
+            .is_some_and(|parts| parts.iter().any(Option::is_some))
+    }
+
     /// The bolts given with `--bolt`.
     pub fn bolts(&self) -> &[lightning::Bolt] {
         &self.bolts
