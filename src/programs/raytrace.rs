@@ -305,7 +305,7 @@ impl Renderer {
 pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     // The same environment checks as every other program, before any work.
     context::check_environment()?;
-    let (mut params, bolts) = prepare(args).map_err(BadParameters)?;
+    let (mut params, bolts) = prepare(args).map_err(BadParameters::of)?;
     if params.scene.is_none() {
         params.light_samples = 1;
     }

@@ -34,6 +34,18 @@ pub struct ValidationFailed {
 #[error("{0:#}")]
 pub struct BadParameters(pub anyhow::Error);
 
+impl BadParameters {
+    /// `e` as bad input, unless a signal stopped the work (the read of an input
+    /// file): that stays an interruption, exit 130.
+    pub fn of(e: anyhow::Error) -> anyhow::Error {
+        if is_interrupted(&e) {
+            e
+        } else {
+            Self(e).into()
+        }
+    }
+}
+
 /// The exit status of a run of program `name` that ended with `result`: success also
 /// when stdout's reader went away; otherwise the error on stderr and its exit code.
 /// Every binary ends through here.
@@ -60,7 +72,7 @@ pub fn run<P: Program>() -> ExitCode {
         .and_then(|()| {
             init_logging();
             signals::install();
-            P::new(flags, common.seed).map_err(|e| BadParameters(e).into())
+            P::new(flags, common.seed).map_err(BadParameters::of)
         })
         .and_then(|program| program.write_outputs().map(|()| program))
         .and_then(|program| run_program(program, &common));
@@ -78,17 +90,18 @@ fn init_logging() {
     }
 }
 
-/// The exit code of an error that ended a run (see the module's list).
-pub fn exit_code(e: &anyhow::Error) -> u8 {
-    let interrupted = |c: &(dyn std::error::Error + 'static)| {
+/// Whether SIGINT or SIGTERM ended the work that failed with `e` (a run, or the read
+/// of an input file).
+pub fn is_interrupted(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
         c.is::<signals::Interrupted>()
             || matches!(c.downcast_ref(), Some(InputError::Interrupted { .. }))
-    };
-    let interrupted_in = |e: &anyhow::Error| e.chain().any(interrupted);
-    if interrupted_in(e)
-        || e.downcast_ref::<BadParameters>()
-            .is_some_and(|b| interrupted_in(&b.0))
-    {
+    })
+}
+
+/// The exit code of an error that ended a run (see the module's list).
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    if is_interrupted(e) {
         130
     } else if e.is::<ValidationFailed>() {
         3

@@ -47,34 +47,51 @@ fn a_device_as_an_input_file_is_read_only_up_to_the_cap() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A FIFO that no one writes blocks its open; SIGINT ends the wait with exit 130.
+/// A FIFO that no one writes blocks its open; SIGINT ends the wait with exit 130, for
+/// a cloud and for a bolt.
 #[test]
 fn sigint_ends_the_wait_for_a_fifo_with_no_writer() {
     let dir = support::temp_dir("second-fifo");
-    let fifo = dir.join("cloud.fifo");
+    let fifo = dir.join("input.fifo");
     let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
     assert!(made.success());
-    let mut child = command("storm")
-        .args(["--headless", "--cloud", arg(&fifo), "--out", arg(&dir)])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
-    assert!(child.try_wait().unwrap().is_none(), "waiting for a writer");
-    let sent = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(sent.success());
-    let started = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        assert!(started.elapsed() < Duration::from_secs(5), "SIGINT ignored");
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    assert_eq!(status.code(), Some(130));
+    let image = dir.join("x.png");
+    let runs = [
+        (
+            "storm",
+            vec!["--headless", "--cloud", arg(&fifo), "--out", arg(&dir)],
+        ),
+        ("raytrace", vec!["--bolt", arg(&fifo), "--out", arg(&image)]),
+    ];
+    for (name, args) in runs {
+        let mut child = command(name)
+            .args(&args)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(1500));
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "{name}: waiting for a writer"
+        );
+        let sent = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let started = Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            assert!(
+                started.elapsed() < Duration::from_secs(5),
+                "{name}: SIGINT ignored"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert_eq!(status.code(), Some(130), "{name}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
