@@ -63,6 +63,11 @@ fn start(x: &Xvfb, test: &str) -> Running {
 }
 
 fn start_program(x: &Xvfb, test: &str, name: &'static str) -> Running {
+    start_with(x, test, name, &[])
+}
+
+/// `start_program` with more arguments after the size and the screenshot folder.
+fn start_with(x: &Xvfb, test: &str, name: &'static str, args: &[&str]) -> Running {
     let binary = PROGRAMS
         .iter()
         .find(|(n, _)| *n == name)
@@ -74,6 +79,7 @@ fn start_program(x: &Xvfb, test: &str, name: &'static str) -> Running {
     let log = out.join("stderr.txt");
     let child = Command::new(binary)
         .args(["--size", "640x360", "--out", out.to_str().unwrap()])
+        .args(args)
         .env("DISPLAY", &x.display)
         .env_remove("WAYLAND_DISPLAY")
         .env("FRANKENLAB_VALIDATION", "1")
@@ -484,4 +490,121 @@ fn a_failed_screenshot_is_reported_and_the_window_stays() {
         !stderr.contains("validation") && !stderr.contains("panicked"),
         "{stderr}"
     );
+}
+
+/// The cloud file of one ball of radius 1 at the origin, or of `count` such balls
+/// on top of each other (their field at every grid point is a long sum), in `dir`.
+fn ball_file(dir: &Path, name: &str, count: usize, grid: u32) -> PathBuf {
+    let ball = r#"{"center": [0, 0, 0], "radius": 1}"#;
+    let text = format!(
+        r#"{{"function": "wyvill", "grid": {grid}, "balls": [{}]}}"#,
+        vec![ball; count].join(",")
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The radius of each ball in a saved cloud file.
+fn saved_radii(path: &Path) -> Vec<f64> {
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    doc["balls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["radius"].as_f64().unwrap())
+        .collect()
+}
+
+/// Ten wheel notches (xdotool's button 4, a press and a release each) scale the
+/// selected ball by 1.1^10: winit 0.30 makes two notches of each on X11, and
+/// `WheelEcho` drops the release's.
+#[test]
+fn a_wheel_notch_in_a_window_resizes_once() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let dir = support::output_dir().join("windowed-wheel-files");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cloud = ball_file(&dir, "one.json", 1, 32);
+    let saved = dir.join("saved.json");
+    let _ = std::fs::remove_file(&saved);
+    let mut app = start_with(
+        &x,
+        "windowed-wheel",
+        "storm",
+        &[
+            "--cloud",
+            cloud.to_str().unwrap(),
+            "--save",
+            saved.to_str().unwrap(),
+        ],
+    );
+    let w = app.window.clone();
+    x.xdotool(&["mousemove", "--window", &w, "320", "180"])
+        .unwrap();
+    x.xdotool(&["click", "3"]).unwrap();
+    x.xdotool(&["click", "--repeat", "10", "--delay", "30", "4"])
+        .unwrap();
+    x.xdotool(&["key", "F5"]).unwrap();
+    wait_for("the save", Duration::from_secs(30), || {
+        let log = std::fs::read_to_string(&app.log).unwrap();
+        log.contains("storm: saved").then_some(())
+    });
+    let radius = saved_radii(&saved)[0];
+    let expected = 1.1f64.powi(10);
+    assert!(
+        (radius - expected).abs() < 1e-3,
+        "10 notches gave a radius of {radius}, not {expected}"
+    );
+    assert!(app.alive());
+    app.quit(&x);
+}
+
+/// J on a cloud whose growth takes seconds: the window goes on drawing while it runs
+/// (a screenshot is taken meanwhile), Escape cancels it instead of quitting, and the
+/// clouds are as they were (F5 saves the 300 balls, not the grown cloud).
+#[test]
+fn escape_cancels_a_growth_round_and_the_window_goes_on() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let dir = support::output_dir().join("windowed-job-files");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cloud = ball_file(&dir, "heavy.json", 300, 200);
+    let saved = dir.join("saved.json");
+    let _ = std::fs::remove_file(&saved);
+    let mut app = start_with(
+        &x,
+        "windowed-job",
+        "storm",
+        &[
+            "--cloud",
+            cloud.to_str().unwrap(),
+            "--save",
+            saved.to_str().unwrap(),
+        ],
+    );
+    x.xdotool(&["key", "j"]).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let during = app.screenshot(&x);
+    assert_eq!(
+        during.dimensions(),
+        (640, 360),
+        "frames go on during the round"
+    );
+    x.xdotool(&["key", "Escape", "F5"]).unwrap();
+    let log = wait_for("the save", Duration::from_secs(30), || {
+        let log = std::fs::read_to_string(&app.log).unwrap();
+        log.contains("storm: saved").then_some(log)
+    });
+    assert!(log.contains("growing the clouds was cancelled"), "{log}");
+    assert_eq!(saved_radii(&saved).len(), 300, "the round was cancelled");
+    assert!(app.alive(), "Escape cancelled the round, and did not quit");
+    app.quit(&x);
 }

@@ -59,7 +59,7 @@ impl<P: Program> Headless<P> {
         Ok(Self {
             frame_loop,
             output: Offscreen::new(&device, extent)?,
-            session: Session::new(program, common.at, script),
+            session: Session::new(program, common.at, script, true),
             log,
             fps: common.fps,
             frames_started: 0,

@@ -4,7 +4,7 @@
 //!
 //! The calls, in order: `new` (pure: flags and seed, no GPU), `build` (its passes on
 //! the device), then each frame `input` for every event before the camera controls
-//! see it, `update` to the simulated time, and `record`. `resize` follows a change
+//! see it (headless, `settle` after each), `update` to the simulated time, and `record`. `resize` follows a change
 //! of the output's size.
 
 use crate::logic::camera::{CameraView, SphericalCamera};
@@ -96,6 +96,11 @@ pub trait Program: Sized {
     fn input(&mut self, _event: &InputEvent, _context: &InputContext) -> bool {
         false
     }
+
+    /// Waits for the work the last `input` started (headless and benchmark runs call
+    /// it after every event, so that their frames do not depend on how long the work
+    /// takes; a window never does, and its frames go on while the work runs).
+    fn settle(&mut self) {}
 
     /// Adds the program's own panels to the overlay (windows, and headless `--ui`).
     fn ui(&mut self, _ctx: &egui::Context) {}

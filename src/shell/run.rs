@@ -95,6 +95,7 @@ fn init_logging() {
 pub fn is_interrupted(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.is::<signals::Interrupted>()
+            || c.is::<signals::InterruptedWhile>()
             || matches!(c.downcast_ref(), Some(InputError::Interrupted { .. }))
     })
 }

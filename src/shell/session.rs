@@ -20,10 +20,14 @@ pub struct Session<P> {
     elapsed: Option<f64>,
     /// Keys whose press the program used: their releases are its too.
     taken: BTreeSet<Key>,
+    /// Whether each event waits for the work it started (`Program::settle`):
+    /// headless and benchmark runs, whose frames must not depend on how long work
+    /// takes. A window never waits.
+    waits: bool,
 }
 
 impl<P: Program> Session<P> {
-    pub fn new(program: P, start: f64, script: Script) -> Self {
+    pub fn new(program: P, start: f64, script: Script, waits: bool) -> Self {
         let stage = program.stage();
         Self {
             program,
@@ -33,6 +37,7 @@ impl<P: Program> Session<P> {
             start,
             elapsed: None,
             taken: BTreeSet::new(),
+            waits,
         }
     }
 
@@ -72,6 +77,9 @@ impl<P: Program> Session<P> {
             },
         };
         let used = self.program.input(&event, &context);
+        if self.waits {
+            self.program.settle();
+        }
         match event {
             InputEvent::KeyDown(key) if used => {
                 self.taken.insert(key);

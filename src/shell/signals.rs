@@ -10,6 +10,11 @@ static STOP: AtomicBool = AtomicBool::new(false);
 #[error("interrupted; the frames finished so far were written")]
 pub struct Interrupted;
 
+/// A stop ended long work before it finished (exit code 130): what it was doing.
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted while {0}; nothing was written")]
+pub struct InterruptedWhile(pub String);
+
 /// Installs the handler (once a process; later calls do nothing).
 pub fn install() {
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));

@@ -12,7 +12,7 @@ use anyhow::{Context, bail};
 use gpu::{PresentPreference, Surface, ValidationLog, vk};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
-use winit::event::{ElementState, WindowEvent};
+use winit::event::{DeviceEvent, DeviceId, ElementState, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
@@ -46,7 +46,7 @@ pub fn run<P: Program>(program: P, common: &Common, script: Script) -> anyhow::R
         EventLoop::new().with_context(|| format!("cannot open the display; {headless_hint}"))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let mut app = App {
-        session: Session::new(program, common.at, script),
+        session: Session::new(program, common.at, script, false),
         common,
         state: None,
         error: None,
@@ -56,6 +56,7 @@ pub fn run<P: Program>(program: P, common: &Common, script: Script) -> anyhow::R
         frames_presented: 0,
         screenshots: Vec::new(),
         title: TitleStats::default(),
+        wheel_echo: window_keys::WheelEcho::default(),
     };
     event_loop.run_app(&mut app)?;
     app.state = None;
@@ -80,6 +81,7 @@ struct App<'a, P: Program> {
     /// Serials of the frames F12 asked for, not yet read back.
     screenshots: Vec<u64>,
     title: TitleStats,
+    wheel_echo: window_keys::WheelEcho,
 }
 
 impl<P: Program> App<'_, P> {
@@ -295,9 +297,11 @@ impl<P: Program> ApplicationHandler for App<'_, P> {
                     pressed: state == ElementState::Pressed,
                 })
             }
-            WindowEvent::MouseWheel { delta, .. } => Some(InputEvent::Wheel {
-                dy: window_keys::wheel(delta),
-            }),
+            WindowEvent::MouseWheel { delta, .. } => {
+                self.wheel_echo.keep(delta).then(|| InputEvent::Wheel {
+                    dy: window_keys::wheel(delta),
+                })
+            }
             WindowEvent::RedrawRequested => {
                 if let Err(e) = self.redraw(event_loop) {
                     self.fail(event_loop, e);
@@ -310,6 +314,18 @@ impl<P: Program> ApplicationHandler for App<'_, P> {
         let input = input.filter(|_| !taken);
         if let Some(command) = input.and_then(|e| self.session.handle(e, width, height)) {
             self.command(event_loop, command);
+        }
+    }
+
+    fn device_event(
+        &mut self,
+        _event_loop: &ActiveEventLoop,
+        _device: DeviceId,
+        event: DeviceEvent,
+    ) {
+        if let DeviceEvent::Button { button, state } = event {
+            self.wheel_echo
+                .raw_button(button, state == ElementState::Pressed);
         }
     }
 

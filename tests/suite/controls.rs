@@ -27,7 +27,7 @@ fn two_frames(script: &str) -> (RgbaImage, RgbaImage) {
 /// The camera the controls reach at t=1 with `script`, computed without Vulkan.
 fn camera_after(script: &str) -> CameraView {
     let script = Script::parse(script, "test").unwrap();
-    let mut session = Session::new(support::program::<Ex1>(0), 0.0, script);
+    let mut session = Session::new(support::program::<Ex1>(0), 0.0, script, true);
     session.advance_to(0.0, W, H);
     session.advance_to(1.0, W, H);
     session.camera_view(W, H)
@@ -263,7 +263,7 @@ fn moving_the_light_moves_the_brightest_part_of_the_plane() {
 
 fn camera_light_after(script: &str) -> Vec3 {
     let script = Script::parse(script, "test").unwrap();
-    let mut session = Session::new(support::program::<Ex1>(0), 0.0, script);
+    let mut session = Session::new(support::program::<Ex1>(0), 0.0, script, true);
     session.advance_to(0.0, W, H);
     session.advance_to(1.0, W, H);
     session.light.eye()

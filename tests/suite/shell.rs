@@ -189,13 +189,13 @@ fn the_program_sees_input_before_the_camera_and_can_keep_it() {
         let mut program = support::program::<Growing>(0);
         program.keeps_left = keeps_left;
         let script = Script::parse("0.1 down Left\n0.9 up Left", "test").unwrap();
-        let mut session = Session::new(program, 0.0, script);
+        let mut session = Session::new(program, 0.0, script, true);
         session.advance_to(1.0, SIZE, SIZE);
         (session.camera_view(SIZE, SIZE), session.program.seen.len())
     };
     let (kept, seen) = run(true);
     let (passed, _) = run(false);
-    let start = Session::new(support::program::<Growing>(0), 0.0, Script::default())
+    let start = Session::new(support::program::<Growing>(0), 0.0, Script::default(), true)
         .camera_view(SIZE, SIZE);
     assert_eq!(seen, 2, "both events reached the program");
     assert_eq!(kept, start, "a kept key does not turn the camera");

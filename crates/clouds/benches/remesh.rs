@@ -3,11 +3,15 @@
 //! re-meshing of the chunks it touches), and marching-cubes throughput on one core
 //! beside the `fast-surface-nets` crate on the same field.
 //!
-//! `cargo bench -p clouds --bench remesh`
+//! Then the hostile tester's growth round (issue 27): 3,000 random balls of radius 0.5
+//! in a 40-unit cube on a 300-cell grid, one round, against meshing its result from
+//! scratch.
+//!
+//! `cargo bench -p clouds --features bench --bench remesh`
 
 use std::time::Instant;
 
-use clouds::{Changes, Cloud, FieldFunction, GrowthParams, Mesher, Metaball, grow};
+use clouds::{Changes, Cloud, FieldFunction, GrowthParams, Mesher, Metaball, Progress, grow};
 use fast_surface_nets::ndshape::{RuntimeShape, Shape};
 use fast_surface_nets::{SurfaceNetsBuffer, surface_nets};
 use glam::Vec3;
@@ -41,13 +45,79 @@ fn grown_cloud() -> Cloud {
         let mesher = Mesher::new(&cloud).unwrap();
         cloud
             .balls
-            .extend(grow(&cloud, &mesher.mesh(), params, round));
+            .extend(grow(&cloud, &mesher.mesh(), params, round, &Progress::new()).unwrap());
         round += 1;
     }
     cloud
 }
 
+/// 3,000 balls of radius 0.5 at seeded random places in a 40-unit cube, grid 300.
+fn scattered_cloud() -> Cloud {
+    let mut cloud = Cloud::new(FieldFunction::Wyvill);
+    cloud.grid = 300;
+    cloud.seed = 11;
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut unit = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    };
+    for _ in 0..3000 {
+        let center = Vec3::new(unit(), unit(), unit()) * 40.0 - Vec3::splat(20.0);
+        cloud.balls.push(Metaball {
+            center,
+            radius: 0.5,
+        });
+    }
+    cloud
+}
+
+const ROUNDS: usize = 3;
+
+/// One growth round on the scattered cloud (the new balls found and added) against
+/// meshing the result from scratch, side by side.
+fn growth_round() {
+    let cloud = scattered_cloud();
+    let params = GrowthParams {
+        share: 0.015,
+        factor: 0.5,
+    };
+    let (mut rounds, mut scratch, mut ratios, mut grown) = (Vec::new(), Vec::new(), Vec::new(), 0);
+    for _ in 0..ROUNDS {
+        let mut mesher = Mesher::new(&cloud).unwrap();
+        let started = Instant::now();
+        let balls = grow(mesher.cloud(), &mesher.mesh(), params, 1, &Progress::new()).unwrap();
+        mesher = mesher.with_added(&balls, &Progress::new()).unwrap();
+        let _ = mesher.mesh();
+        rounds.push(ms(started));
+        grown = mesher.cloud().balls.len();
+        let started = Instant::now();
+        let _ = Mesher::new(mesher.cloud()).unwrap().mesh();
+        scratch.push(ms(started));
+        ratios.push(rounds[rounds.len() - 1] / scratch[scratch.len() - 1]);
+    }
+    println!(
+        "\nGrowth round on {} scattered balls (grid {}) giving {grown}:\n\n| measure | ms (median) |\n|---|---|",
+        cloud.balls.len(),
+        cloud.grid
+    );
+    println!(
+        "| the round: mesh, new balls, added | {:.0} |",
+        median(rounds)
+    );
+    println!(
+        "| its result meshed from scratch | {:.0} |",
+        median(scratch)
+    );
+    println!(
+        "\nRound against scratch: {:.2} (the median of 3 side-by-side pairs' ratios)",
+        median(ratios)
+    );
+}
+
 fn main() {
+    growth_round();
     let cloud = grown_cloud();
     let mut full = Vec::new();
     let mut triangles = 0;

@@ -56,6 +56,9 @@ pub enum CloudError {
     Ball { index: usize, message: String },
     #[error("{0}")]
     Invalid(String),
+    /// Long work (`Progress`) stopped before it finished.
+    #[error("stopped before it finished")]
+    Stopped,
 }
 
 /// The most bytes `Cloud::load` reads: a cloud of `MAX_BALLS` balls is about 8 MB

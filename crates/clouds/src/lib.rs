@@ -21,6 +21,7 @@ mod field;
 mod growth;
 mod mesh;
 mod mesher;
+mod progress;
 mod tables;
 
 pub use cloud::{Cloud, CloudError, MAX_BALLS, MAX_FILE_BYTES, MAX_GRID, MAX_POINTS, Metaball};
@@ -28,3 +29,4 @@ pub use field::FieldFunction;
 pub use growth::{GrowthParams, grow};
 pub use mesh::CloudMesh;
 pub use mesher::{CHUNK, Changes, Mesher};
+pub use progress::Progress;

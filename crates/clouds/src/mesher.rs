@@ -12,6 +12,7 @@ use rustc_hash::FxHashMap;
 use crate::cloud::{Cloud, CloudError, MAX_GRID, MAX_POINTS, Metaball};
 use crate::field::FieldFunction;
 use crate::mesh::CloudMesh;
+use crate::progress::Progress;
 use crate::tables::{EDGES, edge_axis, table};
 
 /// Cells along each side of a chunk.
@@ -50,6 +51,7 @@ const PART_TABLE: usize = 3 * ((CHUNK + 1) * (CHUNK + 1) * (CHUNK + 1)) as usize
 const NO_NUMBER: u32 = u32::MAX;
 
 /// The grid, the field on it, and each chunk's part of the mesh.
+#[derive(Clone)]
 pub struct Mesher {
     cloud: Cloud,
     threshold: f32,
@@ -71,11 +73,102 @@ pub enum Changes {
     Chunks(Vec<usize>),
 }
 
+/// Runs `$body` with `$profile` bound to the profile of field function `$function`,
+/// known at compile time, so that the inner loops are one straight run of arithmetic.
+macro_rules! with_profile {
+    ($function:expr, |$profile:ident| $body:expr) => {
+        match $function {
+            FieldFunction::InverseSquare => {
+                let $profile = |a2| FieldFunction::InverseSquare.profile(a2);
+                $body
+            }
+            FieldFunction::Wyvill => {
+                let $profile = |a2| FieldFunction::Wyvill.profile(a2);
+                $body
+            }
+            FieldFunction::ModifiedWyvill => {
+                let $profile = |a2| FieldFunction::ModifiedWyvill.profile(a2);
+                $body
+            }
+        }
+    };
+}
+
 /// Grid points `lo..hi` along each axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Region {
     lo: [u32; 3],
     hi: [u32; 3],
+}
+
+impl Region {
+    fn points(&self) -> usize {
+        (0..3).map(|a| (self.hi[a] - self.lo[a]) as usize).product()
+    }
+}
+
+/// A ball the grid holds: its index among the cloud's balls, its support squared and
+/// the grid points its support covers.
+#[derive(Clone, Copy, Debug)]
+struct Reach {
+    ball: Metaball,
+    s2: f32,
+    region: Region,
+}
+
+/// Where grid points are: the grid's origin and cell size.
+#[derive(Clone, Copy, Debug)]
+struct Grid {
+    origin: Vec3,
+    cell: f32,
+}
+
+impl Grid {
+    /// Adds `reach`'s ball to the points of `target` within its support, in `out`,
+    /// which holds the points of `window` (x fastest, then y, then z). Every point
+    /// gets the same arithmetic wherever its window is, so blocks and planes sum
+    /// alike.
+    fn add_ball(
+        &self,
+        out: &mut [f32],
+        window: Region,
+        target: Region,
+        reach: &Reach,
+        profile: &impl Fn(f32) -> f32,
+    ) {
+        let (origin, cell, ball, s2) = (self.origin, self.cell, reach.ball, reach.s2);
+        let inverse_cell = 1.0 / cell;
+        let inverse_s2 = 1.0 / s2;
+        let centre = (ball.center.x - origin.x) * inverse_cell;
+        let x_offset = origin.x - ball.center.x;
+        let lo = [0, 1, 2].map(|a| reach.region.lo[a].max(target.lo[a]));
+        let hi = [0, 1, 2].map(|a| reach.region.hi[a].min(target.hi[a]));
+        let width = (window.hi[0] - window.lo[0]) as usize;
+        let height = (window.hi[1] - window.lo[1]) as usize;
+        for z in lo[2]..hi[2] {
+            let dz = origin.z + z as f32 * cell - ball.center.z;
+            for y in lo[1]..hi[1] {
+                let dy = origin.y + y as f32 * cell - ball.center.y;
+                let rest = dy * dy + dz * dz;
+                if rest >= s2 {
+                    continue;
+                }
+                // The points of the row inside the support sphere, one more each side
+                // for rounding (the profile is 0 past it anyway).
+                let half = (s2 - rest).sqrt() * inverse_cell + 1.0;
+                // Truncating a non-negative float floors it (and `as` saturates).
+                let x0 = (centre - half).max(lo[0] as f32) as u32;
+                let x1 = ((centre + half).max(0.0) as u32 + 1).min(hi[0]);
+                let row =
+                    ((z - window.lo[2]) as usize * height + (y - window.lo[1]) as usize) * width;
+                for x in x0..x1 {
+                    let dx = x_offset + x as f32 * cell;
+                    out[row + (x - window.lo[0]) as usize] +=
+                        profile((dx * dx + rest) * inverse_s2);
+                }
+            }
+        }
+    }
 }
 
 /// The grid a cloud is meshed on: origin, cell size and points along each axis.
@@ -94,6 +187,12 @@ fn grid_of(cloud: &Cloud) -> (Vec3, f32, [u32; 3]) {
 impl Mesher {
     /// The field and mesh of `cloud`, from scratch.
     pub fn new(cloud: &Cloud) -> Result<Self, CloudError> {
+        Self::with_progress(cloud, &Progress::new())
+    }
+
+    /// `new`, counting its planes and chunks in `progress` and stopping with
+    /// `CloudError::Stopped` when `progress` is stopped.
+    pub fn with_progress(cloud: &Cloud, progress: &Progress) -> Result<Self, CloudError> {
         cloud.validate()?;
         let (origin, cell, dims) = grid_of(cloud);
         let points: u64 = dims.iter().map(|&d| u64::from(d)).product();
@@ -104,6 +203,7 @@ impl Mesher {
         }
         let chunks = dims.map(|d| (d - 1).div_ceil(CHUNK));
         let count = chunks.iter().product::<u32>() as usize;
+        progress.expect(u64::from(dims[2]) + count as u64);
         let mut mesher = Self {
             cloud: cloud.clone(),
             threshold: cloud.threshold(),
@@ -115,12 +215,17 @@ impl Mesher {
             parts: vec![ChunkPart::default(); count],
             changes: Changes::All,
         };
-        mesher.fill(Region {
-            lo: [0; 3],
-            hi: dims,
-        });
-        mesher.mesh_chunks(&(0..count).collect::<Vec<_>>());
+        mesher.fill(mesher.whole(), progress)?;
+        mesher.mesh_chunks(&(0..count).collect::<Vec<_>>(), progress)?;
         Ok(mesher)
+    }
+
+    /// Every grid point.
+    fn whole(&self) -> Region {
+        Region {
+            lo: [0; 3],
+            hi: self.dims,
+        }
     }
 
     pub fn cloud(&self) -> &Cloud {
@@ -188,79 +293,160 @@ impl Mesher {
         })
     }
 
-    /// Recomputes the field on `region`: zero, then each ball in order adds to the
-    /// points of the region inside its support sphere. Planes of constant z are filled
-    /// in parallel; within a point the balls still add in order, so the sums are the
-    /// same however the work is split.
-    fn fill(&mut self, region: Region) {
-        match self.cloud.function {
-            FieldFunction::InverseSquare => {
-                self.fill_with(region, |a2| FieldFunction::InverseSquare.profile(a2))
-            }
-            FieldFunction::Wyvill => self.fill_with(region, |a2| FieldFunction::Wyvill.profile(a2)),
-            FieldFunction::ModifiedWyvill => {
-                self.fill_with(region, |a2| FieldFunction::ModifiedWyvill.profile(a2))
-            }
-        }
-    }
-
-    /// `fill` with the profile known at compile time, so the inner loop is one
-    /// straight run of arithmetic along x.
-    fn fill_with(&mut self, region: Region, profile: impl Fn(f32) -> f32 + Sync) {
+    /// Every ball the grid holds, with its support squared and its reach, in order.
+    fn reaches(&self) -> Vec<Reach> {
         let function = self.cloud.function;
-        let reaches: Vec<(Metaball, f32, Region)> = self
-            .cloud
+        self.cloud
             .balls
             .iter()
             .filter_map(|b| {
                 let support = function.support(b.radius);
-                self.reach(b).map(|r| (*b, support * support, r))
+                self.reach(b).map(|region| Reach {
+                    ball: *b,
+                    s2: support * support,
+                    region,
+                })
             })
-            .collect();
+            .collect()
+    }
+
+    /// Recomputes the field on `region`: zero, then each ball in order adds to the
+    /// points of the region inside its support sphere. Planes of constant z are filled
+    /// in parallel; within a point the balls still add in order, so the sums are the
+    /// same however the work is split.
+    fn fill(&mut self, region: Region, progress: &Progress) -> Result<(), CloudError> {
+        let reaches = self.reaches();
         let plane = (self.dims[0] * self.dims[1]) as usize;
-        let (dims, origin, cell) = (self.dims, self.origin, self.cell);
-        let inverse_cell = 1.0 / cell;
-        self.values
-            .par_chunks_mut(plane)
-            .enumerate()
-            .filter(|(z, _)| (region.lo[2]..region.hi[2]).contains(&(*z as u32)))
-            .for_each(|(z, values)| {
-                let z = z as u32;
-                let width = dims[0] as usize;
-                for y in region.lo[1]..region.hi[1] {
-                    let row = y as usize * width;
-                    values[row + region.lo[0] as usize..row + region.hi[0] as usize].fill(0.0);
-                }
-                for (ball, s2, reach) in &reaches {
-                    let inverse_s2 = 1.0 / s2;
-                    let centre = (ball.center.x - origin.x) * inverse_cell;
-                    let x_offset = origin.x - ball.center.x;
-                    if !(reach.lo[2]..reach.hi[2]).contains(&z) {
-                        continue;
+        let (dims, grid) = (self.dims, self.grid());
+        let mut values = std::mem::take(&mut self.values);
+        with_profile!(self.cloud.function, |profile| {
+            values
+                .par_chunks_mut(plane)
+                .enumerate()
+                .for_each(|(z, values)| {
+                    let z = z as u32;
+                    if !(region.lo[2]..region.hi[2]).contains(&z) || progress.stopped() {
+                        return;
                     }
-                    let dz = origin.z + z as f32 * cell - ball.center.z;
-                    let lo = [0, 1].map(|a| reach.lo[a].max(region.lo[a]));
-                    let hi = [0, 1].map(|a| reach.hi[a].min(region.hi[a]));
-                    for y in lo[1]..hi[1] {
-                        let dy = origin.y + y as f32 * cell - ball.center.y;
-                        let rest = dy * dy + dz * dz;
-                        if rest >= *s2 {
-                            continue;
-                        }
-                        // The points of the row inside the support sphere, one more
-                        // each side for rounding (the profile is 0 past it anyway).
-                        let half = (*s2 - rest).sqrt() * inverse_cell + 1.0;
-                        // Truncating a non-negative float floors it (and `as` saturates).
-                        let x0 = (centre - half).max(lo[0] as f32) as u32;
-                        let x1 = ((centre + half).max(0.0) as u32 + 1).min(hi[0]);
+                    let window = Region {
+                        lo: [0, 0, z],
+                        hi: [dims[0], dims[1], z + 1],
+                    };
+                    let target = Region {
+                        lo: [region.lo[0], region.lo[1], z],
+                        hi: [region.hi[0], region.hi[1], z + 1],
+                    };
+                    let width = dims[0] as usize;
+                    for y in target.lo[1]..target.hi[1] {
                         let row = y as usize * width;
-                        for x in x0..x1 {
-                            let dx = x_offset + x as f32 * cell;
-                            values[row + x as usize] += profile((dx * dx + rest) * inverse_s2);
+                        values[row + target.lo[0] as usize..row + target.hi[0] as usize].fill(0.0);
+                    }
+                    for reach in &reaches {
+                        if (reach.region.lo[2]..reach.region.hi[2]).contains(&z) {
+                            grid.add_ball(values, window, target, reach, &profile);
+                        }
+                    }
+                    progress.advance(1);
+                });
+        });
+        self.values = values;
+        if progress.stopped() {
+            return Err(CloudError::Stopped);
+        }
+        Ok(())
+    }
+
+    /// The grid points chunk `c` owns: `CHUNK` along each axis from its corner, and
+    /// the grid's last points for the last chunk along an axis. The blocks of all
+    /// chunks tile the grid.
+    fn block(&self, c: usize) -> Region {
+        let at = self.chunk_coordinates(c);
+        let lo = at.map(|v| v * CHUNK);
+        let hi = [0, 1, 2].map(|a| {
+            if at[a] + 1 == self.chunks[a] {
+                self.dims[a]
+            } else {
+                lo[a] + CHUNK
+            }
+        });
+        Region { lo, hi }
+    }
+
+    /// Recomputes the field on the blocks of `chunks`: each block in parallel from the
+    /// balls that reach it, in order, so each point gets the sums `fill` gives it.
+    fn refill(&mut self, chunks: &[usize], progress: &Progress) -> Result<(), CloudError> {
+        progress.expect(chunks.len() as u64);
+        let mut slot = vec![u32::MAX; self.parts.len()];
+        for (i, &c) in chunks.iter().enumerate() {
+            slot[c] = i as u32;
+        }
+        // Which balls reach each block, in ball order.
+        let reaches = self.reaches();
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); chunks.len()];
+        let last = self.chunks.map(|c| c - 1);
+        for (r, reach) in reaches.iter().enumerate() {
+            let lo = [0, 1, 2].map(|a| (reach.region.lo[a] / CHUNK).min(last[a]));
+            let hi = [0, 1, 2].map(|a| ((reach.region.hi[a] - 1) / CHUNK).min(last[a]));
+            for z in lo[2]..=hi[2] {
+                for y in lo[1]..=hi[1] {
+                    for x in lo[0]..=hi[0] {
+                        let s = slot[self.chunk_index([x, y, z])];
+                        if s != u32::MAX {
+                            lists[s as usize].push(r as u32);
                         }
                     }
                 }
-            });
+            }
+        }
+        let grid = self.grid();
+        let blocks: Vec<(Region, Vec<f32>)> = with_profile!(self.cloud.function, |profile| {
+            chunks
+                .par_iter()
+                .zip(&lists)
+                .map(|(&c, list)| {
+                    let block = self.block(c);
+                    let mut out = vec![0.0; block.points()];
+                    if !progress.stopped() {
+                        for &r in list {
+                            grid.add_ball(&mut out, block, block, &reaches[r as usize], &profile);
+                        }
+                        progress.advance(1);
+                    }
+                    (block, out)
+                })
+                .collect()
+        });
+        if progress.stopped() {
+            return Err(CloudError::Stopped);
+        }
+        for (block, out) in blocks {
+            let width = (block.hi[0] - block.lo[0]) as usize;
+            let mut rows = out.chunks_exact(width);
+            for z in block.lo[2]..block.hi[2] {
+                for y in block.lo[1]..block.hi[1] {
+                    let start = self.index([block.lo[0], y, z]);
+                    let row = rows.next().expect("a block has a row per y and z");
+                    self.values[start..start + width].copy_from_slice(row);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn grid(&self) -> Grid {
+        Grid {
+            origin: self.origin,
+            cell: self.cell,
+        }
+    }
+
+    fn chunk_coordinates(&self, c: usize) -> [u32; 3] {
+        let c = c as u32;
+        [
+            c % self.chunks[0],
+            c / self.chunks[0] % self.chunks[1],
+            c / (self.chunks[0] * self.chunks[1]),
+        ]
     }
 
     fn chunk_index(&self, c: [u32; 3]) -> usize {
@@ -268,7 +454,7 @@ impl Mesher {
     }
 
     /// Re-meshes `chunks`, in parallel, each into its old part's buffers.
-    fn mesh_chunks(&mut self, chunks: &[usize]) {
+    fn mesh_chunks(&mut self, chunks: &[usize], progress: &Progress) -> Result<(), CloudError> {
         let old: Vec<ChunkPart> = chunks
             .iter()
             .map(|&c| std::mem::take(&mut self.parts[c]))
@@ -278,21 +464,29 @@ impl Mesher {
             .zip(old)
             .map_init(
                 || vec![NO_NUMBER; PART_TABLE],
-                |table, (&c, part)| self.chunk_part(c, table, part),
+                |table, (&c, part)| {
+                    if progress.stopped() {
+                        return part;
+                    }
+                    progress.advance(1);
+                    self.chunk_part(c, table, part)
+                },
             )
             .collect();
         for (&c, part) in chunks.iter().zip(meshed) {
             self.parts[c] = part;
         }
+        if progress.stopped() {
+            return Err(CloudError::Stopped);
+        }
+        Ok(())
     }
 
     /// Marches chunk `chunk`'s cells into `part` (emptied first, its buffers kept),
     /// numbering its crossed edges in `numbers` (all `NO_NUMBER` on entry, and again
     /// on return).
     fn chunk_part(&self, chunk: usize, numbers: &mut [u32], mut part: ChunkPart) -> ChunkPart {
-        let cx = chunk as u32 % self.chunks[0];
-        let cy = chunk as u32 / self.chunks[0] % self.chunks[1];
-        let cz = chunk as u32 / (self.chunks[0] * self.chunks[1]);
+        let [cx, cy, cz] = self.chunk_coordinates(chunk);
         let cells = self.dims.map(|d| d - 1);
         let lo = [cx * CHUNK, cy * CHUNK, cz * CHUNK];
         let hi = [0, 1, 2].map(|a| (lo[a] + CHUNK).min(cells[a]));
@@ -396,8 +590,16 @@ impl Mesher {
 
     /// Replaces the balls with `balls` after an edit touching `changed` (the old and
     /// new versions of every changed ball): re-meshes only where they reach, or from
-    /// scratch when one reaches past the grid. Returns the chunks re-meshed.
-    fn edit(&mut self, balls: Vec<Metaball>, changed: &[Metaball]) -> Result<usize, CloudError> {
+    /// scratch when one reaches past the grid. However many balls changed, the field
+    /// is recomputed once on the blocks of the chunks they reach, and all of it when
+    /// that is most of the grid, so an edit costs at most meshing from scratch.
+    /// Returns the chunks re-meshed.
+    fn edit(
+        &mut self,
+        balls: Vec<Metaball>,
+        changed: &[Metaball],
+        progress: &Progress,
+    ) -> Result<usize, CloudError> {
         let mut next = self.cloud.clone();
         next.balls = balls;
         next.validate()?;
@@ -406,18 +608,25 @@ impl Mesher {
         // the grid: mesh from scratch, as a fresh mesher would.
         let same_grid = grid_of(&next) == (self.origin, self.cell, self.dims);
         let (Some(reaches), true) = (reaches, same_grid) else {
-            *self = Self::new(&next)?;
+            *self = Self::with_progress(&next, progress)?;
             return Ok(self.parts.len());
         };
         self.cloud = next;
-        let mut dirty: Vec<usize> = Vec::new();
+        let mut marked = vec![false; self.parts.len()];
         for region in reaches {
-            self.fill(region);
-            dirty.extend(self.chunks_of(region));
+            for c in self.chunks_of(region) {
+                marked[c] = true;
+            }
         }
-        dirty.sort_unstable();
-        dirty.dedup();
-        self.mesh_chunks(&dirty);
+        let dirty: Vec<usize> = (0..marked.len()).filter(|&c| marked[c]).collect();
+        if 2 * dirty.len() > self.parts.len() {
+            progress.expect(u64::from(self.dims[2]));
+            self.fill(self.whole(), progress)?;
+        } else {
+            self.refill(&dirty, progress)?;
+        }
+        progress.expect(dirty.len() as u64);
+        self.mesh_chunks(&dirty, progress)?;
         self.changed(&dirty);
         Ok(dirty.len())
     }
@@ -426,7 +635,21 @@ impl Mesher {
     pub fn add(&mut self, added: &[Metaball]) -> Result<usize, CloudError> {
         let mut balls = self.cloud.balls.clone();
         balls.extend_from_slice(added);
-        self.edit(balls, added)
+        self.edit(balls, added, &Progress::new())
+    }
+
+    /// The mesher with `added` balls, counting its work in `progress`. A stop
+    /// (`CloudError::Stopped`) drops the half-edited mesher; the caller keeps its
+    /// cloud as it was by keeping the mesher it cloned this one from.
+    pub fn with_added(
+        mut self,
+        added: &[Metaball],
+        progress: &Progress,
+    ) -> Result<Self, CloudError> {
+        let mut balls = self.cloud.balls.clone();
+        balls.extend_from_slice(added);
+        self.edit(balls, added, progress)?;
+        Ok(self)
     }
 
     /// Moves or resizes ball `index`.
@@ -438,7 +661,7 @@ impl Mesher {
             .ok_or_else(|| CloudError::Invalid(format!("no ball {index}")))?;
         let mut balls = self.cloud.balls.clone();
         balls[index] = ball;
-        self.edit(balls, &[old, ball])
+        self.edit(balls, &[old, ball], &Progress::new())
     }
 
     /// Removes ball `index`.
@@ -448,17 +671,33 @@ impl Mesher {
         }
         let mut balls = self.cloud.balls.clone();
         let old = balls.remove(index);
-        self.edit(balls, &[old])
+        self.edit(balls, &[old], &Progress::new())
     }
 
     /// Changes the threshold: every chunk is re-meshed (the field stays).
     pub fn set_threshold(&mut self, threshold: f32) -> Result<(), CloudError> {
+        self.threshold_with(threshold, &Progress::new())
+    }
+
+    /// The mesher at `threshold`, counting its chunks in `progress`; a stop drops it,
+    /// as `with_added` does.
+    pub fn with_threshold(
+        mut self,
+        threshold: f32,
+        progress: &Progress,
+    ) -> Result<Self, CloudError> {
+        self.threshold_with(threshold, progress)?;
+        Ok(self)
+    }
+
+    fn threshold_with(&mut self, threshold: f32, progress: &Progress) -> Result<(), CloudError> {
         let mut next = self.cloud.clone();
         next.threshold = Some(threshold);
         next.validate()?;
         self.cloud = next;
         self.threshold = threshold;
-        self.mesh_chunks(&(0..self.parts.len()).collect::<Vec<_>>());
+        progress.expect(self.parts.len() as u64);
+        self.mesh_chunks(&(0..self.parts.len()).collect::<Vec<_>>(), progress)?;
         self.changes = Changes::All;
         Ok(())
     }

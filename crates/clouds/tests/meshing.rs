@@ -2,7 +2,9 @@
 //! function, merging balls, incremental edits equal to meshing from scratch,
 //! deterministic growth on the surface, and files that round-trip.
 
-use clouds::{Changes, Cloud, FieldFunction, GrowthParams, Mesher, Metaball, grow};
+use clouds::{
+    Changes, Cloud, CloudError, FieldFunction, GrowthParams, Mesher, Metaball, Progress, grow,
+};
 use glam::Vec3;
 
 const FUNCTIONS: [FieldFunction; 3] = [
@@ -187,7 +189,6 @@ fn incremental_edits_give_the_mesh_of_meshing_from_scratch() {
 fn growth_is_deterministic_on_the_surface_and_keeps_the_mesh_closed() {
     let mut c = bumpy(FieldFunction::Wyvill);
     c.seed = 7;
-    // Coarser than the other tests' grid: four rounds of growth re-mesh ball by ball.
     c.grid = 64;
     let params = GrowthParams {
         share: 0.05,
@@ -196,8 +197,12 @@ fn growth_is_deterministic_on_the_surface_and_keeps_the_mesh_closed() {
     let mut mesher = Mesher::new(&c).unwrap();
     for round in 0..4 {
         let mesh = mesher.mesh();
-        let balls = grow(mesher.cloud(), &mesh, params, round);
-        assert_eq!(balls, grow(mesher.cloud(), &mesh, params, round), "seeded");
+        let balls = grow(mesher.cloud(), &mesh, params, round, &Progress::new()).unwrap();
+        assert_eq!(
+            balls,
+            grow(mesher.cloud(), &mesh, params, round, &Progress::new()).unwrap(),
+            "seeded"
+        );
         assert!(!balls.is_empty(), "round {round} grew nothing");
         for ball in &balls {
             let on_surface = (0..mesh.triangle_count()).any(|t| {
@@ -210,8 +215,14 @@ fn growth_is_deterministic_on_the_surface_and_keeps_the_mesh_closed() {
             assert!(on_surface, "round {round}: a ball off the surface");
             assert!(ball.radius < 0.8 * 1.6);
         }
-        mesher.add(&balls).unwrap();
-        assert!(mesher.mesh().is_closed(), "round {round}");
+        mesher = mesher.with_added(&balls, &Progress::new()).unwrap();
+        let mesh = mesher.mesh();
+        assert!(mesh.is_closed(), "round {round}");
+        assert_eq!(
+            mesh,
+            Mesher::new(mesher.cloud()).unwrap().mesh(),
+            "round {round}: a batch re-meshes as meshing from scratch does"
+        );
     }
 }
 
@@ -258,4 +269,53 @@ fn hostile_clouds_are_refused_within_bounds() {
     assert!(Cloud::from_json(nan, "nan").is_err());
     let huge = r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": 1e39}]}"#;
     assert!(Cloud::from_json(huge, "huge").is_err());
+}
+
+#[test]
+fn a_batch_over_most_of_the_grid_refills_once_and_equals_scratch() {
+    for function in FUNCTIONS {
+        let start = bumpy(function);
+        let mesher = Mesher::new(&start).unwrap();
+        // A ball inside every ball: most chunks change, so the whole field is refilled.
+        let added: Vec<Metaball> = start
+            .balls
+            .iter()
+            .map(|b| Metaball {
+                center: b.center,
+                radius: b.radius * 0.5,
+            })
+            .collect();
+        let progress = Progress::new();
+        let mesher = mesher.with_added(&added, &progress).unwrap();
+        assert_eq!(progress.fraction(), 1.0, "{function:?}");
+        assert_eq!(
+            mesher.mesh(),
+            Mesher::new(mesher.cloud()).unwrap().mesh(),
+            "{function:?}"
+        );
+    }
+}
+
+#[test]
+fn stopped_work_ends_with_stopped() {
+    let cloud = bumpy(FieldFunction::Wyvill);
+    let progress = Progress::new();
+    progress.stop();
+    assert!(matches!(
+        Mesher::with_progress(&cloud, &progress),
+        Err(CloudError::Stopped)
+    ));
+    let mesher = Mesher::new(&cloud).unwrap();
+    let ball = Metaball {
+        center: cloud.balls[0].center,
+        radius: 0.3,
+    };
+    assert!(matches!(
+        mesher.clone().with_added(&[ball], &progress),
+        Err(CloudError::Stopped)
+    ));
+    assert!(matches!(
+        mesher.with_threshold(0.6, &progress),
+        Err(CloudError::Stopped)
+    ));
 }

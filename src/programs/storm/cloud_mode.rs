@@ -3,13 +3,16 @@
 //! click selects the ball under the cursor, the wheel or + and - grow and shrink it,
 //! Delete removes it, Tab selects the next cloud, U undoes; J a growth round, R three
 //! random balls, T and Shift+T the threshold up and down; F5 saves the clouds and F9
-//! loads them.
+//! loads them. Events are first read as a `Command` (pure), then applied: the long
+//! ones (growth, threshold, undo, load) as a `Job` off the frame thread, and none
+//! while a job runs.
 
 use glam::Vec3;
 
 use super::editor::RESIZE_STEP;
-use super::world::World;
-use super::{GROWTH, Pointer};
+use super::job::Job;
+use super::world::{World, load_clouds};
+use super::{Action, GROWTH, Pointer};
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::shell::InputContext;
 
@@ -19,6 +22,31 @@ pub const THRESHOLD_STEP: f32 = 1.1;
 /// The cloud mode (it keeps no state of its own: the clouds are the world's).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CloudMode;
+
+/// What an event asks of the cloud mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Command {
+    Grow,
+    AddRandom,
+    /// Scale every threshold by this.
+    Threshold(f32),
+    /// Scale the selected ball's radius by this.
+    Resize(f32),
+    Delete,
+    Undo,
+    NextCloud,
+    /// Move the placement plane away (+1) or nearer (-1).
+    Depth(i32),
+    Save,
+    Load,
+    /// Select the ball under the cursor.
+    Pick,
+    /// Place a ball under the cursor (a click).
+    Place,
+    /// Taken from the camera controls, and nothing done: the release of the right
+    /// button that picked, so that the controls never see half a press.
+    Nothing,
+}
 
 /// The eye, the ray through the cursor and the view direction.
 fn ray(pointer: &Pointer, context: &InputContext) -> (Vec3, Vec3, Vec3) {
@@ -31,86 +59,122 @@ fn ray(pointer: &Pointer, context: &InputContext) -> (Vec3, Vec3, Vec3) {
 
 /// An editor call's outcome as an edit's: done or why not (whether anything was
 /// selected or left to undo does not matter here).
-fn done<T>(result: Result<T, clouds::CloudError>) -> anyhow::Result<()> {
-    result.map(drop).map_err(Into::into)
+fn done<T>(result: Result<T, clouds::CloudError>) -> Action {
+    Action::Edited(result.map(drop).map_err(Into::into))
 }
 
 impl CloudMode {
-    /// What a key or button does; `None` for events it leaves to the camera controls.
-    pub fn input(
-        &mut self,
-        world: &mut World,
-        pointer: &Pointer,
+    /// What a key or button asks for; `None` for events it leaves to the camera
+    /// controls (the wheel zooms unless a ball is selected).
+    pub fn command(
+        &self,
+        world: &World,
         event: &InputEvent,
         context: &InputContext,
-    ) -> Option<anyhow::Result<()>> {
-        let editor = &mut world.editor;
-        let result: anyhow::Result<()> = match *event {
-            InputEvent::KeyDown(Key::J) => done(editor.grow_round(GROWTH)),
-            InputEvent::KeyDown(Key::R) => done(editor.add_random()),
-            InputEvent::KeyDown(Key::T) => {
-                let step = if context.modifiers.shift {
-                    1.0 / THRESHOLD_STEP
-                } else {
-                    THRESHOLD_STEP
-                };
-                done(editor.scale_threshold(step))
-            }
-            InputEvent::KeyDown(Key::Plus) => done(editor.resize_selected(RESIZE_STEP)),
-            InputEvent::KeyDown(Key::Minus) => done(editor.resize_selected(1.0 / RESIZE_STEP)),
-            InputEvent::Wheel { dy } if editor.selection().is_some() => {
-                done(editor.resize_selected(RESIZE_STEP.powf(dy)))
-            }
-            InputEvent::KeyDown(Key::Delete) => done(editor.delete_selected()),
-            InputEvent::KeyDown(Key::U) => done(editor.undo()),
-            InputEvent::KeyDown(Key::Tab) => {
-                editor.next_cloud();
-                Ok(())
-            }
-            InputEvent::KeyDown(key @ (Key::PageUp | Key::PageDown)) => {
-                let (eye, _, forward) = ray(pointer, context);
-                let steps = if key == Key::PageUp { 1 } else { -1 };
-                editor.move_depth(eye, forward, steps);
-                Ok(())
-            }
-            InputEvent::KeyDown(Key::F5) => world.save(&world.save_path).map(|paths| {
-                for path in paths {
-                    crate::shell::stdout::note(format_args!("storm: saved {}", path.display()));
-                }
+    ) -> Option<Command> {
+        let command = match *event {
+            InputEvent::KeyDown(Key::J) => Command::Grow,
+            InputEvent::KeyDown(Key::R) => Command::AddRandom,
+            InputEvent::KeyDown(Key::T) => Command::Threshold(if context.modifiers.shift {
+                1.0 / THRESHOLD_STEP
+            } else {
+                THRESHOLD_STEP
             }),
-            InputEvent::KeyDown(Key::F9) => {
-                let path = world.save_path.clone();
-                world.load(&path).map(|n| {
-                    crate::shell::stdout::note(format_args!(
-                        "storm: loaded {n} clouds from {}",
-                        path.display()
-                    ))
-                })
+            InputEvent::KeyDown(Key::Plus) => Command::Resize(RESIZE_STEP),
+            InputEvent::KeyDown(Key::Minus) => Command::Resize(1.0 / RESIZE_STEP),
+            InputEvent::Wheel { dy } if world.editor.selection().is_some() => {
+                Command::Resize(RESIZE_STEP.powf(dy))
             }
+            InputEvent::KeyDown(Key::Delete) => Command::Delete,
+            InputEvent::KeyDown(Key::U) => Command::Undo,
+            InputEvent::KeyDown(Key::Tab) => Command::NextCloud,
+            InputEvent::KeyDown(Key::PageUp) => Command::Depth(1),
+            InputEvent::KeyDown(Key::PageDown) => Command::Depth(-1),
+            InputEvent::KeyDown(Key::F5) => Command::Save,
+            InputEvent::KeyDown(Key::F9) => Command::Load,
             InputEvent::Button {
                 button: MouseButton::Right,
                 pressed: true,
-            } => {
-                let (origin, direction, _) = ray(pointer, context);
-                editor.pick(origin, direction);
-                Ok(())
-            }
+            } => Command::Pick,
             InputEvent::Button {
                 button: MouseButton::Right,
                 pressed: false,
-            } => Ok(()),
+            } => Command::Nothing,
             _ => return None,
         };
-        Some(result)
+        Some(command)
     }
 
-    /// A click (`Pointer::track`) places a ball where the cursor points.
-    pub fn click(&mut self, world: &mut World, pointer: &Pointer, context: &InputContext) {
-        let (origin, direction, forward) = ray(pointer, context);
-        if let Err(e) = world.editor.place(origin, direction, forward) {
-            crate::shell::stdout::note(format_args!("storm: the ball was not placed: {e}"));
+    /// Carries `command` out on `world`.
+    pub fn apply(
+        &mut self,
+        command: Command,
+        world: &mut World,
+        pointer: &Pointer,
+        context: &InputContext,
+    ) -> Action {
+        let editor = &mut world.editor;
+        match command {
+            Command::Grow => {
+                let e = editor.clone();
+                Action::Start(Job::spawn("growing the clouds", move |p| {
+                    Ok((e.grown(GROWTH, p)?, None))
+                }))
+            }
+            Command::Threshold(factor) => {
+                let e = editor.clone();
+                Action::Start(Job::spawn("re-meshing at the new threshold", move |p| {
+                    Ok((e.threshold_scaled(factor, p)?, None))
+                }))
+            }
+            Command::Undo => {
+                let e = editor.clone();
+                Action::Start(Job::spawn("undoing", move |p| Ok((e.undone(p)?.0, None))))
+            }
+            Command::Load => {
+                let path = world.save_path.clone();
+                let e = editor.clone();
+                Action::Start(Job::spawn(
+                    format!("loading {}", path.display()),
+                    move |p| {
+                        let clouds = load_clouds(&path)?;
+                        let note = format!(
+                            "storm: loaded {} clouds from {}",
+                            clouds.len(),
+                            path.display()
+                        );
+                        Ok((e.replaced(&clouds, p)?, Some(note)))
+                    },
+                ))
+            }
+            Command::AddRandom => done(editor.add_random()),
+            Command::Resize(factor) => done(editor.resize_selected(factor)),
+            Command::Delete => done(editor.delete_selected()),
+            Command::NextCloud => {
+                editor.next_cloud();
+                Action::Edited(Ok(()))
+            }
+            Command::Nothing => Action::Edited(Ok(())),
+            Command::Depth(steps) => {
+                let (eye, _, forward) = ray(pointer, context);
+                editor.move_depth(eye, forward, steps);
+                Action::Edited(Ok(()))
+            }
+            Command::Save => Action::Edited(world.save(&world.save_path).map(|paths| {
+                for path in paths {
+                    crate::shell::stdout::note(format_args!("storm: saved {}", path.display()));
+                }
+            })),
+            Command::Pick => {
+                let (origin, direction, _) = ray(pointer, context);
+                editor.pick(origin, direction);
+                Action::Edited(Ok(()))
+            }
+            Command::Place => {
+                let (origin, direction, forward) = ray(pointer, context);
+                done(editor.place(origin, direction, forward))
+            }
         }
-        world.refresh();
     }
 
     /// The panel: each cloud, the selection and the keys.

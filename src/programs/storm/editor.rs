@@ -2,8 +2,16 @@
 //! the selected cloud and ball, the depth of the placement plane, and undo. Every
 //! edit re-meshes only the chunks it touches (`clouds::Mesher`); undo restores the
 //! cloud as it was before the edit.
+//!
+//! Quick edits (a ball placed, resized or deleted) change the editor in place. Long
+//! ones (loading, a growth round, the threshold, undo, which re-meshes) take the
+//! editor by value with a `Progress` and give back the edited one: storm runs them
+//! on a copy, off the frame thread (`super::job`), so that a stopped or failed one
+//! leaves the clouds as they were.
 
-use clouds::{Changes, Cloud, CloudError, GrowthParams, Mesher, Metaball, grow};
+use clouds::{
+    Changes, Cloud, CloudError, GrowthParams, MAX_BALLS, Mesher, Metaball, Progress, grow,
+};
 use glam::Vec3;
 
 use crate::logic::random::SplitMix64;
@@ -24,6 +32,7 @@ pub struct Selection {
     pub ball: usize,
 }
 
+#[derive(Clone)]
 pub struct Editor {
     meshers: Vec<Mesher>,
     selected_cloud: usize,
@@ -40,8 +49,20 @@ pub struct Editor {
 
 impl Editor {
     pub fn new(clouds: &[Cloud], seed: u64) -> Result<Self, CloudError> {
+        Self::with_progress(clouds, seed, &Progress::new())
+    }
+
+    /// `new`, counting the meshing in `progress`.
+    pub fn with_progress(
+        clouds: &[Cloud],
+        seed: u64,
+        progress: &Progress,
+    ) -> Result<Self, CloudError> {
         Ok(Self {
-            meshers: clouds.iter().map(Mesher::new).collect::<Result<_, _>>()?,
+            meshers: clouds
+                .iter()
+                .map(|c| Mesher::with_progress(c, progress))
+                .collect::<Result<_, _>>()?,
             selected_cloud: 0,
             selected_ball: None,
             depth: None,
@@ -183,17 +204,32 @@ impl Editor {
         Ok(true)
     }
 
-    /// A growth round on every cloud (one undo step).
-    pub fn grow_round(&mut self, params: GrowthParams) -> Result<(), CloudError> {
+    /// The editor after a growth round on every cloud (one undo step). A round that
+    /// would take a cloud past `MAX_BALLS` is refused before anything is added,
+    /// saying how many balls it would add.
+    pub fn grown(mut self, params: GrowthParams, progress: &Progress) -> Result<Self, CloudError> {
         self.edits += 1;
         let round = self.edits;
-        self.step(&self.all(), |e| {
-            for mesher in &mut e.meshers {
-                let balls = grow(mesher.cloud(), &mesher.mesh(), params, round);
-                mesher.add(&balls)?;
+        let mut added = Vec::with_capacity(self.meshers.len());
+        for (k, mesher) in self.meshers.iter().enumerate() {
+            let balls = grow(mesher.cloud(), &mesher.mesh(), params, round, progress)?;
+            let had = mesher.cloud().balls.len();
+            if had + balls.len() > MAX_BALLS {
+                return Err(CloudError::Invalid(format!(
+                    "the growth round would add {} balls to cloud {k}'s {had}; a cloud may \
+                     have at most {MAX_BALLS}",
+                    balls.len()
+                )));
             }
-            Ok(())
-        })
+            added.push(balls);
+        }
+        self.record(self.all());
+        self.meshers = std::mem::take(&mut self.meshers)
+            .into_iter()
+            .zip(added)
+            .map(|(mesher, balls)| mesher.with_added(&balls, progress))
+            .collect::<Result<_, _>>()?;
+        Ok(self)
     }
 
     /// Three balls at random places near the selected cloud's balls.
@@ -220,38 +256,43 @@ impl Editor {
         Ok(())
     }
 
-    /// Scales every cloud's threshold by `factor` (one undo step); the meshes update
-    /// at once.
-    pub fn scale_threshold(&mut self, factor: f32) -> Result<(), CloudError> {
-        self.step(&self.all(), |e| {
-            for mesher in &mut e.meshers {
+    /// The editor with every cloud's threshold scaled by `factor` (one undo step).
+    pub fn threshold_scaled(
+        mut self,
+        factor: f32,
+        progress: &Progress,
+    ) -> Result<Self, CloudError> {
+        self.record(self.all());
+        self.meshers = std::mem::take(&mut self.meshers)
+            .into_iter()
+            .map(|mesher| {
                 let threshold = mesher.cloud().threshold() * factor;
-                mesher.set_threshold(threshold)?;
-            }
-            Ok(())
+                mesher.with_threshold(threshold, progress)
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(self)
+    }
+
+    /// The editor with `clouds` in place of the current ones (a load), with no
+    /// selection and no undo history.
+    pub fn replaced(self, clouds: &[Cloud], progress: &Progress) -> Result<Self, CloudError> {
+        Ok(Self {
+            edits: self.edits,
+            ..Self::with_progress(clouds, self.seed, progress)?
         })
     }
 
-    /// Replaces every cloud (a load), dropping the selection and the undo history.
-    pub fn replace_all(&mut self, clouds: &[Cloud]) -> Result<(), CloudError> {
-        *self = Self {
-            edits: self.edits,
-            ..Self::new(clouds, self.seed)?
-        };
-        Ok(())
-    }
-
-    /// Takes back the last edit; false when there is none.
-    pub fn undo(&mut self) -> Result<bool, CloudError> {
+    /// The editor with its last edit taken back, and whether there was one.
+    pub fn undone(mut self, progress: &Progress) -> Result<(Self, bool), CloudError> {
         let Some(before) = self.undo.pop() else {
-            return Ok(false);
+            return Ok((self, false));
         };
         for (c, cloud) in before {
-            self.meshers[c] = Mesher::new(&cloud)?;
+            self.meshers[c] = Mesher::with_progress(&cloud, progress)?;
             self.selected_cloud = c;
         }
         self.selected_ball = None;
-        Ok(true)
+        Ok((self, true))
     }
 
     fn cloud(&self, c: usize) -> Result<&Cloud, CloudError> {
@@ -263,6 +304,22 @@ impl Editor {
 
     fn all(&self) -> Vec<usize> {
         (0..self.meshers.len()).collect()
+    }
+
+    /// Records `clouds` as they are now as the next undo step.
+    fn record(&mut self, clouds: Vec<usize>) {
+        let before = clouds
+            .into_iter()
+            .map(|c| (c, self.meshers[c].cloud().clone()))
+            .collect();
+        self.push_undo(before);
+    }
+
+    fn push_undo(&mut self, before: Vec<(usize, Cloud)>) {
+        if self.undo.len() == UNDO_DEPTH {
+            self.undo.remove(0);
+        }
+        self.undo.push(before);
     }
 
     /// Runs `edit`, which changes `clouds`, as one undo step. An edit that fails
@@ -278,10 +335,7 @@ impl Editor {
             .collect::<Result<Vec<_>, CloudError>>()?;
         match edit(self) {
             Ok(done) => {
-                if self.undo.len() == UNDO_DEPTH {
-                    self.undo.remove(0);
-                }
-                self.undo.push(before);
+                self.push_undo(before);
                 Ok(done)
             }
             Err(e) => {
@@ -333,6 +387,46 @@ mod tests {
         Editor::new(&[cloud_at(0.0), cloud_at(5.0)], 7).unwrap()
     }
 
+    const GROWTH: GrowthParams = GrowthParams {
+        share: 0.2,
+        factor: 0.5,
+    };
+
+    fn undo(e: Editor) -> Editor {
+        e.undone(&Progress::new()).unwrap().0
+    }
+
+    #[test]
+    fn a_round_past_the_ball_limit_is_refused_before_it_runs() {
+        let mut cloud = cloud_at(0.0);
+        let ball = cloud.balls[0];
+        cloud.balls = vec![ball; MAX_BALLS - 1];
+        let e = Editor::new(&[cloud], 1).unwrap();
+        let Err(refusal) = e.grown(GROWTH, &Progress::new()) else {
+            panic!("a round past the limit ran");
+        };
+        let message = refusal.to_string();
+        assert!(
+            message.contains("would add")
+                && message.contains(&format!("cloud 0's {}", MAX_BALLS - 1)),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn stopped_long_edits_give_stopped() {
+        let stopped = Progress::new();
+        stopped.stop();
+        assert!(matches!(
+            editor().grown(GROWTH, &stopped),
+            Err(CloudError::Stopped)
+        ));
+        assert!(matches!(
+            editor().threshold_scaled(2.0, &stopped),
+            Err(CloudError::Stopped)
+        ));
+    }
+
     const EYE: Vec3 = Vec3::new(0.0, 0.0, 10.0);
     const FORWARD: Vec3 = Vec3::NEG_Z;
 
@@ -350,10 +444,14 @@ mod tests {
         );
         assert!((ball.center.x - 1.0).abs() < 1e-3, "where the ray meets it");
         assert!((ball.radius - PLACED_RADIUS).abs() < 1e-6);
-        assert!(e.undo().unwrap());
+        let (e, undone) = e.undone(&Progress::new()).unwrap();
+        assert!(undone);
         assert_eq!(e.meshers()[0].mesh(), before);
         assert_eq!(e.selection(), None);
-        assert!(!e.undo().unwrap(), "nothing left to undo");
+        assert!(
+            !e.undone(&Progress::new()).unwrap().1,
+            "nothing left to undo"
+        );
     }
 
     #[test]
@@ -400,8 +498,7 @@ mod tests {
             3,
             "place, resize and delete; the refusal is not an edit"
         );
-        e.undo().unwrap();
-        e.undo().unwrap();
+        let e = undo(undo(e));
         let radius = e.clouds().next().unwrap().balls[1].radius;
         assert!(
             (radius - PLACED_RADIUS).abs() < 1e-5,
@@ -411,29 +508,24 @@ mod tests {
 
     #[test]
     fn a_threshold_change_across_clouds_is_one_undo_step() {
-        let mut e = editor();
+        let e = editor();
         let before: Vec<f32> = e.clouds().map(Cloud::threshold).collect();
-        e.scale_threshold(1.5).unwrap();
+        let e = e.threshold_scaled(1.5, &Progress::new()).unwrap();
         assert!(e.clouds().zip(&before).all(|(c, b)| c.threshold() > *b));
-        e.undo().unwrap();
+        let e = undo(e);
         let after: Vec<f32> = e.clouds().map(Cloud::threshold).collect();
         assert_eq!(after, before);
     }
 
     #[test]
     fn growth_and_random_balls_are_undone_whole() {
-        let mut e = editor();
+        let e = editor();
         let sizes = |e: &Editor| e.clouds().map(|c| c.balls.len()).collect::<Vec<_>>();
         let start = sizes(&e);
-        e.grow_round(GrowthParams {
-            share: 0.2,
-            factor: 0.5,
-        })
-        .unwrap();
+        let mut e = e.grown(GROWTH, &Progress::new()).unwrap();
         e.add_random().unwrap();
         assert!(sizes(&e).iter().zip(&start).any(|(a, b)| a > b));
-        e.undo().unwrap();
-        e.undo().unwrap();
+        let e = undo(undo(e));
         assert_eq!(sizes(&e), start);
     }
 
@@ -453,7 +545,7 @@ mod tests {
     fn undo_keeps_a_bounded_history() {
         let mut e = editor();
         for _ in 0..UNDO_DEPTH + 5 {
-            e.scale_threshold(1.01).unwrap();
+            e = e.threshold_scaled(1.01, &Progress::new()).unwrap();
         }
         assert_eq!(e.undo_len(), UNDO_DEPTH);
     }

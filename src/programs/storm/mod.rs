@@ -12,23 +12,27 @@
 
 mod cloud_mode;
 mod editor;
+mod job;
 mod world;
 
+use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clouds::{Cloud, CloudMesh, FieldFunction, GrowthParams, Metaball};
 use glam::{Vec2, Vec3};
 
-pub use cloud_mode::{CloudMode, THRESHOLD_STEP};
+pub use cloud_mode::{CloudMode, Command, THRESHOLD_STEP};
 pub use editor::{Editor, RESIZE_STEP, Selection};
+pub use job::Job;
 pub use world::{World, numbered};
 
 use crate::logic::camera::SphericalCamera;
-use crate::logic::input::{InputEvent, MouseButton};
+use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::logic::light::{Lights, PointLight};
 use crate::logic::scene::Scene;
 use crate::render::{Frame, GpuSetup, RasterPass};
+use crate::shell::stdout::note;
 use crate::shell::{InputContext, Program, Stage};
 
 /// The most growth rounds `--grow` takes (each may add thousands of balls).
@@ -142,6 +146,18 @@ impl Pointer {
     }
 }
 
+/// What a mode made of a command: an edit done (or refused), or long work started.
+pub enum Action {
+    Edited(anyhow::Result<()>),
+    Start(Job),
+}
+
+/// What an event asks of a mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ModeCommand {
+    Cloud(Command),
+}
+
 /// The mode storm is in, with its own state: what it does with input, the panel it
 /// shows and what it records.
 #[derive(Clone, Copy, Debug)]
@@ -163,22 +179,34 @@ impl ModeState {
         }
     }
 
-    /// What the mode does with `event`: `None` for events it leaves to the camera.
-    fn input(
-        &mut self,
-        world: &mut World,
-        pointer: &Pointer,
+    /// What `event` asks of the mode: `None` for events it leaves to the camera.
+    fn command(
+        &self,
+        world: &World,
         event: &InputEvent,
         context: &InputContext,
-    ) -> Option<anyhow::Result<()>> {
+    ) -> Option<ModeCommand> {
         match self {
-            Self::Cloud(mode) => mode.input(world, pointer, event, context),
+            Self::Cloud(mode) => mode.command(world, event, context).map(ModeCommand::Cloud),
         }
     }
 
-    fn click(&mut self, world: &mut World, pointer: &Pointer, context: &InputContext) {
+    /// The command of a click (`Pointer::track`).
+    fn click(&self) -> ModeCommand {
         match self {
-            Self::Cloud(mode) => mode.click(world, pointer, context),
+            Self::Cloud(_) => ModeCommand::Cloud(Command::Place),
+        }
+    }
+
+    fn apply(
+        &mut self,
+        command: ModeCommand,
+        world: &mut World,
+        pointer: &Pointer,
+        context: &InputContext,
+    ) -> Action {
+        match (self, command) {
+            (Self::Cloud(mode), ModeCommand::Cloud(c)) => mode.apply(c, world, pointer, context),
         }
     }
 
@@ -200,10 +228,22 @@ impl ModeState {
     }
 }
 
+/// The most commands that wait for a running job; past them, commands are refused.
+pub const MAX_QUEUED: usize = 256;
+
+/// A command waiting for a job, with the cursor and camera of its event.
+type Queued = (ModeCommand, Pointer, InputContext);
+
 pub struct Storm {
     world: World,
     mode: ModeState,
     pointer: Pointer,
+    /// Long work on a copy of the editor (`job`), until it lands.
+    job: Option<Job>,
+    /// Commands given while a job runs, applied in order once it lands.
+    queue: VecDeque<Queued>,
+    /// The last refusal said, not said again until an edit is made.
+    refused: Option<String>,
     /// Written once the program is built: `--export-obj`, `--save`, `--export-gltf`.
     outputs: StormOutputs,
 }
@@ -237,9 +277,70 @@ impl Storm {
         self.world.save(path)
     }
 
-    /// `World::load`.
+    /// Loads the clouds `save` wrote to `path` in place of the current ones.
     pub fn load(&mut self, path: &Path) -> anyhow::Result<usize> {
-        self.world.load(path)
+        let clouds = world::load_clouds(path)?;
+        let editor = self
+            .world
+            .editor
+            .clone()
+            .replaced(&clouds, &clouds::Progress::new())?;
+        self.world.install(editor);
+        Ok(clouds.len())
+    }
+
+    /// The long work running, if any: what it does and the share done.
+    pub fn job(&self) -> Option<(&str, f32)> {
+        self.job.as_ref().map(|j| (j.label(), j.fraction()))
+    }
+
+    /// Applies the waiting commands in order, until one starts a job.
+    fn run_queue(&mut self) {
+        while self.job.is_none() {
+            let Some((command, pointer, context)) = self.queue.pop_front() else {
+                break;
+            };
+            let action = self
+                .mode
+                .apply(command, &mut self.world, &pointer, &context);
+            self.act(action);
+        }
+    }
+
+    /// Says `text` on stderr unless it was the last thing refused.
+    fn refuse(&mut self, text: String) {
+        if self.refused.as_ref() != Some(&text) {
+            note(format_args!("storm: {text}"));
+            self.refused = Some(text);
+        }
+    }
+
+    fn act(&mut self, action: Action) {
+        match action {
+            Action::Edited(Ok(())) => {
+                self.refused = None;
+                self.world.refresh();
+            }
+            Action::Edited(Err(e)) => {
+                self.refuse(format!("the edit was not made: {e:#}"));
+                self.world.refresh();
+            }
+            Action::Start(job) => self.job = Some(job),
+        }
+    }
+
+    /// Installs a finished job's editor, or says why there is none.
+    fn land(&mut self, outcome: job::Outcome) {
+        match outcome {
+            Ok((editor, said)) => {
+                self.world.install(editor);
+                self.refused = None;
+                if let Some(said) = said {
+                    note(said);
+                }
+            }
+            Err(e) => self.refuse(format!("the edit was not made: {e:#}")),
+        }
     }
 
     /// The bolts given with `--bolt`.
@@ -305,9 +406,26 @@ impl Program for Storm {
             extent = extent.max((hi - lo).max_element());
         }
         scene.camera.radius = extent * 1.6;
-        let mut editor = Editor::new(&clouds, seed)?;
-        for _ in 0..flags.grow {
-            editor.grow_round(GROWTH)?;
+        let (mut editor, _) = Job::spawn("meshing the clouds", move |p| {
+            Ok((Editor::with_progress(&clouds, seed, p)?, None))
+        })
+        .wait()?;
+        for round in 1..=flags.grow {
+            let copy = editor.clone();
+            let label = format!("growth round {round} of {}", flags.grow);
+            match Job::spawn(label, move |p| Ok((copy.grown(GROWTH, p)?, None))).wait() {
+                Ok((grown, _)) => editor = grown,
+                Err(e) if crate::shell::run::is_interrupted(&e) => return Err(e),
+                Err(e) => {
+                    note(format_args!(
+                        "storm: growth round {round} of {} was not run: {e:#}; the clouds after \
+                         round {} are kept",
+                        flags.grow,
+                        round - 1
+                    ));
+                    break;
+                }
+            }
         }
         let save_path = flags
             .save
@@ -316,7 +434,7 @@ impl Program for Storm {
         let world = World::new(scene, editor, bolts, save_path);
         for (k, cloud) in world.editor.clouds().enumerate() {
             if !cloud.balls.is_empty() && !world.has_surface(k) {
-                crate::shell::stdout::note(format_args!(
+                note(format_args!(
                     "storm: cloud {k} has no surface at grid {}: its balls are smaller than \
                      the grid's cells (raise \"grid\" in the cloud file)",
                     cloud.grid
@@ -327,6 +445,9 @@ impl Program for Storm {
             world,
             mode: ModeState::new(flags.mode),
             pointer: Pointer::default(),
+            job: None,
+            queue: VecDeque::new(),
+            refused: None,
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
@@ -359,20 +480,58 @@ impl Program for Storm {
     }
 
     fn input(&mut self, event: &InputEvent, context: &InputContext) -> bool {
-        if self.pointer.track(event) {
-            self.mode.click(&mut self.world, &self.pointer, context);
+        if *event == InputEvent::KeyDown(Key::Escape)
+            && let Some(job) = self.job.take()
+        {
+            note(format_args!(
+                "storm: {} was cancelled, and the {} edits after it; the clouds are as they were",
+                job.label(),
+                self.queue.len()
+            ));
+            job.cancel();
+            self.queue.clear();
+            return true;
         }
-        let Some(result) = self
-            .mode
-            .input(&mut self.world, &self.pointer, event, context)
-        else {
+        // A click's release goes on to the camera controls too (it ends their drag).
+        let (command, used) = if self.pointer.track(event) {
+            (Some(self.mode.click()), false)
+        } else {
+            let command = self.mode.command(&self.world, event, context);
+            (command, command.is_some())
+        };
+        let Some(command) = command else {
             return false;
         };
-        if let Err(e) = result {
-            crate::shell::stdout::note(format_args!("storm: the edit was not made: {e:#}"));
+        if self.queue.len() == MAX_QUEUED {
+            let label = self.job.as_ref().map_or("", Job::label).to_string();
+            self.refuse(format!(
+                "the edit was not made: {MAX_QUEUED} edits are waiting for {label}; Escape \
+                 cancels them"
+            ));
+        } else {
+            self.queue.push_back((command, self.pointer, *context));
+            self.run_queue();
         }
-        self.world.refresh();
-        true
+        used
+    }
+
+    fn settle(&mut self) {
+        while let Some(job) = self.job.take() {
+            self.land(job.wait());
+            self.run_queue();
+        }
+    }
+
+    fn update(&mut self, _time: f64) {
+        if let Some(job) = self.job.take() {
+            match job.try_finish() {
+                Ok(outcome) => {
+                    self.land(outcome);
+                    self.run_queue();
+                }
+                Err(running) => self.job = Some(running),
+            }
+        }
     }
 
     fn ui(&mut self, ctx: &egui::Context) {
@@ -380,7 +539,16 @@ impl Program for Storm {
             .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(8.0, -8.0))
             .movable(false)
             .show(ctx, |ui| {
-                egui::Frame::popup(ui.style()).show(ui, |ui| self.mode.ui(&self.world, ui));
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    self.mode.ui(&self.world, ui);
+                    if let Some((label, done)) = self.job() {
+                        ui.add(
+                            egui::ProgressBar::new(done)
+                                .show_percentage()
+                                .text(format!("{label}: Escape cancels")),
+                        );
+                    }
+                });
             });
     }
 

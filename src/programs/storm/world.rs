@@ -116,16 +116,11 @@ impl World {
         Ok(written)
     }
 
-    /// Loads the clouds `save` wrote to `path` (the first must be there; the numbered
-    /// ones are read while they exist) in place of the current ones.
-    pub fn load(&mut self, path: &Path) -> anyhow::Result<usize> {
-        let mut clouds = vec![load_cloud(path)?];
-        while let Some(next) = Some(numbered(path, clouds.len())).filter(|p| p.exists()) {
-            clouds.push(load_cloud(&next)?);
-        }
-        self.editor.replace_all(&clouds)?;
+    /// Puts `editor` (an edited copy of this world's, from a job) in place of the
+    /// current one and brings the scene in line.
+    pub fn install(&mut self, editor: Editor) {
+        self.editor = editor;
         self.refresh();
-        Ok(clouds.len())
     }
 
     /// Brings the scene in line with the editor: the parts of the chunks each edit
@@ -204,6 +199,16 @@ impl World {
         }
         Ok(scene)
     }
+}
+
+/// The clouds `World::save` wrote to `path`: the first must be there, the numbered
+/// ones are read while they exist.
+pub fn load_clouds(path: &Path) -> anyhow::Result<Vec<Cloud>> {
+    let mut clouds = vec![load_cloud(path)?];
+    while let Some(next) = Some(numbered(path, clouds.len())).filter(|p| p.exists()) {
+        clouds.push(load_cloud(&next)?);
+    }
+    Ok(clouds)
 }
 
 /// The cloud in the file at `path`, read bounded and interruptible
