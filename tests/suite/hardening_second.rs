@@ -366,3 +366,208 @@ fn a_cloud_with_no_surface_is_explained() {
     assert!(stderr(&out).contains("no surface"), "{}", stderr(&out));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `count` balls of radius `radius` at seeded random places in a cube of side
+/// `side`, as a cloud file at grid `grid`.
+fn scattered_cloud(path: &Path, count: usize, side: f32, radius: f32, grid: u32) {
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut unit = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let balls: Vec<String> = (0..count)
+        .map(|_| {
+            let [x, y, z] = [unit(), unit(), unit()].map(|u| (u - 0.5) * side);
+            format!(r#"{{"center": [{x}, {y}, {z}], "radius": {radius}}}"#)
+        })
+        .collect();
+    let text = format!(
+        r#"{{"function": "wyvill", "grid": {grid}, "balls": [{}]}}"#,
+        balls.join(",")
+    );
+    std::fs::write(path, text).unwrap();
+}
+
+/// SIGINT and SIGTERM stop storm while it meshes a cloud whose every grid point sums
+/// 300 balls (seconds of work): exit 130 within a second, saying what was
+/// interrupted, and no frame or save is written.
+#[test]
+fn storm_stops_its_long_work_at_sigint_and_sigterm() {
+    let dir = support::temp_dir("second-stop");
+    let cloud = dir.join("heavy.json");
+    let ball = r#"{"center": [0, 0, 0], "radius": 2}"#;
+    std::fs::write(
+        &cloud,
+        format!(
+            r#"{{"function": "wyvill", "grid": 200, "balls": [{}]}}"#,
+            vec![ball; 300].join(",")
+        ),
+    )
+    .unwrap();
+    let save = dir.join("saved.json");
+    let frames = dir.join("frames");
+    for signal in ["-INT", "-TERM"] {
+        let mut child = command("storm")
+            .args(["--headless", "--cloud", arg(&cloud), "--grow", "2"])
+            .args(["--save", arg(&save), "--out", arg(&frames)])
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(1500));
+        assert!(child.try_wait().unwrap().is_none(), "still meshing");
+        let sent = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let started = Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            assert!(
+                started.elapsed() < Duration::from_secs(1),
+                "{signal}: not stopped within a second"
+            );
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        let mut err = String::new();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        assert_eq!(status.code(), Some(130), "{signal}: {err}");
+        assert!(err.contains("interrupted while"), "{signal}: {err}");
+        assert!(
+            !save.exists() && !frames.exists(),
+            "{signal}: nothing written"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// 3,000 scattered balls at grid 300 grow to 23,816 and then 59,289; a third round
+/// would pass the 100,000-ball limit. It is refused before it runs, saying which
+/// round and how many balls it would add, and the two rounds before it are saved.
+#[test]
+fn a_growth_round_past_the_ball_limit_is_refused_and_the_rounds_before_kept() {
+    let dir = support::temp_dir("second-limit");
+    let cloud = dir.join("scattered.json");
+    scattered_cloud(&cloud, 3000, 40.0, 0.5, 300);
+    let save = dir.join("grown.json");
+    let out = run(
+        "storm",
+        &[
+            "--headless",
+            "--cloud",
+            arg(&cloud),
+            "--grow",
+            "3",
+            "--size",
+            "64x64",
+            "--save",
+            arg(&save),
+            "--out",
+            arg(&dir.join("frames")),
+        ],
+    );
+    let err = stderr(&out);
+    support::bin::assert_success(&out);
+    assert!(
+        err.contains("growth round 3 of 3 was not run")
+            && err.contains("would add")
+            && err.contains("the clouds after round 2 are kept"),
+        "{err}"
+    );
+    let saved = std::fs::read_to_string(&save).unwrap();
+    let balls = saved.matches("\"radius\"").count();
+    assert!((20_000..100_000).contains(&balls), "{balls} balls saved");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// 300 wheel notches on a selected ball: past the 100,000 radius limit every further
+/// notch is refused, and the refusal is said once, not a line a notch.
+#[test]
+fn a_refused_edit_is_said_once() {
+    let dir = support::temp_dir("second-refusals");
+    let cloud = dir.join("one.json");
+    std::fs::write(
+        &cloud,
+        r#"{"function": "wyvill", "grid": 16, "balls": [{"center": [0, 0, 0], "radius": 1}]}"#,
+    )
+    .unwrap();
+    let mut script = String::from("0.0 move 160 90\n0.0 button right down\n0.0 button right up\n");
+    script.push_str(&"0.0 wheel 1\n".repeat(300));
+    let path = dir.join("wheel.txt");
+    std::fs::write(&path, script).unwrap();
+    let out = run(
+        "storm",
+        &[
+            "--headless",
+            "--cloud",
+            arg(&cloud),
+            "--script",
+            arg(&path),
+            "--size",
+            "320x180",
+            "--out",
+            arg(&dir.join("frames")),
+        ],
+    );
+    support::bin::assert_success(&out);
+    let err = stderr(&out);
+    assert_eq!(err.matches("edit was not made").count(), 1, "{err}");
+    assert!(err.contains("at most 100000"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A ball of radius 40 at the origin and one at [30, 0, 0] both fill the start view:
+/// the camera frames what is loaded (it showed only sky and only the axes).
+#[test]
+fn the_start_camera_frames_large_and_off_origin_clouds() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("second-framing");
+    for (name, ball) in [
+        ("large", r#"{"center": [0, 0, 0], "radius": 40}"#),
+        ("off-origin", r#"{"center": [30, 0, 0], "radius": 1}"#),
+    ] {
+        let cloud = dir.join(format!("{name}.json"));
+        std::fs::write(
+            &cloud,
+            format!(r#"{{"function": "wyvill", "balls": [{ball}]}}"#),
+        )
+        .unwrap();
+        let frames = dir.join(name);
+        let out = run(
+            "storm",
+            &[
+                "--headless",
+                "--cloud",
+                arg(&cloud),
+                "--size",
+                "160x90",
+                "--out",
+                arg(&frames),
+            ],
+        );
+        support::bin::assert_success(&out);
+        let image = image::open(frames.join("storm-0000.png"))
+            .unwrap()
+            .to_rgba8();
+        // The sky is one colour: the corner's.
+        let sky = *image.get_pixel(0, 0);
+        let cloud = image
+            .pixels()
+            .filter(|p| (0..3).any(|c| p[c].abs_diff(sky[c]) > 30))
+            .count();
+        let share = cloud as f64 / f64::from(image.width() * image.height());
+        assert!(share > 0.05, "{name}: the cloud covers {share} of the view");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -23,7 +23,7 @@ impl CameraRig {
     pub fn new(spherical: SphericalCamera) -> Self {
         Self {
             spherical,
-            ypr: YawPitchRollCamera::looking_at(spherical.eye(), Vec3::ZERO),
+            ypr: YawPitchRollCamera::looking_at(spherical.eye(), spherical.target),
             active: ActiveCamera::Spherical,
         }
     }

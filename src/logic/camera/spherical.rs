@@ -20,21 +20,46 @@ pub fn wrap_angle(angle: f32) -> f32 {
     }
 }
 
-/// A camera on a sphere about the origin, looking at it: `theta` turns about the y
-/// axis (0 on +z, increasing towards +x), `psi` lifts above the xz plane, `radius` is
-/// the distance from the origin.
+/// A camera on a sphere about its target (the origin unless `looking_at` moves it),
+/// looking at it: `theta` turns about the y axis (0 on +z, increasing towards +x),
+/// `psi` lifts above the xz plane, `radius` is the distance from the target.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SphericalCamera {
     pub theta: f32,
     pub psi: f32,
     pub radius: f32,
+    pub target: Vec3,
 }
 
 impl SphericalCamera {
     pub fn new(theta: f32, psi: f32, radius: f32) -> Self {
-        let mut camera = Self { theta, psi, radius };
+        let mut camera = Self {
+            theta,
+            psi,
+            radius,
+            target: Vec3::ZERO,
+        };
         camera.clamp();
         camera
+    }
+
+    /// The camera orbiting `target` instead (a target that is not finite stays the
+    /// origin).
+    pub fn looking_at(mut self, target: Vec3) -> Self {
+        self.target = if target.is_finite() {
+            target
+        } else {
+            Vec3::ZERO
+        };
+        self
+    }
+
+    /// The camera that frames a sphere of `radius` about `centre` in a vertical field
+    /// of view of `fov` radians, from the direction of `theta` and `psi`.
+    pub fn framing(theta: f32, psi: f32, centre: Vec3, radius: f32, fov: f32) -> Self {
+        // A tenth more than the distance at which the sphere just fits.
+        let distance = 1.1 * radius / (0.5 * fov).sin();
+        Self::new(theta, psi, distance).looking_at(centre)
     }
 
     /// Keeps psi short of the poles, the radius in [MIN_RADIUS, MAX_RADIUS] and every
@@ -51,22 +76,38 @@ impl SphericalCamera {
     }
 
     pub fn eye(&self) -> Vec3 {
-        self.radius
-            * Vec3::new(
-                self.psi.cos() * self.theta.sin(),
-                self.psi.sin(),
-                self.psi.cos() * self.theta.cos(),
-            )
+        self.target
+            + self.radius
+                * Vec3::new(
+                    self.psi.cos() * self.theta.sin(),
+                    self.psi.sin(),
+                    self.psi.cos() * self.theta.cos(),
+                )
     }
 
     pub fn view(&self) -> Mat4 {
-        glam::camera::rh::view::look_at_mat4(self.eye(), Vec3::ZERO, Vec3::Y)
+        glam::camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_framing_camera_orbits_its_target_and_sees_the_whole_sphere() {
+        let centre = Vec3::new(30.0, -2.0, 5.0);
+        let fov = 45f32.to_radians();
+        let c = SphericalCamera::framing(0.3, 0.25, centre, 40.0, fov);
+        assert_eq!(c.target, centre);
+        assert!((c.eye().distance(centre) - c.radius).abs() < 1e-3);
+        assert!(
+            c.radius * (0.5 * fov).sin() > 40.0,
+            "the sphere fits the view"
+        );
+        let ahead = c.view().transform_point3(centre);
+        assert!(ahead.x.abs() < 1e-3 && ahead.y.abs() < 1e-3 && ahead.z < 0.0);
+    }
 
     #[test]
     fn eye_is_at_the_radius_and_the_view_looks_at_the_origin() {

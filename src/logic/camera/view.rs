@@ -12,11 +12,16 @@ pub struct CameraView {
 
 impl CameraView {
     /// The rig's active camera seen through the default projection at `width` x
-    /// `height` pixels.
+    /// `height` pixels, its far plane pushed out when the camera is far from the
+    /// spherical camera's target: to four times the distance of the farther of the two
+    /// cameras, so that what the camera was framed on stays in view however far it
+    /// zooms out.
     pub fn of(rig: &CameraRig, width: u32, height: u32) -> Self {
+        let target = rig.spherical.target;
+        let distance = rig.spherical.radius.max(rig.eye().distance(target));
         Self {
             view: rig.view(),
-            projection: Projection::default().matrix(width, height),
+            projection: Projection::reaching(4.0 * distance).matrix(width, height),
             eye: rig.eye(),
         }
     }

@@ -143,10 +143,20 @@ impl Editor {
         })
     }
 
-    /// Moves the placement plane away from the eye (`steps` > 0) or towards it.
+    /// Moves the placement plane away from the eye (`steps` > 0) or towards it, no
+    /// nearer than 0.1 and no farther than the selected cloud's far side plus its
+    /// size again: a ball placed past that would stretch the cloud's grid until its
+    /// own balls fall below the grid's cells and it vanishes.
     pub fn move_depth(&mut self, eye: Vec3, forward: Vec3, steps: i32) {
         let depth = self.placement_depth(eye, forward) * DEPTH_STEP.powi(steps);
-        self.depth = Some(depth.clamp(0.1, 1.0e4));
+        let (lo, hi) = self
+            .meshers
+            .get(self.selected_cloud)
+            .map_or((Vec3::splat(-0.5), Vec3::splat(0.5)), |m| {
+                m.cloud().bounds()
+            });
+        let reach = ((lo + hi) * 0.5 - eye).dot(forward) + (hi - lo).length();
+        self.depth = Some(depth.clamp(0.1, reach.max(0.1)));
     }
 
     /// Adds a ball to the selected cloud where the ray from the eye meets the
@@ -465,6 +475,17 @@ mod tests {
     }
 
     #[test]
+    fn the_placement_plane_stays_within_reach_of_the_cloud() {
+        let mut e = editor();
+        e.move_depth(EYE, FORWARD, 40);
+        let (lo, hi) = e.clouds().next().unwrap().bounds();
+        let reach = 10.0 + (hi - lo).length();
+        assert!((e.placement_depth(EYE, FORWARD) - reach).abs() < 1e-3);
+        e.move_depth(EYE, FORWARD, -200);
+        assert!((e.placement_depth(EYE, FORWARD) - 0.1).abs() < 1e-6);
+    }
+
+    #[test]
     fn a_right_click_selects_the_nearest_ball_it_hits_in_any_cloud() {
         let mut e = editor();
         let toward_second = (Vec3::new(5.0, 0.0, 0.0) - EYE).normalize();
@@ -532,11 +553,8 @@ mod tests {
     #[test]
     fn a_refused_placement_changes_nothing_and_leaves_no_undo_step() {
         let mut e = editor();
-        // A ray almost along the placement plane meets it past the limits on
-        // coordinates: the cloud refuses the ball.
-        let far = Vec3::new(1.0, 0.0, -1e-4).normalize();
-        e.move_depth(EYE, FORWARD, 40);
-        assert!(e.place(EYE, far, FORWARD).is_err());
+        // A ray that is not a direction puts the ball nowhere: the cloud refuses it.
+        assert!(e.place(EYE, Vec3::NAN, FORWARD).is_err());
         assert_eq!(e.undo_len(), 0);
         assert_eq!(e.clouds().next().unwrap().balls.len(), 1);
     }

@@ -102,6 +102,30 @@ pub fn default_cloud(seed: u64) -> Cloud {
     cloud
 }
 
+/// The sphere the start camera frames: about the box of what is loaded (the balls'
+/// visible extent, centre plus and minus radius, and the bolts' segments), at least a
+/// unit in radius.
+fn framed_sphere(clouds: &[Cloud], bolts: &[lightning::Bolt]) -> (Vec3, f32) {
+    let balls = clouds.iter().flat_map(|c| &c.balls).flat_map(|b| {
+        [
+            b.center - Vec3::splat(b.radius),
+            b.center + Vec3::splat(b.radius),
+        ]
+    });
+    let segments = bolts
+        .iter()
+        .flat_map(|b| &b.segments)
+        .flat_map(|s| [s.start, s.end]);
+    let (lo, hi) = balls.chain(segments).fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    if !lo.is_finite() || !hi.is_finite() {
+        return (Vec3::ZERO, 1.0);
+    }
+    ((lo + hi) * 0.5, (0.5 * (hi - lo).length()).max(1.0))
+}
+
 /// The files storm writes once it is built (after `--grow`).
 #[derive(Clone, Debug, Default, PartialEq)]
 struct StormOutputs {
@@ -384,7 +408,6 @@ impl Program for Storm {
         if flags.export_gltf.is_some() {
             export::check_bolts(&bolts, &style)?;
         }
-        let mut extent = 1.0f32;
         let mut scene = Scene::new(SphericalCamera::new(0.3, 0.25, 10.0));
         scene.clear_color = Vec3::new(0.32, 0.48, 0.72);
         scene.lights = Lights {
@@ -401,11 +424,14 @@ impl Program for Storm {
             movable_color: Vec3::splat(0.45),
             movable: SphericalCamera::new(0.8, 0.6, 60.0),
         };
-        for cloud in &clouds {
-            let (lo, hi) = cloud.bounds();
-            extent = extent.max((hi - lo).max_element());
-        }
-        scene.camera.radius = extent * 1.6;
+        let (centre, radius) = framed_sphere(&clouds, &bolts);
+        scene.camera = SphericalCamera::framing(
+            0.3,
+            0.25,
+            centre,
+            radius,
+            crate::logic::camera::Projection::default().vertical_fov,
+        );
         let (mut editor, _) = Job::spawn("meshing the clouds", move |p| {
             Ok((Editor::with_progress(&clouds, seed, p)?, None))
         })
