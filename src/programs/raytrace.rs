@@ -11,7 +11,9 @@ use clap::Parser;
 use glam::Vec3;
 use lightning::dbm::{DbmParams, Shape, Start};
 use lightning::{PaperParams, Target};
-use raytrace::{Camera, Growth, Method, Primitive, RenderParams, Scene, TraceSegment, segments_of};
+use raytrace::{
+    Camera, Growth, Method, Primitive, RenderParams, Scene, TraceSegment, clip_around, segments_of,
+};
 
 use crate::programs::gltf;
 use crate::render::bolt_trace::BoltTracer;
@@ -315,7 +317,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
             _ => None,
         })
     });
-    let segments = segments_of(&bolts, floor);
+    let segments = clip_around(segments_of(&bolts, floor), params.camera.eye);
     params
         .validate(&segments)
         .map_err(|e| BadParameters(e.into()))?;
@@ -524,7 +526,7 @@ fn animate(
             bar.finish_and_clear();
             return Err(crate::shell::signals::Interrupted.into());
         }
-        let segments = segments_of(&growth.frame(frame), floor);
+        let segments = clip_around(segments_of(&growth.frame(frame), floor), params.camera.eye);
         let (rgb, ms) = renderer.render(params, &segments, method)?;
         total_ms += ms;
         let path = dir.join(format!("raytrace-{frame:04}.png"));

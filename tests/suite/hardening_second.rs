@@ -571,3 +571,45 @@ fn the_start_camera_frames_large_and_off_origin_clouds() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// One segment from -1e6 to 1e6 across the view (the loader's limit) lights every
+/// column, and the GPU and the CPU agree on every pixel: segments are cut to the box
+/// about the eye first (it lit 58 dotted columns, and the two differed from 1e5 on).
+#[test]
+fn a_segment_to_the_coordinate_limit_renders_whole_on_gpu_and_cpu() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("second-long");
+    let bolt = dir.join("long.json");
+    std::fs::write(
+        &bolt,
+        r#"{"segments": [{"start": [-1e6, 0.5, 0], "end": [1e6, 0.5, 0], "radius": 0.02}]}"#,
+    )
+    .unwrap();
+    let mut images = Vec::new();
+    for (name, extra) in [("gpu", None), ("cpu", Some("--cpu"))] {
+        let out_path = dir.join(format!("{name}.png"));
+        let mut args = vec![
+            "--bolt",
+            arg(&bolt),
+            "--no-scene",
+            "--size",
+            "200x200",
+            "--out",
+            arg(&out_path),
+        ];
+        args.extend(extra);
+        support::bin::assert_success(&run("raytrace", &args));
+        let image = image::open(&out_path).unwrap().to_rgb8();
+        let lit = (0..image.width())
+            .filter(|&x| {
+                (0..image.height()).any(|y| image.get_pixel(x, y).0.iter().any(|&c| c > 60))
+            })
+            .count();
+        assert_eq!(lit, 200, "{name}: every column shows the channel");
+        images.push(image);
+    }
+    assert!(images[0] == images[1], "the GPU and the CPU agree");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -24,6 +24,7 @@ pub const DEFAULT_GRID: u32 = 64;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Metaball {
+    #[serde(deserialize_with = "three_numbers")]
     pub center: Vec3,
     pub radius: f32,
 }
@@ -42,6 +43,19 @@ pub struct Cloud {
     #[serde(default)]
     pub seed: u64,
     pub balls: Vec<Metaball>,
+}
+
+/// A point as exactly three numbers, `[x, y, z]`, saying how many there were when
+/// there were not three.
+fn three_numbers<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Vec3, D::Error> {
+    let numbers = Vec::<f32>::deserialize(deserializer)?;
+    match numbers[..] {
+        [x, y, z] => Ok(Vec3::new(x, y, z)),
+        _ => Err(serde::de::Error::invalid_length(
+            numbers.len(),
+            &"three numbers [x, y, z]",
+        )),
+    }
 }
 
 fn default_grid() -> u32 {
@@ -127,7 +141,15 @@ impl Cloud {
             message,
         };
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let cloud: Cloud = serde_json::from_str(text).map_err(|e| in_file(e.to_string()))?;
+        let mut json = serde_json::Deserializer::from_str(text);
+        let cloud: Cloud = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+            let path = e.path().to_string();
+            match path.as_str() {
+                "." => in_file(e.into_inner().to_string()),
+                _ => in_file(format!("{path}: {}", e.into_inner())),
+            }
+        })?;
+        json.end().map_err(|e| in_file(e.to_string()))?;
         cloud.validate().map_err(|e| in_file(e.to_string()))?;
         Ok(cloud)
     }
@@ -179,6 +201,20 @@ impl Cloud {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bad_field_is_named() {
+        let four = r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": 1}, {"center": [0, 0, 0, 1], "radius": 1}]}"#;
+        let message = Cloud::from_json(four, "c.json").unwrap_err().to_string();
+        assert!(
+            message
+                .starts_with("c.json: balls[1].center: invalid length 4, expected three numbers"),
+            "{message}"
+        );
+        let bad = r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": "big"}]}"#;
+        let message = Cloud::from_json(bad, "c.json").unwrap_err().to_string();
+        assert!(message.contains("balls[0].radius"), "{message}");
+    }
 
     #[test]
     fn defaults_fill_in_and_limits_hold() {

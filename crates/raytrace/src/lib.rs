@@ -52,6 +52,6 @@ pub use params::{CHANNEL_COLOR, GLOW_COLOR, RenderParams, TraceError};
 pub use quad::{quad_slot, same_surface, shared_light};
 pub use scene::{EPSILON, Hit, Primitive, Scene};
 pub use seen_tiles::seen_tiles;
-pub use segments::{TraceSegment, segments_of};
+pub use segments::{CLIP_REACH, TraceSegment, clip_around, segments_of};
 pub use tiles::{TILE, TileLists, bin, bin_cells, bin_tile_row, count_entries};
 pub use tone::{FILMIC_SATURATION, encode, ppm};
