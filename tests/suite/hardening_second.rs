@@ -47,6 +47,32 @@ fn a_device_as_an_input_file_is_read_only_up_to_the_cap() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Sends `signal` ("-INT") to `child` and waits for it to exit, failing past `limit`.
+#[track_caller]
+fn signal_and_wait(
+    child: &mut std::process::Child,
+    signal: &str,
+    limit: Duration,
+    what: &str,
+) -> std::process::ExitStatus {
+    let sent = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let started = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        assert!(
+            started.elapsed() < limit,
+            "{what}: still running {limit:?} after {signal}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 /// A FIFO that no one writes blocks its open; SIGINT ends the wait with exit 130, for
 /// a cloud and for a bolt.
 #[test]
@@ -74,22 +100,7 @@ fn sigint_ends_the_wait_for_a_fifo_with_no_writer() {
             child.try_wait().unwrap().is_none(),
             "{name}: waiting for a writer"
         );
-        let sent = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(sent.success());
-        let started = Instant::now();
-        let status = loop {
-            if let Some(status) = child.try_wait().unwrap() {
-                break status;
-            }
-            assert!(
-                started.elapsed() < Duration::from_secs(5),
-                "{name}: SIGINT ignored"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-        };
+        let status = signal_and_wait(&mut child, "-INT", Duration::from_secs(5), name);
         assert_eq!(status.code(), Some(130), "{name}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -417,22 +428,7 @@ fn storm_stops_its_long_work_at_sigint_and_sigterm() {
             .unwrap();
         std::thread::sleep(Duration::from_millis(1500));
         assert!(child.try_wait().unwrap().is_none(), "still meshing");
-        let sent = Command::new("kill")
-            .args([signal, &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(sent.success());
-        let started = Instant::now();
-        let status = loop {
-            if let Some(status) = child.try_wait().unwrap() {
-                break status;
-            }
-            assert!(
-                started.elapsed() < Duration::from_secs(1),
-                "{signal}: not stopped within a second"
-            );
-            std::thread::sleep(Duration::from_millis(10));
-        };
+        let status = signal_and_wait(&mut child, signal, Duration::from_secs(1), signal);
         let mut err = String::new();
         child
             .stderr

@@ -102,24 +102,24 @@ pub fn default_cloud(seed: u64) -> Cloud {
     cloud
 }
 
-/// The sphere the start camera frames: about the box of what is loaded (the balls'
-/// visible extent, centre plus and minus radius, and the bolts' segments), at least a
-/// unit in radius.
-fn framed_sphere(clouds: &[Cloud], bolts: &[lightning::Bolt]) -> (Vec3, f32) {
-    let balls = clouds.iter().flat_map(|c| &c.balls).flat_map(|b| {
-        [
-            b.center - Vec3::splat(b.radius),
-            b.center + Vec3::splat(b.radius),
-        ]
-    });
-    let segments = bolts
+/// The sphere the start camera frames: about the box of the clouds' balls (their
+/// visible extent, centre plus and minus radius), at least a unit in radius. Bolts are
+/// left out: they hang among and below the clouds, and a view that moved with every
+/// `--bolt` would make frames with and without them incomparable.
+fn framed_sphere(clouds: &[Cloud]) -> (Vec3, f32) {
+    let (lo, hi) = clouds
         .iter()
-        .flat_map(|b| &b.segments)
-        .flat_map(|s| [s.start, s.end]);
-    let (lo, hi) = balls.chain(segments).fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(p), hi.max(p)),
-    );
+        .flat_map(|c| &c.balls)
+        .flat_map(|b| {
+            [
+                b.center - Vec3::splat(b.radius),
+                b.center + Vec3::splat(b.radius),
+            ]
+        })
+        .fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
+        );
     if !lo.is_finite() || !hi.is_finite() {
         return (Vec3::ZERO, 1.0);
     }
@@ -424,7 +424,7 @@ impl Program for Storm {
             movable_color: Vec3::splat(0.45),
             movable: SphericalCamera::new(0.8, 0.6, 60.0),
         };
-        let (centre, radius) = framed_sphere(&clouds, &bolts);
+        let (centre, radius) = framed_sphere(&clouds);
         scene.camera = SphericalCamera::framing(
             0.3,
             0.25,
