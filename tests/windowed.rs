@@ -412,8 +412,17 @@ fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
             for key in ["j", "t", "shift+t"] {
                 x.xdotool(&["key", key]).unwrap();
             }
-            let edited = app.screenshot(&x);
-            let share = content_share(name, &edited);
+            // They run off the frame thread, one after the other: the cloud settles
+            // when two screenshots in a row agree.
+            let mut share = content_share(name, &app.screenshot(&x));
+            for _ in 0..20 {
+                std::thread::sleep(Duration::from_millis(100));
+                let next = content_share(name, &app.screenshot(&x));
+                if next == share {
+                    break;
+                }
+                share = next;
+            }
             assert!(share > 0.05, "storm after J and T");
             // A click in the sky places a ball, + grows it, U twice takes both back.
             x.xdotool(&["mousemove", "--window", &w, "440", "40"])
@@ -428,7 +437,16 @@ fn every_program_takes_keys_a_resize_and_screenshots_in_a_window() {
             for key in ["Next", "Prior", "Tab", "u", "u"] {
                 x.xdotool(&["key", key]).unwrap();
             }
-            let undone = content_share(name, &app.screenshot(&x));
+            // U re-meshes off the frame thread: the undone cloud shows a frame or
+            // a few later.
+            let mut undone = f64::NAN;
+            for _ in 0..20 {
+                undone = content_share(name, &app.screenshot(&x));
+                if (undone - share).abs() < 1e-3 {
+                    break;
+                }
+                std::thread::sleep(Duration::from_millis(100));
+            }
             assert!((undone - share).abs() < 1e-3, "storm: U undid the ball");
         }
         app.quit(&x);
