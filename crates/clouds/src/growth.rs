@@ -99,9 +99,15 @@ struct Nearest<'a> {
     max_radius: f32,
 }
 
+/// The most cells along each side of the box the balls' centres span: the cells
+/// are never smaller than that box (and the largest radius) over this, so a cell's
+/// coordinates stay small whatever the balls are (all on one plane, or tiny).
+const MAX_CELLS_A_SIDE: f32 = 1024.0;
+
 impl<'a> Nearest<'a> {
     fn new(balls: &'a [Metaball]) -> Self {
         let mean = balls.iter().map(|b| b.radius).sum::<f32>() / balls.len().max(1) as f32;
+        let max_radius = balls.iter().map(|b| b.radius).fold(0.0, f32::max);
         let (lo, hi) = balls.iter().fold(
             (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
             |(lo, hi), b| (lo.min(b.center), hi.max(b.center)),
@@ -110,7 +116,10 @@ impl<'a> Nearest<'a> {
         let extent = (hi - lo).max(Vec3::ZERO);
         let volume_cell =
             (extent.x * extent.y * extent.z / (4.0 * balls.len().max(1) as f32)).cbrt();
-        let cell = (2.0 * mean).max(volume_cell).max(1e-6);
+        let cell = (2.0 * mean)
+            .max(volume_cell)
+            .max((extent.max_element() + max_radius) / MAX_CELLS_A_SIDE)
+            .max(1e-6);
         let key = |p: Vec3| (p / cell).floor().to_array().map(|v| v as i32);
         let mut cells: FxHashMap<[i32; 3], Vec<u32>> = FxHashMap::default();
         for (i, b) in balls.iter().enumerate() {
@@ -122,22 +131,20 @@ impl<'a> Nearest<'a> {
             cells,
             lo: if balls.is_empty() { [0; 3] } else { key(lo) },
             hi: if balls.is_empty() { [0; 3] } else { key(hi) },
-            max_radius: balls.iter().map(|b| b.radius).fold(0.0, f32::max),
+            max_radius,
         }
     }
 
-    /// The nearest ball's radius; `None` without balls.
+    /// The nearest ball's radius; `None` without balls. Rings of cells about the
+    /// point's cell are searched outwards, from the first that meets the box of
+    /// occupied cells, until no ball farther out can be nearer.
     fn radius_at(&self, point: Vec3) -> Option<f32> {
         let at = (point / self.cell).floor().to_array().map(|v| v as i32);
-        let mut best: Option<(f32, u32)> = None;
-        // Rings nearer than the box of occupied cells are empty; each ring is visited
-        // only where it crosses that box.
         let first = (0..3)
             .map(|a| (self.lo[a] - at[a]).max(at[a] - self.hi[a]).max(0))
             .max()
             .unwrap_or(0);
-        let clip =
-            |a: usize, ring: i32| (at[a] - ring).max(self.lo[a])..=(at[a] + ring).min(self.hi[a]);
+        let mut best: Option<(f32, u32)> = None;
         for ring in first.. {
             // A ball not yet seen is in this ring or past it: its centre is at least
             // `ring - 1` whole cells away.
@@ -145,42 +152,38 @@ impl<'a> Nearest<'a> {
             if best.is_some_and(|(d, _)| beyond > d) {
                 break;
             }
-            let outside = (0..3).all(|a| at[a] - ring <= self.lo[a] && at[a] + ring >= self.hi[a]);
-            for z in clip(2, ring) {
-                for y in clip(1, ring) {
-                    let on_face = (z - at[2]).abs() == ring || (y - at[1]).abs() == ring;
-                    let xs: Vec<i32> = if on_face {
-                        clip(0, ring).collect()
-                    } else {
-                        [at[0] - ring, at[0] + ring]
-                            .into_iter()
-                            .filter(|x| (self.lo[0]..=self.hi[0]).contains(x))
-                            .collect()
-                    };
-                    for x in xs {
-                        let Some(list) = self.cells.get(&[x, y, z]) else {
-                            continue;
-                        };
-                        for &i in list {
-                            let m = &self.balls[i as usize];
-                            let d = (m.center - point).length() - m.radius;
-                            let better = match best {
-                                None => true,
-                                Some((bd, bi)) => d.total_cmp(&bd).then(i.cmp(&bi)).is_lt(),
-                            };
-                            if better {
-                                best = Some((d, i));
-                            }
-                        }
+            for cell in self.ring(at, ring) {
+                for &i in self.cells.get(&cell).into_iter().flatten() {
+                    let m = &self.balls[i as usize];
+                    let d = (m.center - point).length() - m.radius;
+                    if best.is_none_or(|(bd, bi)| d.total_cmp(&bd).then(i.cmp(&bi)).is_lt()) {
+                        best = Some((d, i));
                     }
                 }
             }
             // The ring covered the whole box: every ball was seen.
-            if outside {
+            if (0..3).all(|a| at[a] - ring <= self.lo[a] && at[a] + ring >= self.hi[a]) {
                 break;
             }
         }
         best.map(|(_, i)| self.balls[i as usize].radius)
+    }
+
+    /// The cells `ring` cells from `at` (the surface of a cube of them) that lie in
+    /// the box of occupied cells.
+    fn ring(&self, at: [i32; 3], ring: i32) -> impl Iterator<Item = [i32; 3]> + '_ {
+        let span = move |a: usize| (at[a] - ring).max(self.lo[a])..=(at[a] + ring).min(self.hi[a]);
+        span(2).flat_map(move |z| {
+            span(1).flat_map(move |y| {
+                span(0)
+                    .filter(move |x| {
+                        [*x - at[0], y - at[1], z - at[2]]
+                            .iter()
+                            .any(|d| d.abs() == ring)
+                    })
+                    .map(move |x| [x, y, z])
+            })
+        })
     }
 }
 
@@ -226,5 +229,18 @@ mod tests {
             Nearest::new(&one).radius_at(Vec3::splat(1e4)),
             Some(balls[0].radius)
         );
+        // Tiny balls on one plane across 1e5: cells stay a thousandth of the span,
+        // not a fraction of the tiny mean radius (whose cell coordinates overflowed).
+        let flat: Vec<Metaball> = (0..300)
+            .map(|_| Metaball {
+                center: Vec3::new(unit() * 1e5, unit() * 1e5, 0.0),
+                radius: 1e-6 + unit() * 1e-5,
+            })
+            .collect();
+        let nearest = Nearest::new(&flat);
+        for _ in 0..200 {
+            let p = Vec3::new(unit() * 1e5, unit() * 1e5, unit() - 0.5);
+            assert_eq!(nearest.radius_at(p), brute(&flat, p), "{p}");
+        }
     }
 }

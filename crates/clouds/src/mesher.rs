@@ -107,8 +107,8 @@ impl Region {
     }
 }
 
-/// A ball the grid holds: its index among the cloud's balls, its support squared and
-/// the grid points its support covers.
+/// A ball the grid holds: the ball, its support squared and the grid points its
+/// support covers.
 #[derive(Clone, Copy, Debug)]
 struct Reach {
     ball: Metaball,
@@ -633,9 +633,7 @@ impl Mesher {
 
     /// Adds balls; returns the chunks re-meshed.
     pub fn add(&mut self, added: &[Metaball]) -> Result<usize, CloudError> {
-        let mut balls = self.cloud.balls.clone();
-        balls.extend_from_slice(added);
-        self.edit(balls, added, &Progress::new())
+        self.add_with(added, &Progress::new())
     }
 
     /// The mesher with `added` balls, counting its work in `progress`. A stop
@@ -646,10 +644,14 @@ impl Mesher {
         added: &[Metaball],
         progress: &Progress,
     ) -> Result<Self, CloudError> {
+        self.add_with(added, progress)?;
+        Ok(self)
+    }
+
+    fn add_with(&mut self, added: &[Metaball], progress: &Progress) -> Result<usize, CloudError> {
         let mut balls = self.cloud.balls.clone();
         balls.extend_from_slice(added);
-        self.edit(balls, added, progress)?;
-        Ok(self)
+        self.edit(balls, added, progress)
     }
 
     /// Moves or resizes ball `index`.

@@ -5,6 +5,7 @@
 //! terminal, and SIGINT or SIGTERM stop it. A stopped job's copy is dropped, so the
 //! clouds stay as they were and nothing half-done is written.
 
+use std::collections::VecDeque;
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -98,6 +99,82 @@ impl Job {
     }
 }
 
+/// The most commands that wait for a running job; past them, commands are refused.
+pub const MAX_QUEUED: usize = 256;
+
+/// The job running, if any, and the commands given since, which wait for it to land
+/// and are then taken in order until one starts the next job.
+pub struct Pending<C> {
+    job: Option<Job>,
+    queue: VecDeque<C>,
+}
+
+impl<C> Default for Pending<C> {
+    fn default() -> Self {
+        Self {
+            job: None,
+            queue: VecDeque::new(),
+        }
+    }
+}
+
+impl<C> Pending<C> {
+    pub fn job(&self) -> Option<&Job> {
+        self.job.as_ref()
+    }
+
+    /// Runs `job` from now on (no job may be running).
+    pub fn start(&mut self, job: Job) {
+        debug_assert!(self.job.is_none(), "one job at a time");
+        self.job = Some(job);
+    }
+
+    /// Queues `command`; false when `MAX_QUEUED` already wait.
+    pub fn push(&mut self, command: C) -> bool {
+        let room = self.queue.len() < MAX_QUEUED;
+        if room {
+            self.queue.push_back(command);
+        }
+        room
+    }
+
+    /// The next command to apply: none while a job runs.
+    pub fn next_command(&mut self) -> Option<C> {
+        if self.job.is_some() {
+            None
+        } else {
+            self.queue.pop_front()
+        }
+    }
+
+    /// Cancels the running job and drops the commands waiting for it: the job's label
+    /// and how many were dropped, or `None` when no job runs.
+    pub fn cancel(&mut self) -> Option<(String, usize)> {
+        let job = self.job.take()?;
+        let label = job.label().to_string();
+        job.cancel();
+        let dropped = self.queue.len();
+        self.queue.clear();
+        Some((label, dropped))
+    }
+
+    /// The running job's outcome once it has finished (a window's frame looks).
+    pub fn poll(&mut self) -> Option<Outcome> {
+        match self.job.take()?.try_finish() {
+            Ok(outcome) => Some(outcome),
+            Err(running) => {
+                self.job = Some(running);
+                None
+            }
+        }
+    }
+
+    /// Waits for the running job's outcome (`Job::wait`).
+    pub fn wait(&mut self) -> Option<Outcome> {
+        self.job.take().map(Job::wait)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +213,36 @@ mod tests {
         receiver
             .recv_timeout(Duration::from_secs(5))
             .expect("the work saw the stop");
+    }
+
+    #[test]
+    fn commands_wait_for_the_job_and_a_cancel_drops_them() {
+        let mut pending: Pending<u32> = Pending::default();
+        assert!(pending.push(1));
+        assert_eq!(pending.next_command(), Some(1), "no job: at once");
+        let (sender, receiver) = std::sync::mpsc::channel::<()>();
+        pending.start(Job::spawn("waiting", move |_| {
+            receiver.recv().unwrap();
+            Ok((editor(), None))
+        }));
+        assert!(pending.push(2) && pending.push(3));
+        assert_eq!(pending.next_command(), None, "they wait for the job");
+        assert!(pending.poll().is_none(), "still running");
+        sender.send(()).unwrap();
+        assert!(pending.wait().unwrap().is_ok());
+        assert_eq!(pending.next_command(), Some(2));
+        pending.start(Job::spawn("stopped", |p| {
+            while !p.stopped() {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            Err(CloudError::Stopped.into())
+        }));
+        for k in 0..MAX_QUEUED {
+            pending.push(10 + k as u32);
+        }
+        assert!(!pending.push(0), "full");
+        assert_eq!(pending.cancel(), Some(("stopped".to_string(), MAX_QUEUED)));
+        assert_eq!(pending.next_command(), None, "dropped with the job");
+        assert_eq!(pending.cancel(), None);
     }
 }

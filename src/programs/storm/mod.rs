@@ -15,7 +15,6 @@ mod editor;
 mod job;
 mod world;
 
-use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -24,7 +23,7 @@ use glam::{Vec2, Vec3};
 
 pub use cloud_mode::{CloudMode, Command, THRESHOLD_STEP};
 pub use editor::{Editor, RESIZE_STEP, Selection};
-pub use job::Job;
+pub use job::{Job, MAX_QUEUED, Pending};
 pub use world::{World, numbered};
 
 use crate::logic::camera::SphericalCamera;
@@ -252,9 +251,6 @@ impl ModeState {
     }
 }
 
-/// The most commands that wait for a running job; past them, commands are refused.
-pub const MAX_QUEUED: usize = 256;
-
 /// A command waiting for a job, with the cursor and camera of its event.
 type Queued = (ModeCommand, Pointer, InputContext);
 
@@ -262,10 +258,8 @@ pub struct Storm {
     world: World,
     mode: ModeState,
     pointer: Pointer,
-    /// Long work on a copy of the editor (`job`), until it lands.
-    job: Option<Job>,
-    /// Commands given while a job runs, applied in order once it lands.
-    queue: VecDeque<Queued>,
+    /// Long work on a copy of the editor (`job`), and the commands given since.
+    pending: Pending<Queued>,
     /// The last refusal said, not said again until an edit is made.
     refused: Option<String>,
     /// Written once the program is built: `--export-obj`, `--save`, `--export-gltf`.
@@ -315,15 +309,12 @@ impl Storm {
 
     /// The long work running, if any: what it does and the share done.
     pub fn job(&self) -> Option<(&str, f32)> {
-        self.job.as_ref().map(|j| (j.label(), j.fraction()))
+        self.pending.job().map(|j| (j.label(), j.fraction()))
     }
 
     /// Applies the waiting commands in order, until one starts a job.
     fn run_queue(&mut self) {
-        while self.job.is_none() {
-            let Some((command, pointer, context)) = self.queue.pop_front() else {
-                break;
-            };
+        while let Some((command, pointer, context)) = self.pending.next_command() {
             let action = self
                 .mode
                 .apply(command, &mut self.world, &pointer, &context);
@@ -349,7 +340,7 @@ impl Storm {
                 self.refuse(format!("the edit was not made: {e:#}"));
                 self.world.refresh();
             }
-            Action::Start(job) => self.job = Some(job),
+            Action::Start(job) => self.pending.start(job),
         }
     }
 
@@ -471,8 +462,7 @@ impl Program for Storm {
             world,
             mode: ModeState::new(flags.mode),
             pointer: Pointer::default(),
-            job: None,
-            queue: VecDeque::new(),
+            pending: Pending::default(),
             refused: None,
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
@@ -507,15 +497,12 @@ impl Program for Storm {
 
     fn input(&mut self, event: &InputEvent, context: &InputContext) -> bool {
         if *event == InputEvent::KeyDown(Key::Escape)
-            && let Some(job) = self.job.take()
+            && let Some((label, dropped)) = self.pending.cancel()
         {
             note(format_args!(
-                "storm: {} was cancelled, and the {} edits after it; the clouds are as they were",
-                job.label(),
-                self.queue.len()
+                "storm: {label} was cancelled, and the {dropped} edits after it; the clouds \
+                 are as they were"
             ));
-            job.cancel();
-            self.queue.clear();
             return true;
         }
         // A click's release goes on to the camera controls too (it ends their drag).
@@ -528,35 +515,29 @@ impl Program for Storm {
         let Some(command) = command else {
             return false;
         };
-        if self.queue.len() == MAX_QUEUED {
-            let label = self.job.as_ref().map_or("", Job::label).to_string();
+        if self.pending.push((command, self.pointer, *context)) {
+            self.run_queue();
+        } else {
+            let label = self.pending.job().map_or("", Job::label).to_string();
             self.refuse(format!(
                 "the edit was not made: {MAX_QUEUED} edits are waiting for {label}; Escape \
                  cancels them"
             ));
-        } else {
-            self.queue.push_back((command, self.pointer, *context));
-            self.run_queue();
         }
         used
     }
 
     fn settle(&mut self) {
-        while let Some(job) = self.job.take() {
-            self.land(job.wait());
+        while let Some(outcome) = self.pending.wait() {
+            self.land(outcome);
             self.run_queue();
         }
     }
 
     fn update(&mut self, _time: f64) {
-        if let Some(job) = self.job.take() {
-            match job.try_finish() {
-                Ok(outcome) => {
-                    self.land(outcome);
-                    self.run_queue();
-                }
-                Err(running) => self.job = Some(running),
-            }
+        if let Some(outcome) = self.pending.poll() {
+            self.land(outcome);
+            self.run_queue();
         }
     }
 
