@@ -272,14 +272,6 @@ impl Storm {
         self.world.editor.clouds()
     }
 
-    pub fn editor(&self) -> &Editor {
-        &self.world.editor
-    }
-
-    pub fn world(&self) -> &World {
-        &self.world
-    }
-
     /// The mode storm is in.
     pub fn mode(&self) -> Mode {
         self.mode.mode()
@@ -293,18 +285,6 @@ impl Storm {
     /// `World::save`.
     pub fn save(&self, path: &Path) -> anyhow::Result<Vec<PathBuf>> {
         self.world.save(path)
-    }
-
-    /// Loads the clouds `save` wrote to `path` in place of the current ones.
-    pub fn load(&mut self, path: &Path) -> anyhow::Result<usize> {
-        let clouds = world::load_clouds(path)?;
-        let editor = self
-            .world
-            .editor
-            .clone()
-            .replaced(&clouds, &clouds::Progress::new())?;
-        self.world.install(editor);
-        Ok(clouds.len())
     }
 
     /// The long work running, if any: what it does and the share done.

@@ -76,10 +76,6 @@ impl World {
         self.editor.clouds()
     }
 
-    pub fn editor(&self) -> &Editor {
-        &self.editor
-    }
-
     /// Every cloud's mesh in one.
     pub fn mesh(&self) -> CloudMesh {
         let mut all = CloudMesh::default();
