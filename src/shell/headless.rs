@@ -75,7 +75,8 @@ impl<P: Program> Headless<P> {
 
     /// Advances the session to the next frame's time and renders that frame, read
     /// back when `readback`. Returns the script's commands (the frame is not
-    /// rendered when they include `Quit`) and what the loop did.
+    /// rendered when they include `Quit`, or when SIGINT or SIGTERM came meanwhile)
+    /// and what the loop did.
     pub fn step(&mut self, readback: bool) -> anyhow::Result<(Vec<AppCommand>, Option<Step>)> {
         let extent = self.frame_loop.extent();
         let elapsed = self.frames_started as f64 / self.fps;
@@ -83,7 +84,9 @@ impl<P: Program> Headless<P> {
         let commands = self
             .session
             .advance_to(elapsed, extent.width, extent.height);
-        if commands.contains(&AppCommand::Quit) {
+        // A stop that came while the events' work ran (`Program::settle`) renders
+        // nothing more: that frame would not show what its events asked for.
+        if commands.contains(&AppCommand::Quit) || signals::stop_requested() {
             return Ok((commands, None));
         }
         let view = FrameView {
@@ -162,6 +165,7 @@ pub fn render<P: Program>(
         }
         let (commands, step) = headless.step(true)?;
         let Some(step) = step else {
+            interrupted = signals::stop_requested();
             break;
         };
         if let Some(serial) = step.submitted
