@@ -584,7 +584,7 @@ fn a_wheel_notch_in_a_window_resizes_once() {
 
 /// J on a cloud whose growth takes seconds: the window goes on drawing while it runs
 /// (a screenshot is taken meanwhile), Escape cancels it instead of quitting, and the
-/// clouds are as they were (F5 saves the 300 balls, not the grown cloud).
+/// clouds are as they were (F5 saves the 200 balls, not the grown cloud).
 #[test]
 fn escape_cancels_a_growth_round_and_the_window_goes_on() {
     if !support::vulkan_available() {
@@ -594,7 +594,7 @@ fn escape_cancels_a_growth_round_and_the_window_goes_on() {
     let Some(x) = Xvfb::start() else { return };
     let dir = support::output_dir().join("windowed-job-files");
     std::fs::create_dir_all(&dir).unwrap();
-    let cloud = ball_file(&dir, "heavy.json", 300, 200);
+    let cloud = ball_file(&dir, "heavy.json", 200, 200);
     let saved = dir.join("saved.json");
     let _ = std::fs::remove_file(&saved);
     let mut app = start_with(
@@ -622,7 +622,7 @@ fn escape_cancels_a_growth_round_and_the_window_goes_on() {
         log.contains("storm: saved").then_some(log)
     });
     assert!(log.contains("growing the clouds was cancelled"), "{log}");
-    assert_eq!(saved_radii(&saved).len(), 300, "the round was cancelled");
+    assert_eq!(saved_radii(&saved).len(), 200, "the round was cancelled");
     assert!(app.alive(), "Escape cancelled the round, and did not quit");
     app.quit(&x);
 }
