@@ -181,6 +181,16 @@ impl Cloud {
         text
     }
 
+    /// The field at `point`: every ball's contribution summed (the surface is where it
+    /// equals the threshold, the inside where it is above). A sum over all the balls,
+    /// for the few points an editor asks about, not for meshing.
+    pub fn field(&self, point: Vec3) -> f32 {
+        self.balls
+            .iter()
+            .map(|b| self.function.value(b.radius, (point - b.center).length_squared()))
+            .sum()
+    }
+
     /// The box every ball's support lies in (empty clouds: a unit box).
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let mut lo = Vec3::splat(f32::INFINITY);
@@ -201,6 +211,19 @@ impl Cloud {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_field_is_the_threshold_on_a_lone_balls_surface() {
+        let mut cloud = Cloud::new(FieldFunction::Wyvill);
+        cloud.balls.push(Metaball {
+            center: Vec3::new(1.0, 2.0, 3.0),
+            radius: 2.0,
+        });
+        let surface = cloud.field(Vec3::new(3.0, 2.0, 3.0));
+        assert!((surface - cloud.threshold()).abs() < 1e-5, "{surface}");
+        assert!(cloud.field(Vec3::new(1.0, 2.5, 3.0)) > cloud.threshold());
+        assert_eq!(cloud.field(Vec3::new(9.0, 2.0, 3.0)), 0.0);
+    }
 
     #[test]
     fn a_bad_field_is_named() {

@@ -52,6 +52,8 @@ pub mod paper;
 mod segment;
 pub mod spark;
 pub mod spline;
+#[cfg(feature = "serde")]
+pub mod spline_document;
 
 pub use branching::{BranchingParams, branching};
 pub use bspline::BSpline;
@@ -60,6 +62,8 @@ pub use paper::{BranchProperties, PaperParams, Sphere, Target, paper};
 pub use segment::{Bolt, Segment};
 pub use spark::{SparkParams, spark};
 pub use spline::{SplineParams, spline};
+#[cfg(feature = "serde")]
+pub use spline_document::{SplineDocument, SplineModel};
 
 /// The default segment budget.
 pub const DEFAULT_BUDGET: usize = 1_000_000;

@@ -43,6 +43,11 @@ macro_rules! with_keys {
             F5 [F5],
             F9 [F9],
             H [KeyH],
+            // storm's mode key and the spline mode's: new spline, resolution down and up.
+            M [KeyM],
+            N [KeyN],
+            Comma [Comma],
+            Period [Period],
         }
     };
 }

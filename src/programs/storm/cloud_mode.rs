@@ -1,17 +1,17 @@
 //! storm's cloud mode: the seed's metaball editor. A click places a ball on a plane
 //! facing the camera (PageUp and PageDown move that plane away and nearer), a right
 //! click selects the ball under the cursor, the wheel or + and - grow and shrink it,
-//! Delete removes it, Tab selects the next cloud, U undoes; J a growth round, R three
-//! random balls, T and Shift+T the threshold up and down; F5 saves the clouds and F9
-//! loads them. Events are first read as a `Command` (pure), then applied: the long
-//! ones (growth, threshold, undo, load) as a `Job` off the frame thread, and none
-//! while a job runs.
+//! Delete removes it, Tab selects the next cloud; J a growth round, R three random
+//! balls, T and Shift+T the threshold up and down (U, F5 and F9 are every mode's:
+//! `super::Shared`). Events are first read as a `Command` (pure), then applied: the
+//! long ones (growth, threshold) as a `Job` off the frame thread, and none while a job
+//! runs.
 
 use glam::Vec3;
 
 use super::editor::RESIZE_STEP;
 use super::job::Job;
-use super::world::{World, load_clouds};
+use super::world::World;
 use super::{Action, GROWTH, Pointer};
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::shell::InputContext;
@@ -33,12 +33,9 @@ pub enum Command {
     /// Scale the selected ball's radius by this.
     Resize(f32),
     Delete,
-    Undo,
     NextCloud,
     /// Move the placement plane away (+1) or nearer (-1).
     Depth(i32),
-    Save,
-    Load,
     /// Select the ball under the cursor.
     Pick,
     /// Place a ball under the cursor (a click).
@@ -86,12 +83,9 @@ impl CloudMode {
                 Command::Resize(RESIZE_STEP.powf(dy))
             }
             InputEvent::KeyDown(Key::Delete) => Command::Delete,
-            InputEvent::KeyDown(Key::U) => Command::Undo,
             InputEvent::KeyDown(Key::Tab) => Command::NextCloud,
             InputEvent::KeyDown(Key::PageUp) => Command::Depth(1),
             InputEvent::KeyDown(Key::PageDown) => Command::Depth(-1),
-            InputEvent::KeyDown(Key::F5) => Command::Save,
-            InputEvent::KeyDown(Key::F9) => Command::Load,
             InputEvent::Button {
                 button: MouseButton::Right,
                 pressed: true,
@@ -127,26 +121,6 @@ impl CloudMode {
                     Ok((e.threshold_scaled(factor, p)?, None))
                 }))
             }
-            Command::Undo => {
-                let e = editor.clone();
-                Action::Start(Job::spawn("undoing", move |p| Ok((e.undone(p)?.0, None))))
-            }
-            Command::Load => {
-                let path = world.save_path.clone();
-                let e = editor.clone();
-                Action::Start(Job::spawn(
-                    format!("loading {}", path.display()),
-                    move |p| {
-                        let clouds = load_clouds(&path)?;
-                        let note = format!(
-                            "storm: loaded {} clouds from {}",
-                            clouds.len(),
-                            path.display()
-                        );
-                        Ok((e.replaced(&clouds, p)?, Some(note)))
-                    },
-                ))
-            }
             Command::AddRandom => done(editor.add_random()),
             Command::Resize(factor) => done(editor.resize_selected(factor)),
             Command::Delete => done(editor.delete_selected()),
@@ -160,11 +134,6 @@ impl CloudMode {
                 editor.move_depth(eye, forward, steps);
                 Action::Edited(Ok(()))
             }
-            Command::Save => Action::Edited(world.save(&world.save_path).map(|paths| {
-                for path in paths {
-                    crate::shell::stdout::note(format_args!("storm: saved {}", path.display()));
-                }
-            })),
             Command::Pick => {
                 let (origin, direction, _) = ray(pointer, context);
                 editor.pick(origin, direction);
@@ -201,7 +170,7 @@ impl CloudMode {
         ui.label(selected);
         ui.small(
             "J grow · R random ball · T/Shift+T threshold · click place · \
-             +/- or wheel resize · Del · U undo · Tab next cloud · F5 save · F9 load",
+             +/- or wheel resize · Del · Tab next cloud · U undo · M mode · F5 save · F9 load",
         );
     }
 }

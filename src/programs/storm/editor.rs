@@ -1,7 +1,8 @@
-//! The cloud editor behind storm's cloud mode, with no GPU: the clouds being edited,
-//! the selected cloud and ball, the depth of the placement plane, and undo. Every
-//! edit re-meshes only the chunks it touches (`clouds::Mesher`); undo restores the
-//! cloud as it was before the edit.
+//! The editor behind storm's modes, with no GPU: the clouds being edited, the
+//! selected cloud and ball, the depth of the placement plane, the splines
+//! (`super::splines`), and one undo history for both. Every cloud edit re-meshes only
+//! the chunks it touches (`clouds::Mesher`); undo restores the clouds, or the splines,
+//! as they were before the edit, whichever mode made it.
 //!
 //! Quick edits (a ball placed, resized or deleted) change the editor in place. Long
 //! ones (loading, a growth round, the threshold, undo, which re-meshes) take the
@@ -14,6 +15,7 @@ use clouds::{
 };
 use glam::Vec3;
 
+use super::splines::Splines;
 use crate::logic::random::SplitMix64;
 
 /// Edits that can be undone, oldest first dropped past this.
@@ -32,6 +34,13 @@ pub struct Selection {
     pub ball: usize,
 }
 
+/// What one edit changed, as it was before: some clouds, or the splines.
+#[derive(Clone)]
+struct Step {
+    clouds: Vec<(usize, Cloud)>,
+    splines: Option<Splines>,
+}
+
 #[derive(Clone)]
 pub struct Editor {
     meshers: Vec<Mesher>,
@@ -40,8 +49,9 @@ pub struct Editor {
     /// The placement plane's distance from the eye along the view direction; `None`
     /// puts it through the selected cloud's centre.
     depth: Option<f32>,
-    /// Each edit's clouds as they were before it.
-    undo: Vec<Vec<(usize, Cloud)>>,
+    splines: Splines,
+    /// Each edit's clouds or splines as they were before it.
+    undo: Vec<Step>,
     /// Growth rounds and random additions so far (each seeds the next).
     edits: u64,
     seed: u64,
@@ -49,12 +59,13 @@ pub struct Editor {
 
 impl Editor {
     pub fn new(clouds: &[Cloud], seed: u64) -> Result<Self, CloudError> {
-        Self::with_progress(clouds, seed, &Progress::new())
+        Self::with_progress(clouds, Splines::default(), seed, &Progress::new())
     }
 
-    /// `new`, counting the meshing in `progress`.
+    /// The editor of `clouds` and `splines`, counting the meshing in `progress`.
     pub fn with_progress(
         clouds: &[Cloud],
+        splines: Splines,
         seed: u64,
         progress: &Progress,
     ) -> Result<Self, CloudError> {
@@ -66,6 +77,7 @@ impl Editor {
             selected_cloud: 0,
             selected_ball: None,
             depth: None,
+            splines,
             undo: Vec::new(),
             edits: 0,
             seed,
@@ -84,6 +96,45 @@ impl Editor {
 
     pub fn clouds(&self) -> impl Iterator<Item = &Cloud> {
         self.meshers.iter().map(Mesher::cloud)
+    }
+
+    pub fn splines(&self) -> &Splines {
+        &self.splines
+    }
+
+    /// The splines, for changes that are not edits (selection, the placement plane).
+    pub fn splines_mut(&mut self) -> &mut Splines {
+        &mut self.splines
+    }
+
+    /// Runs `edit` on the splines as one undo step; a refused edit changes nothing
+    /// and leaves no step.
+    pub fn edit_splines<T>(
+        &mut self,
+        edit: impl FnOnce(&mut Splines) -> anyhow::Result<T>,
+    ) -> anyhow::Result<T> {
+        let mut edited = self.splines.clone();
+        let done = edit(&mut edited)?;
+        let before = std::mem::replace(&mut self.splines, edited);
+        self.push_undo(Step {
+            clouds: Vec::new(),
+            splines: Some(before),
+        });
+        Ok(done)
+    }
+
+    /// Records `before`, the splines as they were, as the next undo step: a drag's
+    /// moves, made through `splines_mut`, are one step.
+    pub fn record_splines(&mut self, before: Splines) {
+        self.push_undo(Step {
+            clouds: Vec::new(),
+            splines: Some(before),
+        });
+    }
+
+    /// The seed of the storm (random balls and new splines derive theirs from it).
+    pub fn seed(&self) -> u64 {
+        self.seed
     }
 
     pub fn selected_cloud(&self) -> usize {
@@ -283,12 +334,17 @@ impl Editor {
         Ok(self)
     }
 
-    /// The editor with `clouds` in place of the current ones (a load), with no
-    /// selection and no undo history.
-    pub fn replaced(self, clouds: &[Cloud], progress: &Progress) -> Result<Self, CloudError> {
+    /// The editor with `clouds` and `splines` in place of the current ones (a load),
+    /// with no selection and no undo history.
+    pub fn replaced(
+        self,
+        clouds: &[Cloud],
+        splines: Splines,
+        progress: &Progress,
+    ) -> Result<Self, CloudError> {
         Ok(Self {
             edits: self.edits,
-            ..Self::with_progress(clouds, self.seed, progress)?
+            ..Self::with_progress(clouds, splines, self.seed, progress)?
         })
     }
 
@@ -297,7 +353,10 @@ impl Editor {
         let Some(before) = self.undo.pop() else {
             return Ok((self, false));
         };
-        for (c, cloud) in before {
+        if let Some(splines) = before.splines {
+            self.splines = splines;
+        }
+        for (c, cloud) in before.clouds {
             self.meshers[c] = Mesher::with_progress(&cloud, progress)?;
             self.selected_cloud = c;
         }
@@ -322,10 +381,13 @@ impl Editor {
             .into_iter()
             .map(|c| (c, self.meshers[c].cloud().clone()))
             .collect();
-        self.push_undo(before);
+        self.push_undo(Step {
+            clouds: before,
+            splines: None,
+        });
     }
 
-    fn push_undo(&mut self, before: Vec<(usize, Cloud)>) {
+    fn push_undo(&mut self, before: Step) {
         if self.undo.len() == UNDO_DEPTH {
             self.undo.remove(0);
         }
@@ -345,7 +407,10 @@ impl Editor {
             .collect::<Result<Vec<_>, CloudError>>()?;
         match edit(self) {
             Ok(done) => {
-                self.push_undo(before);
+                self.push_undo(Step {
+                    clouds: before,
+                    splines: None,
+                });
                 Ok(done)
             }
             Err(e) => {

@@ -1,18 +1,24 @@
-//! storm: the seed's metaball clouds and, in the modes to come, lightning among
-//! them. Clouds load from JSON files (or a default cumulus), grow by `--grow K`
-//! rounds, and are drawn by the raster pass with the seed's normal-based shading:
-//! light from straight above, a dim one from below and one from a diagonal. The
-//! editor (`editor`) re-meshes only the chunks an edit touches and the mesh is
-//! replaced at once.
+//! storm: the seed's metaball clouds and lightning among them. Clouds load from JSON
+//! files (or a default cumulus), grow by `--grow K` rounds, and are drawn by the
+//! raster pass with the seed's normal-based shading: light from straight above, a dim
+//! one from below and one from a diagonal. The editor (`editor`) re-meshes only the
+//! chunks an edit touches and the mesh is replaced at once. Bolts follow 3-D
+//! B-splines (`splines`), placed among the clouds as strikes (`strike`), drawn with
+//! the live glow and lighting the scene. The whole storm is one file (`document`).
 //!
-//! What every mode shares is the `World` (the scene and its one camera, the clouds,
-//! the bolts); each mode (`ModeState`) has its own input, panel and record. Built so
-//! far: the cloud mode (`cloud_mode`, keys in docs/CONTROLS.md). The spline editor and
-//! the volumetric render are the next modes.
+//! What every mode shares is the `World` (the scene and its one camera, the editor
+//! and its undo history, the bolts); each mode has its own input and panel (`Modes`):
+//! the cloud mode (`cloud_mode`) and the spline mode (`spline_mode`), keys in
+//! docs/CONTROLS.md; M switches. The volumetric render is the next mode.
 
 mod cloud_mode;
+pub mod document;
 mod editor;
 mod job;
+mod spline_lines;
+mod spline_mode;
+pub mod splines;
+pub mod strike;
 mod world;
 
 use std::path::{Path, PathBuf};
@@ -24,12 +30,17 @@ use glam::{Vec2, Vec3};
 pub use cloud_mode::{CloudMode, Command, THRESHOLD_STEP};
 pub use editor::{Editor, RESIZE_STEP, Selection};
 pub use job::{Job, MAX_QUEUED, Pending};
-pub use world::{World, numbered};
+pub use spline_mode::SplineMode;
+pub use world::World;
+
+use document::{BoltColors, CameraDocument};
+use splines::Splines;
 
 use crate::logic::camera::SphericalCamera;
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::logic::light::{Lights, PointLight};
 use crate::logic::scene::Scene;
+use crate::render::spark_glow::{Glowed, SparkGlow};
 use crate::render::{Frame, GpuSetup, RasterPass};
 use crate::shell::stdout::note;
 use crate::shell::{InputContext, Program, Stage};
@@ -42,21 +53,52 @@ pub const GROWTH: GrowthParams = GrowthParams {
     factor: 0.5,
 };
 
-/// What storm starts in. The spline editor and the volumetric render come next.
+/// What storm shows; M cycles them. The volumetric render comes next.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Mode {
     /// Metaball clouds: load, grow, edit, save
+    Cloud,
+    /// 3-D B-splines and their bolts among the clouds: edit, strike, save
+    Spline,
+}
+
+impl Mode {
+    /// The mode M switches to.
+    fn next(self) -> Self {
+        match self {
+            Self::Cloud => Self::Spline,
+            Self::Spline => Self::Cloud,
+        }
+    }
+}
+
+/// What `--strike` strikes from the first cloud.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StrikeTo {
+    /// The ground below it
+    Ground,
+    /// The second cloud (cloud-to-cloud lightning)
     Cloud,
 }
 
 #[derive(clap::Args, Clone, Debug, PartialEq)]
 pub struct StormFlags {
-    /// What storm shows (only the cloud mode is built so far)
+    /// What storm shows (M switches in the window)
     #[arg(long, value_enum, default_value_t = Mode::Cloud)]
     pub mode: Mode,
+    /// A storm file (JSON: clouds, splines, bolts, camera), as F5 saves it
+    #[arg(long, value_name = "FILE", conflicts_with = "clouds")]
+    pub storm: Option<PathBuf>,
     /// A cloud file (JSON); repeatable [default: a built-in cumulus]
     #[arg(long = "cloud", value_name = "FILE")]
     pub clouds: Vec<PathBuf>,
+    /// A spline file (JSON: order, resolution, control, seed, params); repeatable
+    #[arg(long = "spline", value_name = "FILE")]
+    pub splines: Vec<PathBuf>,
+    /// Propose a strike from the first cloud, after growth: to the ground, or to the
+    /// second cloud
+    #[arg(long, value_enum, value_name = "TO")]
+    pub strike: Option<StrikeTo>,
     /// Growth rounds before the first frame
     #[arg(long, value_name = "K", default_value_t = 0,
           value_parser = clap::value_parser!(u32).range(0..=i64::from(MAX_ROUNDS)))]
@@ -64,10 +106,14 @@ pub struct StormFlags {
     /// Write the clouds' mesh, after growth, as OBJ with normals
     #[arg(long, value_name = "FILE")]
     pub export_obj: Option<PathBuf>,
-    /// Write the clouds, after growth, as JSON (cloud k from 2 as FILE-k); F5 in the
-    /// window saves there too and F9 loads [default for F5 and F9: storm-cloud.json]
+    /// Write the storm file (clouds, splines, bolts, camera), after growth and the
+    /// strike; F5 in the window saves there too and F9 loads [default for F5 and F9:
+    /// storm.json]
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
+    /// Write each spline's bolt into DIR as bolt-K.json (the `bolt` program's format)
+    #[arg(long, value_name = "DIR")]
+    pub export_bolts: Option<PathBuf>,
     /// A bolt among the clouds (the JSON of `bolt`), drawn as lines; repeatable
     #[arg(long = "bolt", value_name = "FILE")]
     pub bolts: Vec<PathBuf>,
@@ -102,10 +148,11 @@ pub fn default_cloud(seed: u64) -> Cloud {
 }
 
 /// The sphere the start camera frames: about the box of the clouds' balls (their
-/// visible extent, centre plus and minus radius), at least a unit in radius. Bolts are
-/// left out: they hang among and below the clouds, and a view that moved with every
-/// `--bolt` would make frames with and without them incomparable.
-fn framed_sphere(clouds: &[Cloud]) -> (Vec3, f32) {
+/// visible extent, centre plus and minus radius) and of `points` (the splines'
+/// control points), at least a unit in radius. `--bolt` bolts are left out: a view
+/// that moved with every `--bolt` would make frames with and without them
+/// incomparable.
+fn framed_sphere(clouds: &[Cloud], points: &[Vec3]) -> (Vec3, f32) {
     let (lo, hi) = clouds
         .iter()
         .flat_map(|c| &c.balls)
@@ -115,6 +162,7 @@ fn framed_sphere(clouds: &[Cloud]) -> (Vec3, f32) {
                 b.center + Vec3::splat(b.radius),
             ]
         })
+        .chain(points.iter().copied())
         .fold(
             (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
             |(lo, hi), p| (lo.min(p), hi.max(p)),
@@ -130,6 +178,7 @@ fn framed_sphere(clouds: &[Cloud]) -> (Vec3, f32) {
 struct StormOutputs {
     obj: Option<PathBuf>,
     save: Option<PathBuf>,
+    bolts: Option<PathBuf>,
     gltf: Option<(PathBuf, export::BoltStyle)>,
 }
 
@@ -175,49 +224,68 @@ pub enum Action {
     Start(Job),
 }
 
+/// Every mode's commands: undo (one history for clouds and splines), save and load
+/// the storm file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shared {
+    Undo,
+    Save,
+    Load,
+}
+
 /// What an event asks of a mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ModeCommand {
     Cloud(Command),
+    Spline(spline_mode::Command),
+    Shared(Shared),
 }
 
-/// The mode storm is in, with its own state: what it does with input, the panel it
-/// shows and what it records.
-#[derive(Clone, Copy, Debug)]
-pub enum ModeState {
-    Cloud(CloudMode),
+/// The mode storm shows and every mode's own state: what each does with input and
+/// the panel it shows. A command is applied by the mode that read it, even when it
+/// waited for a job across a switch.
+#[derive(Clone, Debug)]
+pub struct Modes {
+    shows: Mode,
+    cloud: CloudMode,
+    spline: SplineMode,
 }
 
-impl ModeState {
-    fn new(mode: Mode) -> Self {
-        match mode {
-            Mode::Cloud => Self::Cloud(CloudMode),
-        }
-    }
-
-    /// Which `Mode` this is.
-    pub fn mode(&self) -> Mode {
-        match self {
-            Self::Cloud(_) => Mode::Cloud,
-        }
-    }
-
-    /// What `event` asks of the mode: `None` for events it leaves to the camera.
+impl Modes {
+    /// What `event` asks of the mode shown: `None` for events it leaves to the camera.
     fn command(
-        &self,
+        &mut self,
         world: &World,
         event: &InputEvent,
+        pointer: &Pointer,
         context: &InputContext,
     ) -> Option<ModeCommand> {
-        match self {
-            Self::Cloud(mode) => mode.command(world, event, context).map(ModeCommand::Cloud),
+        let shared = match event {
+            InputEvent::KeyDown(Key::U) => Some(Shared::Undo),
+            InputEvent::KeyDown(Key::F5) => Some(Shared::Save),
+            InputEvent::KeyDown(Key::F9) => Some(Shared::Load),
+            _ => None,
+        };
+        if let Some(shared) = shared {
+            return Some(ModeCommand::Shared(shared));
+        }
+        match self.shows {
+            Mode::Cloud => self
+                .cloud
+                .command(world, event, context)
+                .map(ModeCommand::Cloud),
+            Mode::Spline => self
+                .spline
+                .command(world, event, pointer, context)
+                .map(ModeCommand::Spline),
         }
     }
 
     /// The command of a click (`Pointer::track`).
-    fn click(&self) -> ModeCommand {
-        match self {
-            Self::Cloud(_) => ModeCommand::Cloud(Command::Place),
+    fn click(&mut self) -> ModeCommand {
+        match self.shows {
+            Mode::Cloud => ModeCommand::Cloud(Command::Place),
+            Mode::Spline => ModeCommand::Spline(self.spline.click()),
         }
     }
 
@@ -228,25 +296,57 @@ impl ModeState {
         pointer: &Pointer,
         context: &InputContext,
     ) -> Action {
-        match (self, command) {
-            (Self::Cloud(mode), ModeCommand::Cloud(c)) => mode.apply(c, world, pointer, context),
+        match command {
+            ModeCommand::Cloud(c) => self.cloud.apply(c, world, pointer, context),
+            ModeCommand::Spline(c) => self.spline.apply(c, world, pointer, context),
+            ModeCommand::Shared(c) => shared(c, world, context),
         }
     }
 
-    fn ui(&self, world: &World, ui: &mut egui::Ui) {
-        match self {
-            Self::Cloud(mode) => mode.ui(world, ui),
+    fn ui(&self, world: &World, ui: &mut egui::Ui) -> Option<ModeCommand> {
+        match self.shows {
+            Mode::Cloud => {
+                self.cloud.ui(world, ui);
+                None
+            }
+            Mode::Spline => self.spline.ui(world, ui).map(ModeCommand::Spline),
         }
     }
+}
 
-    fn record(
-        &mut self,
-        world: &World,
-        pass: &mut RasterPass,
-        frame: &mut Frame<'_>,
-    ) -> anyhow::Result<()> {
-        match self {
-            Self::Cloud(_) => Ok(pass.record(frame, &world.scene)?),
+/// Carries out a command every mode has.
+fn shared(command: Shared, world: &mut World, context: &InputContext) -> Action {
+    match command {
+        Shared::Undo => {
+            let e = world.editor.clone();
+            Action::Start(Job::spawn("undoing", move |p| Ok((e.undone(p)?.0, None))))
+        }
+        Shared::Save => {
+            let path = world.save_path.clone();
+            let camera = world.camera_of(&context.camera);
+            Action::Edited(
+                world
+                    .save(&path, Some(camera))
+                    .map(|()| note(format_args!("storm: saved {}", path.display()))),
+            )
+        }
+        Shared::Load => {
+            let path = world.save_path.clone();
+            let e = world.editor.clone();
+            Action::Start(Job::spawn(
+                format!("loading {}", path.display()),
+                move |p| {
+                    let storm = world::load_storm(&path)?;
+                    let said = format!(
+                        "storm: loaded {} clouds and {} splines from {} (the view stays)",
+                        storm.clouds.len(),
+                        storm.splines.len(),
+                        path.display()
+                    );
+                    let splines = Splines::new(storm.splines, storm.colors)?;
+                    Ok((e.replaced(&storm.clouds, splines, p)?, Some(said)))
+                },
+            ))
         }
     }
 }
@@ -256,14 +356,19 @@ type Queued = (ModeCommand, Pointer, InputContext);
 
 pub struct Storm {
     world: World,
-    mode: ModeState,
+    modes: Modes,
     pointer: Pointer,
     /// Long work on a copy of the editor (`job`), and the commands given since.
     pending: Pending<Queued>,
     /// The last refusal said, not said again until an edit is made.
     refused: Option<String>,
-    /// Written once the program is built: `--export-obj`, `--save`, `--export-gltf`.
+    /// Written once the program is built: `--export-obj`, `--save`, `--export-bolts`,
+    /// `--export-gltf`.
     outputs: StormOutputs,
+    /// The camera and cursor of the last event, for the panel's commands.
+    last_context: Option<InputContext>,
+    /// Frames drawn without the glow because its lists did not fit (said once).
+    glow_left_out: u64,
 }
 
 impl Storm {
@@ -274,7 +379,12 @@ impl Storm {
 
     /// The mode storm is in.
     pub fn mode(&self) -> Mode {
-        self.mode.mode()
+        self.modes.shows
+    }
+
+    /// The splines and their bolts.
+    pub fn splines(&self) -> &Splines {
+        self.world.editor.splines()
     }
 
     /// Every cloud's mesh in one.
@@ -282,9 +392,14 @@ impl Storm {
         self.world.mesh()
     }
 
-    /// `World::save`.
-    pub fn save(&self, path: &Path) -> anyhow::Result<Vec<PathBuf>> {
-        self.world.save(path)
+    /// Writes the storm file to `path`, with the start camera.
+    pub fn save(&self, path: &Path) -> anyhow::Result<()> {
+        let camera = self.world.scene.camera;
+        let camera = CameraDocument {
+            eye: camera.eye(),
+            target: camera.target,
+        };
+        self.world.save(path, Some(camera))
     }
 
     /// The long work running, if any: what it does and the share done.
@@ -296,9 +411,23 @@ impl Storm {
     fn run_queue(&mut self) {
         while let Some((command, pointer, context)) = self.pending.next_command() {
             let action = self
-                .mode
+                .modes
                 .apply(command, &mut self.world, &pointer, &context);
             self.act(action);
+        }
+    }
+
+    /// Applies `command` now, or after the running job; refused when too many wait.
+    fn queue(&mut self, command: ModeCommand, context: InputContext) {
+        self.last_context = Some(context);
+        if self.pending.push((command, self.pointer, context)) {
+            self.run_queue();
+        } else {
+            let label = self.pending.job().map_or("", Job::label).to_string();
+            self.refuse(format!(
+                "the edit was not made: {MAX_QUEUED} edits are waiting for {label}; Escape \
+                 cancels them"
+            ));
         }
     }
 
@@ -351,20 +480,34 @@ impl Storm {
 
 impl Program for Storm {
     type Flags = StormFlags;
-    type Gpu = RasterPass;
+    type Gpu = StormGpu;
     const NAME: &'static str = "storm";
-    const ABOUT: &'static str = "Metaball clouds grown by repeated marching cubes (cloud mode)";
+    const ABOUT: &'static str = "Metaball clouds grown by repeated marching cubes, and lightning \
+                                 along 3-D B-splines among them";
 
     fn new(flags: StormFlags, seed: u64) -> anyhow::Result<Self> {
-        let clouds: Vec<Cloud> = if flags.clouds.is_empty() {
-            vec![default_cloud(seed)]
-        } else {
-            flags
+        let storm = flags.storm.as_deref().map(world::load_storm).transpose()?;
+        let clouds: Vec<Cloud> = match &storm {
+            Some(storm) => storm.clouds.clone(),
+            None if flags.clouds.is_empty() => vec![default_cloud(seed)],
+            None => flags
                 .clouds
                 .iter()
                 .map(|p| world::load_cloud(p))
-                .collect::<anyhow::Result<_>>()?
+                .collect::<anyhow::Result<_>>()?,
         };
+        let mut documents = storm.as_ref().map_or_else(Vec::new, |s| s.splines.clone());
+        for path in &flags.splines {
+            documents.push(world::load_spline(path)?);
+        }
+        let colors = storm.as_ref().map_or_else(BoltColors::default, |s| s.colors);
+        let splines = Splines::new(documents, colors)?;
+        if flags.strike == Some(StrikeTo::Cloud) && clouds.len() < 2 {
+            anyhow::bail!(
+                "--strike cloud strikes from the first cloud to the second: give two clouds \
+                 (--cloud twice, or a storm file with two)"
+            );
+        }
         let bolts = flags
             .bolts
             .iter()
@@ -395,16 +538,8 @@ impl Program for Storm {
             movable_color: Vec3::splat(0.45),
             movable: SphericalCamera::new(0.8, 0.6, 60.0),
         };
-        let (centre, radius) = framed_sphere(&clouds);
-        scene.camera = SphericalCamera::framing(
-            0.3,
-            0.25,
-            centre,
-            radius,
-            crate::logic::camera::Projection::default().vertical_fov,
-        );
         let (mut editor, _) = Job::spawn("meshing the clouds", move |p| {
-            Ok((Editor::with_progress(&clouds, seed, p)?, None))
+            Ok((Editor::with_progress(&clouds, splines, seed, p)?, None))
         })
         .wait()?;
         for round in 1..=flags.grow {
@@ -424,11 +559,39 @@ impl Program for Storm {
                 }
             }
         }
+        let spline_mode = SplineMode::new((flags.strike == Some(StrikeTo::Cloud)).then_some(1));
+        if let Some(to) = flags.strike {
+            let clouds: Vec<&Cloud> = editor.clouds().collect();
+            let target = match to {
+                StrikeTo::Ground => strike::Target::Ground,
+                StrikeTo::Cloud => strike::Target::Cloud(clouds[1]),
+            };
+            let strike = strike::propose(clouds[0], target, seed)
+                .map_err(|e| e.context("--strike: no strike from the first cloud"))?;
+            editor.splines_mut().push(strike)?;
+        }
+        let all: Vec<Cloud> = editor.clouds().cloned().collect();
+        let points: Vec<Vec3> = editor
+            .splines()
+            .iter()
+            .flat_map(|s| s.document().control.iter().copied())
+            .collect();
+        let (centre, radius) = framed_sphere(&all, &points);
+        scene.camera = match storm.as_ref().and_then(|s| s.camera) {
+            Some(camera) => camera.spherical(),
+            None => SphericalCamera::framing(
+                0.3,
+                0.25,
+                centre,
+                radius,
+                crate::logic::camera::Projection::default().vertical_fov,
+            ),
+        };
         let save_path = flags
             .save
             .clone()
-            .unwrap_or_else(|| PathBuf::from("storm-cloud.json"));
-        let world = World::new(scene, editor, bolts, save_path);
+            .unwrap_or_else(|| PathBuf::from("storm.json"));
+        let world = World::new(scene, editor, bolts, save_path, flags.mode);
         for (k, cloud) in world.editor.clouds().enumerate() {
             if !cloud.balls.is_empty() && !world.has_surface(k) {
                 note(format_args!(
@@ -440,13 +603,20 @@ impl Program for Storm {
         }
         Ok(Self {
             world,
-            mode: ModeState::new(flags.mode),
+            modes: Modes {
+                shows: flags.mode,
+                cloud: CloudMode,
+                spline: spline_mode,
+            },
             pointer: Pointer::default(),
             pending: Pending::default(),
             refused: None,
+            last_context: None,
+            glow_left_out: 0,
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
+                bolts: flags.export_bolts.clone(),
                 gltf: flags.export_gltf.clone().map(|path| (path, style)),
             },
         })
@@ -461,6 +631,9 @@ impl Program for Storm {
         if let Some(path) = &self.outputs.save {
             self.save(path)?;
         }
+        if let Some(dir) = &self.outputs.bolts {
+            self.world.export_bolts(dir)?;
+        }
         if let Some((path, style)) = &self.outputs.gltf {
             crate::programs::gltf::write(path, self.to_gltf(style)?)?;
         }
@@ -471,8 +644,11 @@ impl Program for Storm {
         Stage::of(&self.world.scene)
     }
 
-    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
-        Ok(RasterPass::new(setup, &self.world.scene)?)
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<StormGpu> {
+        Ok(StormGpu {
+            raster: RasterPass::new(setup, &self.world.scene)?,
+            glow: SparkGlow::new(setup)?,
+        })
     }
 
     fn input(&mut self, event: &InputEvent, context: &InputContext) -> bool {
@@ -485,25 +661,25 @@ impl Program for Storm {
             ));
             return true;
         }
+        if *event == InputEvent::KeyDown(Key::M) {
+            self.modes.shows = self.modes.shows.next();
+            self.world.shows = self.modes.shows;
+            self.world.refresh();
+            return true;
+        }
         // A click's release goes on to the camera controls too (it ends their drag).
         let (command, used) = if self.pointer.track(event) {
-            (Some(self.mode.click()), false)
+            (Some(self.modes.click()), false)
         } else {
-            let command = self.mode.command(&self.world, event, context);
+            let command = self
+                .modes
+                .command(&self.world, event, &self.pointer, context);
             (command, command.is_some())
         };
         let Some(command) = command else {
             return false;
         };
-        if self.pending.push((command, self.pointer, *context)) {
-            self.run_queue();
-        } else {
-            let label = self.pending.job().map_or("", Job::label).to_string();
-            self.refuse(format!(
-                "the edit was not made: {MAX_QUEUED} edits are waiting for {label}; Escape \
-                 cancels them"
-            ));
-        }
+        self.queue(command, *context);
         used
     }
 
@@ -522,24 +698,53 @@ impl Program for Storm {
     }
 
     fn ui(&mut self, ctx: &egui::Context) {
-        egui::Area::new(egui::Id::new("storm"))
+        let changed = egui::Area::new(egui::Id::new("storm"))
             .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(8.0, -8.0))
             .movable(false)
             .show(ctx, |ui| {
-                egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    self.mode.ui(&self.world, ui);
-                    if let Some((label, done)) = self.job() {
-                        ui.add(
-                            egui::ProgressBar::new(done)
-                                .show_percentage()
-                                .text(format!("{label}: Escape cancels")),
-                        );
-                    }
-                });
-            });
+                egui::Frame::popup(ui.style())
+                    .show(ui, |ui| {
+                        let changed = self.modes.ui(&self.world, ui);
+                        if let Some((label, done)) = self.job() {
+                            ui.add(
+                                egui::ProgressBar::new(done)
+                                    .show_percentage()
+                                    .text(format!("{label}: Escape cancels")),
+                            );
+                        }
+                        changed
+                    })
+                    .inner
+            })
+            .inner;
+        if let (Some(command), Some(context)) = (changed, self.last_context) {
+            self.queue(command, context);
+        }
     }
 
-    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
-        self.mode.record(&self.world, pass, frame)
+    fn record(&mut self, gpu: &mut StormGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        gpu.raster.record(frame, &self.world.scene)?;
+        let segments = self.world.trace_segments();
+        if segments.is_empty() {
+            return Ok(());
+        }
+        let colors = self.world.editor.splines().colors;
+        gpu.glow.channel_color = colors.channel;
+        gpu.glow.glow_color = colors.glow;
+        if let Glowed::LeftOut(why) = gpu.glow.record(frame, &segments)? {
+            self.glow_left_out += 1;
+            if self.glow_left_out == 1 {
+                note(format_args!(
+                    "storm: the glow is left out of this frame, and of later ones like it: {why}"
+                ));
+            }
+        }
+        Ok(())
     }
+}
+
+/// storm's passes: the raster pass and the bolts' glow over it.
+pub struct StormGpu {
+    pub raster: RasterPass,
+    pub glow: SparkGlow,
 }

@@ -1,6 +1,6 @@
-//! What storm's modes share: the scene and its camera, the clouds' editor, the bolts,
-//! and the scene meshes that draw the clouds, kept in line with the editor chunk by
-//! chunk.
+//! What storm's modes share: the scene and its camera, the editor (clouds and
+//! splines), the bolts, and the scene meshes that draw the clouds, kept in line with
+//! the editor chunk by chunk; the storm file's saving and loading.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,11 @@ use anyhow::Context;
 use clouds::{Changes, Cloud, CloudMesh};
 use glam::{Mat4, Vec3};
 
+use super::Mode;
+use super::document::{CameraDocument, StormDocument};
 use super::editor::Editor;
+use crate::logic::camera::CameraView;
+use crate::logic::light::PointLight;
 use crate::logic::material::Material;
 use crate::logic::scene::{MeshId, Scene};
 
@@ -37,19 +41,26 @@ fn bolt_lines(bolts: &[lightning::Bolt]) -> Vec<mesh::LineVertex> {
 const BOLT_LINE_COLOR: Vec3 = Vec3::new(0.9, 0.85, 1.0);
 
 /// What every mode of storm shares: the scene and its one camera (switching modes
-/// never moves the view), the clouds' editor and its undo history, the bolts.
+/// never moves the view), the editor and its undo history, the bolts.
 pub struct World {
     pub scene: Scene,
     pub editor: Editor,
+    /// The mode shown: what the lines over the scene are (the cloud mode's selection,
+    /// the spline mode's curves, control points and ground grid).
+    pub shows: Mode,
     /// The bolts given with `--bolt`, and the lines that draw them.
     bolts: Vec<lightning::Bolt>,
     bolt_lines: Vec<mesh::LineVertex>,
     /// Each cloud's mesh as one scene mesh per non-empty chunk, so that an edit
     /// uploads only the chunks it re-meshed.
     parts: Vec<Vec<Option<MeshId>>>,
-    /// Where F5 saves and F9 loads: the first cloud's file (the others number on).
+    /// Where F5 saves and F9 loads the storm file.
     pub save_path: PathBuf,
 }
+
+/// How many points of the splines' bolts light the scene, and how brightly.
+const BOLT_LIGHTS: usize = crate::programs::sparks::SPARK_LIGHTS;
+const BOLT_LIGHT_POWER: f32 = 0.6;
 
 impl World {
     /// The world of `clouds` and `bolts`, meshed, in `scene`.
@@ -58,10 +69,12 @@ impl World {
         editor: Editor,
         bolts: Vec<lightning::Bolt>,
         save_path: PathBuf,
+        shows: Mode,
     ) -> Self {
         let mut world = Self {
             scene,
             editor,
+            shows,
             bolt_lines: bolt_lines(&bolts),
             bolts,
             parts: Vec::new(),
@@ -89,27 +102,82 @@ impl World {
         all
     }
 
-    /// Writes every cloud as JSON: the first to `path`, cloud k (from 2) beside it
-    /// with `-k` before the extension, and removes the numbered files past the last
-    /// cloud that an earlier save of more clouds left, so that the set `load` reads
-    /// is the one saved. Returns the paths written.
-    pub fn save(&self, path: &Path) -> anyhow::Result<Vec<PathBuf>> {
-        let mut written = Vec::new();
-        for (k, cloud) in self.editor.clouds().enumerate() {
-            let target = numbered(path, k);
-            crate::shell::files::write_bytes(&target, cloud.to_json().as_bytes())
-                .with_context(|| format!("saving {}", target.display()))?;
-            written.push(target);
+    /// The centre of the clouds' box (what the start camera frames).
+    pub fn centre(&self) -> Vec3 {
+        let clouds: Vec<Cloud> = self.editor.clouds().cloned().collect();
+        super::framed_sphere(&clouds, &[]).0
+    }
+
+    /// The storm as its file holds it, with `camera`.
+    pub fn document(&self, camera: Option<CameraDocument>) -> StormDocument {
+        let splines = self.editor.splines();
+        StormDocument {
+            clouds: self.editor.clouds().cloned().collect(),
+            splines: splines.documents(),
+            bolts: splines.bolts().cloned().collect(),
+            camera,
+            colors: splines.colors,
         }
-        for k in written.len().. {
-            let stale = numbered(path, k);
-            if !stale.is_file() {
-                break;
-            }
-            std::fs::remove_file(&stale)
-                .with_context(|| format!("removing the stale {}", stale.display()))?;
+    }
+
+    /// Writes the storm file to `path` (atomically), with `camera`.
+    pub fn save(&self, path: &Path, camera: Option<CameraDocument>) -> anyhow::Result<()> {
+        crate::shell::files::write_bytes(path, self.document(camera).to_json().as_bytes())
+            .with_context(|| format!("saving {}", path.display()))
+    }
+
+    /// The camera of a storm file for `view`: its eye, and the point it looks at at
+    /// the depth of the clouds' centre.
+    pub fn camera_of(&self, view: &CameraView) -> CameraDocument {
+        let forward = view.forward();
+        let depth = (self.centre() - view.eye).dot(forward).max(1.0);
+        CameraDocument {
+            eye: view.eye,
+            target: view.eye + forward * depth,
         }
-        Ok(written)
+    }
+
+    /// Writes each spline's bolt into `dir` (made if missing) as `bolt-K.json`, the
+    /// `bolt` program's document. Returns the paths written.
+    pub fn export_bolts(&self, dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
+        let splines = self.editor.splines();
+        splines
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let path = dir.join(format!("bolt-{}.json", k + 1));
+                let document = super::document::bolt_document(s.document(), s.bolt());
+                let text = serde_json::to_string_pretty(&document)? + "\n";
+                crate::shell::files::write_bytes(&path, text.as_bytes())
+                    .with_context(|| format!("exporting {}", path.display()))?;
+                Ok(path)
+            })
+            .collect()
+    }
+
+    /// The splines' bolts as the glow pass takes them.
+    pub fn trace_segments(&self) -> Vec<raytrace::TraceSegment> {
+        raytrace::segments_of(self.editor.splines().bolts(), None)
+    }
+
+    /// Points along the splines' main channels that light the scene, in the glow's
+    /// colour: `BOLT_LIGHTS` at most, spread evenly over every main channel.
+    pub fn bolt_lights(&self) -> Vec<PointLight> {
+        let splines = self.editor.splines();
+        let main: Vec<&lightning::Segment> =
+            splines.bolts().flat_map(|b| b.main_channel()).collect();
+        let count = main.len().min(BOLT_LIGHTS);
+        let color = splines.colors.glow * BOLT_LIGHT_POWER;
+        (0..count)
+            .map(|k| {
+                let s = main[(2 * k + 1) * main.len() / (2 * count)];
+                PointLight {
+                    position: (s.start + s.end) * 0.5,
+                    color,
+                }
+            })
+            .collect()
     }
 
     /// Puts `editor` (an edited copy of this world's, from a job) in place of the
@@ -163,13 +231,17 @@ impl World {
                 }
             }
         }
-        self.scene.lines = self
-            .editor
-            .selection()
-            .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
-            .map(|ball| selection_rings(ball.center, ball.radius))
-            .unwrap_or_default();
+        self.scene.lines = match self.shows {
+            Mode::Cloud => self
+                .editor
+                .selection()
+                .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
+                .map(|ball| selection_rings(ball.center, ball.radius))
+                .unwrap_or_default(),
+            Mode::Spline => super::spline_lines::lines(self.editor.splines(), self.centre()),
+        };
         self.scene.lines.extend_from_slice(&self.bolt_lines);
+        self.scene.spark_lights = self.bolt_lights();
     }
 
     /// Whether cloud `k`'s mesh has any triangle (a chunk part in the scene).
@@ -190,21 +262,18 @@ impl World {
         for (k, mesher) in self.editor.meshers().iter().enumerate() {
             scene.cloud(&format!("cloud {}", k + 1), &mesher.mesh())?;
         }
-        for (k, bolt) in self.bolts.iter().enumerate() {
+        let bolts = self.editor.splines().bolts().chain(&self.bolts);
+        for (k, bolt) in bolts.enumerate() {
             scene.bolt(&format!("bolt {}", k + 1), bolt, style)?;
         }
         Ok(scene)
     }
 }
 
-/// The clouds `World::save` wrote to `path`: the first must be there, the numbered
-/// ones are read while they exist.
-pub fn load_clouds(path: &Path) -> anyhow::Result<Vec<Cloud>> {
-    let mut clouds = vec![load_cloud(path)?];
-    while let Some(next) = Some(numbered(path, clouds.len())).filter(|p| p.exists()) {
-        clouds.push(load_cloud(&next)?);
-    }
-    Ok(clouds)
+/// The storm file at `path`, read bounded and interruptible.
+pub fn load_storm(path: &Path) -> anyhow::Result<StormDocument> {
+    let text = crate::shell::input_file::read_text(path)?;
+    StormDocument::parse(&text, &path.display().to_string())
 }
 
 /// The cloud in the file at `path`, read bounded and interruptible
@@ -214,17 +283,10 @@ pub fn load_cloud(path: &Path) -> anyhow::Result<Cloud> {
     Ok(Cloud::from_json(&text, &path.display().to_string())?)
 }
 
-/// `path` for cloud 0; `stem-(k+1).ext` beside it for cloud k.
-pub fn numbered(path: &Path, k: usize) -> PathBuf {
-    if k == 0 {
-        return path.to_path_buf();
-    }
-    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
-    let name = match path.extension() {
-        Some(ext) => format!("{stem}-{}.{}", k + 1, ext.to_string_lossy()),
-        None => format!("{stem}-{}", k + 1),
-    };
-    path.with_file_name(name)
+/// The spline in the file at `path`.
+pub fn load_spline(path: &Path) -> anyhow::Result<lightning::SplineDocument> {
+    let text = crate::shell::input_file::read_text(path)?;
+    lightning::SplineDocument::parse(&text).with_context(|| path.display().to_string())
 }
 
 /// Three circles around a ball (in the xy, yz and zx planes), as line vertices.

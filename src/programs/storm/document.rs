@@ -1,0 +1,289 @@
+//! The storm file: the whole storm as one JSON document, what F5 saves, F9 loads and
+//! `--storm` reads:
+//!
+//! ```json
+//! {"clouds": [{"function": "wyvill", "balls": [...]}],
+//!  "splines": [{"order": 4, "resolution": 64, "control": [[0, 0, 0], ...], "seed": 7}],
+//!  "bolts": [{"model": "spline", "seed": 7, "segments": [...]}],
+//!  "camera": {"eye": [0, 2, 12], "target": [0, 0, 0]}}
+//! ```
+//!
+//! Each cloud is a cloud file's document, each spline a `lightning::SplineDocument`
+//! and each bolt the `bolt` program's document (so `raytrace --bolt` renders a bolt
+//! cut out of it). The bolts are exactly what the splines and their seeds generate:
+//! loading regenerates each and refuses a file whose bolt differs. `clouds` is
+//! required; `splines`, `bolts` (regenerated when left out) and `camera` may be left
+//! out. Unknown fields are refused.
+
+use clouds::Cloud;
+use glam::Vec3;
+use lightning::document::BoltDocument;
+use lightning::{Bolt, SplineDocument};
+use serde::{Deserialize, Serialize};
+use serde_json::value::RawValue;
+
+use crate::logic::camera::SphericalCamera;
+
+/// The camera of a storm file: where the eye is and what it orbits.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraDocument {
+    pub eye: Vec3,
+    pub target: Vec3,
+}
+
+impl CameraDocument {
+    /// The spherical camera at `eye` orbiting `target`.
+    pub fn spherical(&self) -> SphericalCamera {
+        let offset = self.eye - self.target;
+        let radius = offset.length();
+        SphericalCamera::new(
+            offset.x.atan2(offset.z),
+            (offset.y / radius).clamp(-1.0, 1.0).asin(),
+            radius,
+        )
+        .looking_at(self.target)
+    }
+
+    fn check(&self) -> anyhow::Result<()> {
+        let fine = |v: Vec3| v.is_finite() && v.abs().max_element() <= lightning::MAX_MAGNITUDE;
+        anyhow::ensure!(
+            fine(self.eye) && fine(self.target),
+            "camera: the eye and the target must be finite, within {:e} of the origin",
+            lightning::MAX_MAGNITUDE
+        );
+        anyhow::ensure!(
+            self.eye.distance(self.target) > 1e-4,
+            "camera: the eye is at the target"
+        );
+        Ok(())
+    }
+}
+
+/// The colours every bolt of a storm is drawn in: the channel's and the glow's,
+/// linear RGB (the raytrace pass's defaults when a file gives none).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoltColors {
+    pub channel: Vec3,
+    pub glow: Vec3,
+}
+
+impl Default for BoltColors {
+    fn default() -> Self {
+        Self {
+            channel: raytrace::CHANNEL_COLOR,
+            glow: raytrace::GLOW_COLOR,
+        }
+    }
+}
+
+/// The brightest colour component a file may give.
+pub const MAX_COLOR: f32 = 100.0;
+
+impl BoltColors {
+    fn check(&self) -> anyhow::Result<()> {
+        let fine = |v: Vec3| v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= MAX_COLOR;
+        anyhow::ensure!(
+            fine(self.channel) && fine(self.glow),
+            "colors: every component must be a number from 0 to {MAX_COLOR}"
+        );
+        Ok(())
+    }
+}
+
+/// A storm, as its file holds it (checked).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StormDocument {
+    pub clouds: Vec<Cloud>,
+    pub splines: Vec<SplineDocument>,
+    /// Each spline's bolt, regenerated from it.
+    pub bolts: Vec<Bolt>,
+    pub camera: Option<CameraDocument>,
+    pub colors: BoltColors,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileIn {
+    clouds: Vec<Box<RawValue>>,
+    #[serde(default)]
+    splines: Vec<SplineDocument>,
+    #[serde(default)]
+    bolts: Option<Vec<Box<RawValue>>>,
+    #[serde(default)]
+    camera: Option<CameraDocument>,
+    #[serde(default)]
+    colors: BoltColors,
+}
+
+#[derive(Serialize)]
+struct FileOut<'a> {
+    clouds: &'a [Cloud],
+    splines: &'a [SplineDocument],
+    bolts: Vec<BoltDocument>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    camera: Option<CameraDocument>,
+    colors: BoltColors,
+}
+
+impl StormDocument {
+    /// Parses and checks a storm file's text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> anyhow::Result<Self> {
+        let text = text.trim_start_matches('\u{feff}');
+        let raw: FileIn = serde_json::from_str(text).map_err(|e| {
+            anyhow::anyhow!(
+                "{file}: not a storm file (JSON with \"clouds\", and optional \"splines\", \
+                 \"bolts\" and \"camera\"): {e}"
+            )
+        })?;
+        let clouds = raw
+            .clouds
+            .iter()
+            .enumerate()
+            .map(|(k, c)| Cloud::from_json(c.get(), &format!("{file}: clouds[{k}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        anyhow::ensure!(!clouds.is_empty(), "{file}: a storm has at least one cloud");
+        let bolts = raw
+            .splines
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                s.bolt()
+                    .map_err(|e| anyhow::anyhow!("{file}: splines[{k}]: {e}"))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        if let Some(given) = &raw.bolts {
+            anyhow::ensure!(
+                given.len() == bolts.len(),
+                "{file}: {} bolts for {} splines; each spline has its bolt (leave \"bolts\" out \
+                 to regenerate them)",
+                given.len(),
+                bolts.len()
+            );
+            for (k, (text, bolt)) in given.iter().zip(&bolts).enumerate() {
+                let document = BoltDocument::parse(text.get())
+                    .map_err(|e| anyhow::anyhow!("{file}: bolts[{k}]: {e}"))?;
+                anyhow::ensure!(
+                    document.bolt().segments == bolt.segments,
+                    "{file}: bolts[{k}] is not the bolt that splines[{k}] and its seed generate \
+                     (leave \"bolts\" out to regenerate them)"
+                );
+            }
+        }
+        if let Some(camera) = &raw.camera {
+            camera.check().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        }
+        raw.colors.check().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        Ok(Self {
+            clouds,
+            splines: raw.splines,
+            bolts,
+            camera: raw.camera,
+            colors: raw.colors,
+        })
+    }
+
+    /// The document as pretty JSON, each bolt with its model, seed and parameters.
+    pub fn to_json(&self) -> String {
+        let bolts = self
+            .splines
+            .iter()
+            .zip(&self.bolts)
+            .map(|(s, b)| bolt_document(s, b))
+            .collect();
+        let out = FileOut {
+            clouds: &self.clouds,
+            splines: &self.splines,
+            bolts,
+            camera: self.camera,
+            colors: self.colors,
+        };
+        let mut text = serde_json::to_string_pretty(&out).expect("a storm always serialises");
+        text.push('\n');
+        text
+    }
+}
+
+/// A spline's bolt as the `bolt` program's document: model "spline", its seed and
+/// the spline's parameters.
+pub fn bolt_document(spline: &SplineDocument, bolt: &Bolt) -> BoltDocument {
+    let params = serde_json::value::to_raw_value(&spline.params())
+        .expect("spline parameters always serialise");
+    BoltDocument::new(bolt, Some(("spline", params)), Some(spline.seed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn storm() -> StormDocument {
+        let cloud = crate::programs::storm::default_cloud(3);
+        let spline = super::super::strike::propose(
+            &cloud,
+            super::super::strike::Target::Ground,
+            9,
+        )
+        .unwrap();
+        StormDocument {
+            bolts: vec![spline.bolt().unwrap()],
+            clouds: vec![cloud],
+            splines: vec![spline],
+            camera: Some(CameraDocument {
+                eye: Vec3::new(1.0, 2.0, 9.0),
+                target: Vec3::new(0.0, -1.0, 0.0),
+            }),
+            colors: BoltColors::default(),
+        }
+    }
+
+    #[test]
+    fn a_storm_round_trips_and_its_camera_is_the_same_view() {
+        let s = storm();
+        let text = s.to_json();
+        let back = StormDocument::parse(&text, "s.json").unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.to_json(), text);
+        let camera = s.camera.unwrap();
+        assert!(camera.spherical().eye().abs_diff_eq(camera.eye, 1e-4));
+        let bolt_text = serde_json::to_string(&bolt_document(&s.splines[0], &s.bolts[0])).unwrap();
+        let cut = BoltDocument::parse(&bolt_text).unwrap();
+        assert_eq!(cut.bolt(), s.bolts[0], "a bolt cut out of the file is the bolt");
+    }
+
+    #[test]
+    fn bad_storm_files_say_what_is_wrong() {
+        let good: serde_json::Value = serde_json::from_str(&storm().to_json()).unwrap();
+        let refused = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = good.clone();
+            edit(&mut v);
+            StormDocument::parse(&v.to_string(), "s.json")
+                .unwrap_err()
+                .to_string()
+        };
+        let m = refused(&|v| v["bolts"][0]["segments"][0]["end"][0] = 0.5.into());
+        assert!(m.contains("bolts[0] is not the bolt"), "{m}");
+        let m = refused(&|v| v["splines"][0]["order"] = 9.into());
+        assert!(m.contains("splines[0]: order must be at most 8"), "{m}");
+        let m = refused(&|v| v["splines"][0]["control"] = serde_json::json!([[0, 0, 0]]));
+        assert!(m.contains("at least 4 control points"), "{m}");
+        let m = refused(&|v| v["splines"][0]["resolution"] = 0.into());
+        assert!(m.contains("resolution must be at least 1"), "{m}");
+        let m = refused(&|v| v["weather"] = 1.into());
+        assert!(m.contains("unknown field `weather`"), "{m}");
+        let m = refused(&|v| v["camera"]["eye"] = serde_json::json!([1e30, 0, 0]));
+        assert!(m.contains("camera"), "{m}");
+        let m = refused(&|v| v["clouds"][0]["balls"][0]["radius"] = (-1).into());
+        assert!(m.contains("clouds[0]"), "{m}");
+        let m = refused(&|v| v["colors"]["glow"] = serde_json::json!([0, -1, 0]));
+        assert!(m.contains("colors"), "{m}");
+        let m = refused(&|v| v["bolts"] = serde_json::json!([]));
+        assert!(m.contains("0 bolts for 1 splines"), "{m}");
+        let m = StormDocument::parse("{nope", "s.json").unwrap_err().to_string();
+        assert!(m.starts_with("s.json: not a storm file"), "{m}");
+        let mut v = good.clone();
+        v.as_object_mut().unwrap().remove("bolts");
+        let regenerated = StormDocument::parse(&v.to_string(), "s.json").unwrap();
+        assert_eq!(regenerated, storm(), "bolts left out are regenerated");
+    }
+}

@@ -1,0 +1,445 @@
+//! storm's spline mode: a 3-D B-spline editor for lightning among the clouds. A click
+//! adds a control point on a plane facing the camera through the selected point
+//! (PageUp and PageDown move that plane), a right click selects the nearest point
+//! under the cursor, a left drag on the selected point moves it in the view plane and
+//! Shift + drag along the view axis; Delete removes it, + and - change the order, `.`
+//! and `,` the resolution, N starts a spline, Tab selects the next, R draws a new seed;
+//! S proposes a strike from the selected cloud to the target (T picks it: the ground
+//! or another cloud); U undoes, in either mode. Every spline's bolt is regenerated on
+//! every edit and drawn with the live glow.
+
+use glam::{Vec2, Vec3};
+use lightning::SplineModel;
+
+use super::document::BoltColors;
+use super::editor::Editor;
+use super::splines::{PICK_ANGLE, Splines, angle, on_plane};
+use super::strike::{self, GROUND_Y, Target};
+use super::world::World;
+use super::{Action, Pointer};
+use crate::logic::input::{InputEvent, Key, MouseButton};
+use crate::shell::InputContext;
+
+/// How far a pixel of vertical Shift + drag moves a point along the view axis, as a
+/// share of its distance from the eye.
+const DEPTH_PER_PIXEL: f32 = 0.004;
+
+/// What an event asks of the spline mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Command {
+    /// Add a point under the cursor (a click).
+    Add,
+    /// Select the point under the cursor.
+    Pick,
+    /// A left press on the selected point: a drag of it begins.
+    Grab,
+    /// The cursor moved while a point is held: in the view plane, or with `depth`
+    /// (Shift) along the view axis.
+    Drag { depth: bool },
+    /// The held point is let go.
+    Release,
+    Delete,
+    Order(i32),
+    Resolution(i32),
+    New,
+    Next,
+    Reseed,
+    Strike,
+    /// The next strike target: the ground, then each other cloud.
+    Target,
+    /// Move the placement plane away (+1) or nearer (-1).
+    Depth(i32),
+    /// The panel's numbers for the selected spline.
+    Set {
+        order: usize,
+        resolution: usize,
+        seed: u64,
+        params: SplineModel,
+    },
+    /// The panel's channel and glow colours (every bolt's).
+    Colors { channel: Vec3, glow: Vec3 },
+    /// Taken from the camera controls, and nothing done: the release of the right
+    /// button that picked.
+    Nothing,
+}
+
+/// A drag of the selected point: the splines as they were when it began (one undo
+/// step for the whole drag) and the cursor at the last move.
+#[derive(Clone, Debug)]
+struct Held {
+    before: Splines,
+    last: Vec2,
+    moved: bool,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct SplineMode {
+    /// Whether a press on the selected point was read (the events after it drag it).
+    holding: bool,
+    held: Option<Held>,
+    /// The strike target: `None` the ground, else a cloud.
+    target: Option<usize>,
+    /// Strikes and new splines so far (each seeds the next).
+    drawn: u64,
+}
+
+/// The eye, the ray through the cursor and the view direction.
+fn ray(pointer: &Pointer, context: &InputContext) -> (Vec3, Vec3, Vec3) {
+    let cursor = pointer.cursor;
+    let (origin, direction) = context
+        .camera
+        .ray(cursor.x, cursor.y, context.width, context.height);
+    (origin, direction, context.camera.forward())
+}
+
+impl SplineMode {
+    /// The mode with the strike target given (`--strike cloud` sets cloud 1).
+    pub fn new(target: Option<usize>) -> Self {
+        Self {
+            target,
+            ..Self::default()
+        }
+    }
+
+    /// The strike target: `None` for the ground.
+    pub fn target(&self) -> Option<usize> {
+        self.target
+    }
+
+    /// What a key or button asks for; `None` for events it leaves to the camera.
+    pub fn command(
+        &mut self,
+        world: &World,
+        event: &InputEvent,
+        pointer: &Pointer,
+        context: &InputContext,
+    ) -> Option<Command> {
+        let shift = context.modifiers.shift;
+        let command = match *event {
+            InputEvent::Button {
+                button: MouseButton::Left,
+                pressed: true,
+            } if self.on_selected_point(world, pointer, context) => {
+                self.holding = true;
+                Command::Grab
+            }
+            InputEvent::MouseMove { .. } if self.holding => Command::Drag { depth: shift },
+            InputEvent::Button {
+                button: MouseButton::Left,
+                pressed: false,
+            } if self.holding => {
+                self.holding = false;
+                Command::Release
+            }
+            InputEvent::KeyDown(Key::Delete) => Command::Delete,
+            InputEvent::KeyDown(Key::Plus) => Command::Order(1),
+            InputEvent::KeyDown(Key::Minus) => Command::Order(-1),
+            InputEvent::KeyDown(Key::Period) => Command::Resolution(1),
+            InputEvent::KeyDown(Key::Comma) => Command::Resolution(-1),
+            InputEvent::KeyDown(Key::N) => Command::New,
+            InputEvent::KeyDown(Key::Tab) => Command::Next,
+            InputEvent::KeyDown(Key::R) => Command::Reseed,
+            InputEvent::KeyDown(Key::S) => Command::Strike,
+            InputEvent::KeyDown(Key::T) => Command::Target,
+            InputEvent::KeyDown(Key::PageUp) => Command::Depth(1),
+            InputEvent::KeyDown(Key::PageDown) => Command::Depth(-1),
+            InputEvent::Button {
+                button: MouseButton::Right,
+                pressed: true,
+            } => Command::Pick,
+            InputEvent::Button {
+                button: MouseButton::Right,
+                pressed: false,
+            } => Command::Nothing,
+            _ => return None,
+        };
+        Some(command)
+    }
+
+    /// The command of a click: a release that ends a hold, or a point added.
+    pub fn click(&mut self) -> Command {
+        if std::mem::take(&mut self.holding) {
+            Command::Release
+        } else {
+            Command::Add
+        }
+    }
+
+    /// Whether the cursor is on the selected control point.
+    fn on_selected_point(&self, world: &World, pointer: &Pointer, context: &InputContext) -> bool {
+        let (origin, direction, _) = ray(pointer, context);
+        world
+            .editor
+            .splines()
+            .point_position()
+            .is_some_and(|p| angle(direction, p - origin) < PICK_ANGLE)
+    }
+
+    /// Carries `command` out on `world`.
+    pub fn apply(
+        &mut self,
+        command: Command,
+        world: &mut World,
+        pointer: &Pointer,
+        context: &InputContext,
+    ) -> Action {
+        let (eye, direction, forward) = ray(pointer, context);
+        let centre = world.centre();
+        let editor = &mut world.editor;
+        let result = match command {
+            Command::Add => editor
+                .edit_splines(|s| s.add_point(eye, direction, forward, centre))
+                .map(drop),
+            Command::Pick => {
+                editor.splines_mut().pick(eye, direction);
+                Ok(())
+            }
+            Command::Grab => {
+                self.held = Some(Held {
+                    before: editor.splines().clone(),
+                    last: pointer.cursor,
+                    moved: false,
+                });
+                Ok(())
+            }
+            Command::Drag { depth } => self.drag(editor, pointer, context, depth),
+            Command::Release => {
+                if let Some(held) = self.held.take().filter(|h| h.moved) {
+                    editor.record_splines(held.before);
+                }
+                Ok(())
+            }
+            Command::Delete => editor.edit_splines(Splines::delete_point),
+            Command::Order(step) => editor.edit_splines(|s| s.step_order(step)),
+            Command::Resolution(step) => editor.edit_splines(|s| s.step_resolution(step)),
+            Command::New => {
+                self.drawn += 1;
+                let seed = self.seed(editor);
+                let depth = editor.splines().placement_depth(eye, forward, centre);
+                let top = on_plane(eye, direction, forward, depth);
+                editor.edit_splines(|s| s.start(top, seed)).map(drop)
+            }
+            Command::Next => {
+                editor.splines_mut().next();
+                Ok(())
+            }
+            Command::Reseed => {
+                self.drawn += 1;
+                let seed = self.seed(editor);
+                editor.edit_splines(|s| {
+                    let params = s
+                        .selected()
+                        .map(|d| d.document().params)
+                        .unwrap_or_default();
+                    s.set_model(seed, params)
+                })
+            }
+            Command::Strike => {
+                self.drawn += 1;
+                let seed = self.seed(editor);
+                let from = editor.selected_cloud();
+                let target = self.target.filter(|&t| t != from);
+                propose(editor, from, target, seed)
+                    .and_then(|d| editor.edit_splines(|s| s.push(d)))
+            }
+            Command::Target => {
+                let clouds = editor.clouds().count();
+                let from = editor.selected_cloud();
+                self.target = next_target(self.target, from, clouds);
+                Ok(())
+            }
+            Command::Depth(steps) => {
+                let reach = (centre - eye).dot(forward) + 2.0 * world_size(editor);
+                editor
+                    .splines_mut()
+                    .move_depth(eye, forward, centre, steps, reach);
+                Ok(())
+            }
+            Command::Set {
+                order,
+                resolution,
+                seed,
+                params,
+            } => editor.edit_splines(|s| {
+                s.set_order(order)?;
+                s.set_resolution(resolution)?;
+                s.set_model(seed, params)
+            }),
+            Command::Colors { channel, glow } => {
+                editor.splines_mut().colors = BoltColors { channel, glow };
+                Ok(())
+            }
+            Command::Nothing => Ok(()),
+        };
+        Action::Edited(result)
+    }
+
+    /// The selected point moved with the cursor: where the ray now meets the view
+    /// plane through it, or (`depth`) along the view axis by the vertical motion (up
+    /// moves it away).
+    fn drag(
+        &mut self,
+        editor: &mut Editor,
+        pointer: &Pointer,
+        context: &InputContext,
+        depth: bool,
+    ) -> anyhow::Result<()> {
+        let Some(held) = self.held.as_mut() else {
+            return Ok(());
+        };
+        let Some(at) = editor.splines().point_position() else {
+            return Ok(());
+        };
+        let (eye, direction, forward) = ray(pointer, context);
+        let distance = (at - eye).dot(forward);
+        let to = if depth {
+            let dy = pointer.cursor.y - held.last.y;
+            at - forward * (dy * DEPTH_PER_PIXEL * distance.abs().max(0.1))
+        } else {
+            on_plane(eye, direction, forward, distance.max(0.1))
+        };
+        held.last = pointer.cursor;
+        editor.splines_mut().move_point(to)?;
+        held.moved = true;
+        Ok(())
+    }
+
+    fn seed(&self, editor: &Editor) -> u64 {
+        editor.seed() ^ self.drawn.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+    }
+
+    /// The panel: the splines, the selected one's numbers (editable), the strike
+    /// target and the keys. Returns the command of a changed number.
+    pub fn ui(&self, world: &World, ui: &mut egui::Ui) -> Option<Command> {
+        let editor = &world.editor;
+        let splines = editor.splines();
+        ui.strong("spline mode");
+        let target = match self.target {
+            Some(t) if t != editor.selected_cloud() => format!("cloud {t}"),
+            _ => "the ground".into(),
+        };
+        ui.label(format!(
+            "{} splines · strike from cloud {} to {target} (S strikes, T changes the target)",
+            splines.len(),
+            editor.selected_cloud()
+        ));
+        let mut changed = None;
+        if let Some(spline) = splines.selected() {
+            let d = spline.document();
+            let (mut order, mut resolution, mut seed, mut p) =
+                (d.order, d.resolution, d.seed, d.params);
+            ui.label(format!(
+                "spline {} of {}: {} points, bolt of {} segments{}",
+                splines.selected_index().unwrap_or(0) + 1,
+                splines.len(),
+                d.control.len(),
+                spline.bolt().segments.len(),
+                splines
+                    .point()
+                    .map_or(String::new(), |r| format!(", point {} selected", r.point))
+            ));
+            let mut edited = false;
+            egui::Grid::new("spline numbers").show(ui, |ui| {
+                let mut row = |ui: &mut egui::Ui, name: &str, widget: egui::DragValue<'_>| {
+                    ui.label(name);
+                    edited |= ui.add(widget).changed();
+                    ui.end_row();
+                };
+                row(ui, "order", egui::DragValue::new(&mut order).range(2..=8));
+                row(ui, "resolution", egui::DragValue::new(&mut resolution).range(2..=20_000));
+                row(ui, "seed", egui::DragValue::new(&mut seed));
+                row(ui, "angle mean", egui::DragValue::new(&mut p.mean_angle).range(0.0..=180.0).speed(0.2));
+                row(ui, "angle spread", egui::DragValue::new(&mut p.angle_sd).range(0.0..=90.0).speed(0.05));
+                row(ui, "segment length", egui::DragValue::new(&mut p.segment_length).range(0.005..=2.0).speed(0.002));
+                row(ui, "branch probability", egui::DragValue::new(&mut p.branch_prob).range(0.0..=1.0).speed(0.005));
+                row(ui, "height share", egui::DragValue::new(&mut p.low_share).range(0.0..=1.0).speed(0.01));
+            });
+            if edited {
+                changed = Some(Command::Set {
+                    order,
+                    resolution,
+                    seed,
+                    params: p,
+                });
+            }
+        }
+        let colors = splines.colors;
+        let (mut channel, mut glow) = (colors.channel.to_array(), colors.glow.to_array());
+        let recolored = ui
+            .horizontal(|ui| {
+                ui.label("channel");
+                let a = ui.color_edit_button_rgb(&mut channel).changed();
+                ui.label("glow");
+                a | ui.color_edit_button_rgb(&mut glow).changed()
+            })
+            .inner;
+        if recolored {
+            changed = Some(Command::Colors {
+                channel: channel.into(),
+                glow: glow.into(),
+            });
+        }
+        ui.small(
+            "click add · right-click select · drag move · Shift+drag depth · PageUp/PageDown \
+             plane · Del · +/- order · ,/. resolution · N new · Tab next · R seed · S strike · \
+             T target · U undo · M mode · F5 save · F9 load",
+        );
+        changed
+    }
+}
+
+/// The strike from cloud `from` to cloud `target` (the ground when `None`).
+fn propose(
+    editor: &Editor,
+    from: usize,
+    target: Option<usize>,
+    seed: u64,
+) -> anyhow::Result<lightning::SplineDocument> {
+    let clouds: Vec<_> = editor.clouds().collect();
+    let source = clouds
+        .get(from)
+        .ok_or_else(|| anyhow::anyhow!("there is no cloud {from} to strike from"))?;
+    let to = match target {
+        None => Target::Ground,
+        Some(t) => Target::Cloud(
+            clouds
+                .get(t)
+                .ok_or_else(|| anyhow::anyhow!("there is no cloud {t} to strike"))?,
+        ),
+    };
+    strike::propose(source, to, seed)
+        .map_err(|e| e.context(format!("no strike from cloud {from}")))
+}
+
+/// The target after `now`: the ground, then each cloud but `from`, in order.
+fn next_target(now: Option<usize>, from: usize, clouds: usize) -> Option<usize> {
+    let start = now.map_or(0, |t| t + 1);
+    (start..clouds).find(|&t| t != from)
+}
+
+/// The size of the clouds' box, for how far the placement plane may go.
+fn world_size(editor: &Editor) -> f32 {
+    editor
+        .clouds()
+        .map(|c| {
+            let (lo, hi) = c.bounds();
+            (hi - lo).length()
+        })
+        .fold(1.0, f32::max)
+        .max((GROUND_Y).abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_target_cycles_through_the_ground_and_the_other_clouds() {
+        assert_eq!(next_target(None, 0, 3), Some(1));
+        assert_eq!(next_target(Some(1), 0, 3), Some(2));
+        assert_eq!(next_target(Some(2), 0, 3), None);
+        assert_eq!(next_target(None, 0, 1), None, "one cloud: the ground only");
+        assert_eq!(next_target(None, 1, 3), Some(0));
+        assert_eq!(next_target(Some(0), 1, 3), Some(2));
+    }
+}
