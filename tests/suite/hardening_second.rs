@@ -210,10 +210,10 @@ fn storm_write_failures_are_runtime_errors() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A save of fewer clouds than the last one removes the numbered files past them, so
-/// that loading the save gives the clouds saved.
+/// A save is one storm file whatever the number of clouds (no numbered set to leave
+/// stale), and it loads back whole.
 #[test]
-fn a_save_replaces_the_whole_numbered_set() {
+fn a_save_is_one_storm_file_that_loads_back_whole() {
     let dir = support::temp_dir("second-save");
     let cloud = dir.join("one.json");
     std::fs::write(
@@ -222,6 +222,7 @@ fn a_save_replaces_the_whole_numbered_set() {
     )
     .unwrap();
     let save = dir.join("s.json");
+    let again = dir.join("t.json");
     let frames = dir.join("frames");
     let three = [arg(&cloud); 3];
     let mut args = vec!["--headless", "--save", arg(&save), "--out", arg(&frames)];
@@ -229,14 +230,17 @@ fn a_save_replaces_the_whole_numbered_set() {
         args.extend(["--cloud", c]);
     }
     support::bin::assert_success(&run("storm", &args));
-    assert!(dir.join("s-2.json").exists() && dir.join("s-3.json").exists());
+    let files = std::fs::read_dir(&dir).unwrap().count();
+    assert_eq!(files, 3, "one.json, s.json and the frames folder");
     let out = run(
         "storm",
-        &["--headless", "--save", arg(&save), "--out", arg(&frames)],
+        &["--headless", "--storm", arg(&save), "--save", arg(&again), "--out", arg(&frames)],
     );
     support::bin::assert_success(&out);
-    assert!(save.exists());
-    assert!(!dir.join("s-2.json").exists() && !dir.join("s-3.json").exists());
+    assert_eq!(
+        std::fs::read_to_string(&save).unwrap(),
+        std::fs::read_to_string(&again).unwrap()
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

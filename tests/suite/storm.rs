@@ -6,6 +6,7 @@ use crate::support;
 use std::process::{Command, Output};
 
 use frankenlab::programs::storm::Storm;
+use frankenlab::programs::storm::document::StormDocument;
 
 fn storm(args: &[&str]) -> Output {
     support::bin::run("storm", args)
@@ -77,7 +78,7 @@ fn save_load_save_and_export() {
         "--headless",
         "--size",
         "64x48",
-        "--cloud",
+        "--storm",
         first.to_str().unwrap(),
         "--save",
         second.to_str().unwrap(),
@@ -100,9 +101,11 @@ fn save_load_save_and_export() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The radii of the first cloud's balls in the storm file at `path`.
 fn balls(path: &std::path::Path) -> Vec<f32> {
-    let cloud = clouds::Cloud::load(path).unwrap();
-    cloud.balls.iter().map(|b| b.radius).collect()
+    let text = std::fs::read_to_string(path).unwrap();
+    let storm = StormDocument::parse(&text, "saved").unwrap();
+    storm.clouds[0].balls.iter().map(|b| b.radius).collect()
 }
 
 /// The mean position of the white pixels right of column `from`.
@@ -168,19 +171,20 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
     assert!((radii[7] - 0.6 * mean * frankenlab::programs::storm::RESIZE_STEP).abs() < 1e-4);
     assert!(frame(&dir, 0) != frame(&dir, 1), "the placed ball shows");
 
-    // Reloaded, the cloud is framed anew: find the placed ball, the white right of
-    // the main cloud.
+    // Reloaded, in the saved view: the placed ball is where it was clicked.
     let look = storm(&[
         "--headless",
         "--size",
         "320x180",
-        "--cloud",
+        "--storm",
         saved.to_str().unwrap(),
         "--out",
         dir.to_str().unwrap(),
     ]);
     support::bin::assert_success(&look);
-    let (x, y) = white_centroid(&frame(&dir, 0), 200);
+    let p = frame(&dir, 0).get_pixel(250, 40).0;
+    assert!(p[0] > 170 && p[1] > 170 && p[2] > 170, "the ball in the saved view: {p:?}");
+    let (x, y) = (250, 40);
     std::fs::write(
         &script,
         format!(
@@ -199,7 +203,7 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
         "10",
         "--script",
         script.to_str().unwrap(),
-        "--cloud",
+        "--storm",
         saved.to_str().unwrap(),
         "--save",
         saved.to_str().unwrap(),

@@ -365,6 +365,9 @@ pub struct Storm {
     /// Written once the program is built: `--export-obj`, `--save`, `--export-bolts`,
     /// `--export-gltf`.
     outputs: StormOutputs,
+    /// The start view as a storm file holds it: the file's own when it gave one (so
+    /// that a load and a save write it back bit for bit), else the framing's.
+    start_camera: CameraDocument,
     /// The camera and cursor of the last event, for the panel's commands.
     last_context: Option<InputContext>,
     /// Frames drawn without the glow because its lists did not fit (said once).
@@ -394,12 +397,7 @@ impl Storm {
 
     /// Writes the storm file to `path`, with the start camera.
     pub fn save(&self, path: &Path) -> anyhow::Result<()> {
-        let camera = self.world.scene.camera;
-        let camera = CameraDocument {
-            eye: camera.eye(),
-            target: camera.target,
-        };
-        self.world.save(path, Some(camera))
+        self.world.save(path, Some(self.start_camera))
     }
 
     /// The long work running, if any: what it does and the share done.
@@ -577,15 +575,24 @@ impl Program for Storm {
             .flat_map(|s| s.document().control.iter().copied())
             .collect();
         let (centre, radius) = framed_sphere(&all, &points);
-        scene.camera = match storm.as_ref().and_then(|s| s.camera) {
-            Some(camera) => camera.spherical(),
-            None => SphericalCamera::framing(
-                0.3,
-                0.25,
-                centre,
-                radius,
-                crate::logic::camera::Projection::default().vertical_fov,
-            ),
+        let start_camera = match storm.as_ref().and_then(|s| s.camera) {
+            Some(camera) => {
+                scene.camera = camera.spherical();
+                camera
+            }
+            None => {
+                scene.camera = SphericalCamera::framing(
+                    0.3,
+                    0.25,
+                    centre,
+                    radius,
+                    crate::logic::camera::Projection::default().vertical_fov,
+                );
+                CameraDocument {
+                    eye: scene.camera.eye(),
+                    target: scene.camera.target,
+                }
+            }
         };
         let save_path = flags
             .save
@@ -611,6 +618,7 @@ impl Program for Storm {
             pointer: Pointer::default(),
             pending: Pending::default(),
             refused: None,
+            start_camera,
             last_context: None,
             glow_left_out: 0,
             outputs: StormOutputs {
