@@ -58,6 +58,9 @@ pub struct Scene {
     /// Line-list vertices drawn this frame (sparks): rewritten every frame into a
     /// per-frame-in-flight vertex buffer, never a new mesh.
     pub lines: Vec<mesh::LineVertex>,
+    /// Line-list vertices drawn over everything, hidden by nothing (an editor's
+    /// handles), rewritten every frame as `lines` are.
+    pub overlay_lines: Vec<mesh::LineVertex>,
     /// Extra point lights this frame (a spark lighting the scene; at most 16 drawn).
     pub spark_lights: Vec<crate::logic::light::PointLight>,
 }
@@ -71,6 +74,7 @@ impl Scene {
             camera,
             clear_color: Vec3::new(0.02, 0.02, 0.03),
             lines: Vec::new(),
+            overlay_lines: Vec::new(),
             spark_lights: Vec::new(),
         }
     }

@@ -102,8 +102,11 @@ pub struct RasterPass {
     /// The frame uniforms' set for each frame in flight.
     sets: BindingSets,
     lines: FrameBuffer<LineVertex>,
+    overlay_lines: FrameBuffer<LineVertex>,
     lit: LitPipelines,
     line_pipeline: GraphicsPipeline,
+    /// Lines drawn over everything (no depth test): an editor's handles.
+    overlay_pipeline: GraphicsPipeline,
     layout: PipelineLayout,
 }
 
@@ -167,7 +170,7 @@ impl RasterPass {
             std::mem::size_of::<DrawPush>() as u32,
             stages,
         )?;
-        let (lit, line_pipeline) = pipelines(setup, &layout)?;
+        let (lit, line_pipeline, overlay_pipeline) = pipelines(setup, &layout)?;
         Ok(Self {
             device: device.clone(),
             detail: setup.detail,
@@ -183,8 +186,15 @@ impl RasterPass {
                 vk::BufferUsageFlags::VERTEX_BUFFER,
                 4096,
             ),
+            overlay_lines: FrameBuffer::new(
+                device,
+                "overlay lines",
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+                1024,
+            ),
             lit,
             line_pipeline,
+            overlay_pipeline,
             layout,
         })
     }
@@ -256,6 +266,12 @@ impl RasterPass {
             self.lines.write(slot, &scene.lines)?;
             self.lines.get(slot)
         };
+        let overlay_lines = if scene.overlay_lines.is_empty() {
+            None
+        } else {
+            self.overlay_lines.write(slot, &scene.overlay_lines)?;
+            self.overlay_lines.get(slot)
+        };
         frame.begin_pass("raster")?;
         let recorder = frame.recorder;
         let view = frame.view;
@@ -304,6 +320,15 @@ impl RasterPass {
             recorder.bind_vertex_buffer(&self.axes)?;
             recorder.draw(self.axes_vertex_count, 0)?;
         }
+        if let Some((buffer, count)) = overlay_lines {
+            recorder.bind_graphics_pipeline(&self.overlay_pipeline);
+            recorder.push_constants(
+                &self.layout,
+                &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
+            )?;
+            recorder.bind_vertex_buffer(buffer)?;
+            recorder.draw(count as u32, 0)?;
+        }
         recorder.end_rendering()?;
         frame.end_pass()?;
         Ok(())
@@ -337,11 +362,11 @@ const _: () = assert!(
         && std::mem::size_of::<LineVertex>() == std::mem::size_of::<Vertex>()
 );
 
-/// The lit pipelines and the line pipeline.
+/// The lit pipelines, the line pipeline and the overlay's (lines with no depth test).
 fn pipelines(
     setup: &GpuSetup<'_>,
     layout: &PipelineLayout,
-) -> gpu::Result<(LitPipelines, GraphicsPipeline)> {
+) -> gpu::Result<(LitPipelines, GraphicsPipeline, GraphicsPipeline)> {
     let device = setup.device;
     // Lighting per fragment at full detail, per vertex at reduced detail; each with and
     // without the spark's lights.
@@ -413,7 +438,9 @@ fn pipelines(
     .topology(vk::PrimitiveTopology::LINE_LIST)
     .cull_mode(vk::CullModeFlags::NONE)
     .blend(Blend::Opaque);
-    Ok((lit, GraphicsPipeline::new(device, layout, &lines_desc)?))
+    let line = GraphicsPipeline::new(device, layout, &lines_desc)?;
+    let overlay = GraphicsPipeline::new(device, layout, &lines_desc.depth(false, false))?;
+    Ok((lit, line, overlay))
 }
 
 /// The flat colour of an object in outline mode: its diffuse colour, unlit.

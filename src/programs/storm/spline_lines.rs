@@ -1,7 +1,8 @@
-//! What the spline mode draws over the scene, as lines: each spline's curve (the
-//! selected one brighter), its control polygon, a cross at every control point (a
-//! larger one, with a ring, at the selected point) and a grid on the ground plane that
-//! strikes end on.
+//! What the spline mode draws over the scene, as lines: a grid on the ground plane
+//! that strikes end on (hidden by the clouds as any object), and the handles, drawn
+//! over everything so that a spline inside a cloud can still be edited: each spline's
+//! curve (the selected one brighter), its control polygon, a cross at every control
+//! point and a larger one, with a ring, at the selected point.
 
 use glam::Vec3;
 use mesh::LineVertex;
@@ -42,8 +43,8 @@ fn cross(lines: &mut Vec<LineVertex>, at: Vec3, arm: f32, color: Vec3) {
     }
 }
 
-/// The spline mode's lines for `splines`, the ground grid about `centre`.
-pub fn lines(splines: &Splines, centre: Vec3) -> Vec<LineVertex> {
+/// The ground grid about `centre`.
+pub fn ground(centre: Vec3) -> Vec<LineVertex> {
     let mut lines = Vec::new();
     let steps = (2.0 * GRID_REACH / GRID_CELL) as i32;
     let (cx, cz) = (
@@ -66,6 +67,12 @@ pub fn lines(splines: &Splines, centre: Vec3) -> Vec<LineVertex> {
             GROUND,
         );
     }
+    lines
+}
+
+/// The handles of `splines`: curves, control polygons and points.
+pub fn handles(splines: &Splines) -> Vec<LineVertex> {
+    let mut lines = Vec::new();
     let selected = splines.selected_index();
     for (k, spline) in splines.iter().enumerate() {
         let on = Some(k) == selected;

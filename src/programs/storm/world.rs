@@ -238,7 +238,11 @@ impl World {
                 .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
                 .map(|ball| selection_rings(ball.center, ball.radius))
                 .unwrap_or_default(),
-            Mode::Spline => super::spline_lines::lines(self.editor.splines(), self.centre()),
+            Mode::Spline => super::spline_lines::ground(self.centre()),
+        };
+        self.scene.overlay_lines = match self.shows {
+            Mode::Cloud => Vec::new(),
+            Mode::Spline => super::spline_lines::handles(self.editor.splines()),
         };
         self.scene.lines.extend_from_slice(&self.bolt_lines);
         self.scene.spark_lights = self.bolt_lights();
