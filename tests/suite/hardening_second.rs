@@ -234,7 +234,15 @@ fn a_save_is_one_storm_file_that_loads_back_whole() {
     assert_eq!(files, 3, "one.json, s.json and the frames folder");
     let out = run(
         "storm",
-        &["--headless", "--storm", arg(&save), "--save", arg(&again), "--out", arg(&frames)],
+        &[
+            "--headless",
+            "--storm",
+            arg(&save),
+            "--save",
+            arg(&again),
+            "--out",
+            arg(&frames),
+        ],
     );
     support::bin::assert_success(&out);
     assert_eq!(

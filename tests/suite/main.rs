@@ -20,3 +20,4 @@ mod raytrace;
 mod shell;
 mod spark_render;
 mod storm;
+mod storm_spline;

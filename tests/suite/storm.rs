@@ -108,18 +108,6 @@ fn balls(path: &std::path::Path) -> Vec<f32> {
     storm.clouds[0].balls.iter().map(|b| b.radius).collect()
 }
 
-/// The mean position of the white pixels right of column `from`.
-fn white_centroid(image: &image::RgbaImage, from: u32) -> (u32, u32) {
-    let (mut sx, mut sy, mut n) = (0u64, 0u64, 0u64);
-    for (x, y, p) in image.enumerate_pixels() {
-        if x >= from && p[0] > 170 && p[1] > 170 && p[2] > 170 {
-            (sx, sy, n) = (sx + u64::from(x), sy + u64::from(y), n + 1);
-        }
-    }
-    assert!(n > 0, "no white right of column {from}");
-    ((sx / n) as u32, (sy / n) as u32)
-}
-
 fn frame(dir: &std::path::Path, k: u32) -> image::RgbaImage {
     image::open(dir.join(format!("storm-{k:04}.png")))
         .unwrap()
@@ -183,7 +171,10 @@ fn the_mouse_places_and_selects_balls_and_undo_save_and_load_work() {
     ]);
     support::bin::assert_success(&look);
     let p = frame(&dir, 0).get_pixel(250, 40).0;
-    assert!(p[0] > 170 && p[1] > 170 && p[2] > 170, "the ball in the saved view: {p:?}");
+    assert!(
+        p[0] > 170 && p[1] > 170 && p[2] > 170,
+        "the ball in the saved view: {p:?}"
+    );
     let (x, y) = (250, 40);
     std::fs::write(
         &script,

@@ -187,7 +187,10 @@ impl Cloud {
     pub fn field(&self, point: Vec3) -> f32 {
         self.balls
             .iter()
-            .map(|b| self.function.value(b.radius, (point - b.center).length_squared()))
+            .map(|b| {
+                self.function
+                    .value(b.radius, (point - b.center).length_squared())
+            })
             .sum()
     }
 

@@ -297,6 +297,57 @@ mod tests {
         );
     }
 
+    /// The main channel's distance from the sampled spline: the mean over its
+    /// segment ends of the distance to the nearest sample.
+    fn mean_distance(bolt: &Bolt, path: &[Vec3]) -> f32 {
+        let main = bolt.main_channel();
+        let near = |p: Vec3| path.iter().map(|q| q.distance(p)).fold(f32::MAX, f32::min);
+        main.iter().map(|s| near(s.end)).sum::<f32>() / main.len() as f32
+    }
+
+    #[test]
+    fn the_bolt_follows_a_3d_spline_and_is_not_flat() {
+        // Not coplanar: the last two points leave the plane of the first three.
+        let params = SplineParams {
+            control: vec![
+                Vec3::new(0.0, 4.0, 0.0),
+                Vec3::new(1.5, 3.0, 0.0),
+                Vec3::new(1.5, 1.5, 2.0),
+                Vec3::new(0.0, 0.0, 2.5),
+            ],
+            mean_segment_length: 0.06,
+            ..SplineParams::default()
+        };
+        let spline_path = params.validate().unwrap().sample(512);
+        let length: f32 = spline_path.windows(2).map(|w| w[0].distance(w[1])).sum();
+        for seed in 0..10 {
+            let bolt = spline(&params, seed).unwrap();
+            let mean = mean_distance(&bolt, &spline_path);
+            assert!(
+                mean < 0.05 * length,
+                "seed {seed}: mean distance {mean} of {length}"
+            );
+            let end = bolt.main_channel().last().unwrap().end;
+            assert!(
+                end.distance(params.control[3]) < 0.1 * length,
+                "ends near the end: {end}"
+            );
+            // The plane of the first three control points: the bolt leaves it by
+            // about as far as the spline does.
+            let c = &params.control;
+            let normal = (c[1] - c[0]).cross(c[2] - c[0]).normalize();
+            let off = bolt
+                .main_channel()
+                .iter()
+                .map(|s| (s.end - c[0]).dot(normal).abs())
+                .fold(0.0f32, f32::max);
+            assert!(
+                off > 1.0,
+                "seed {seed}: the bolt stays within {off} of one plane"
+            );
+        }
+    }
+
     #[test]
     fn more_branches_high_than_low() {
         let params = SplineParams {

@@ -180,10 +180,14 @@ mod tests {
         assert!(refused(&text(3, 20_001, FOUR)).contains("at most 20000"));
         let huge = "[[0, 3, 0], [1e30, 2, 0], [0, 1, 0], [0, 0, 0]]";
         assert!(refused(&text(3, 32, huge)).contains("control point"));
-        assert!(refused(r#"{"order": 3, "resolution": 8, "control": [], "colour": 1}"#)
-            .contains("unknown field `colour`"));
-        assert!(refused(r#"{"order": 3, "resolution": 8, "control": [], "params": {"angle": 1}}"#)
-            .contains("unknown field `angle`"));
+        assert!(
+            refused(r#"{"order": 3, "resolution": 8, "control": [], "colour": 1}"#)
+                .contains("unknown field `colour`")
+        );
+        assert!(
+            refused(r#"{"order": 3, "resolution": 8, "control": [], "params": {"angle": 1}}"#)
+                .contains("unknown field `angle`")
+        );
         assert!(refused("not json").starts_with("not a spline"));
         let nan = r#"{"order": 3, "resolution": 8, "control": [[0,0,0],[1,1,1],[2,0,0]], "params": {"radius": -1}}"#;
         assert!(refused(nan).contains("radius"));

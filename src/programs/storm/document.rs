@@ -83,7 +83,8 @@ pub const MAX_COLOR: f32 = 100.0;
 
 impl BoltColors {
     fn check(&self) -> anyhow::Result<()> {
-        let fine = |v: Vec3| v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= MAX_COLOR;
+        let fine =
+            |v: Vec3| v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= MAX_COLOR;
         anyhow::ensure!(
             fine(self.channel) && fine(self.glow),
             "colors: every component must be a number from 0 to {MAX_COLOR}"
@@ -174,7 +175,9 @@ impl StormDocument {
         if let Some(camera) = &raw.camera {
             camera.check().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         }
-        raw.colors.check().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        raw.colors
+            .check()
+            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         Ok(Self {
             clouds,
             splines: raw.splines,
@@ -219,12 +222,8 @@ mod tests {
 
     fn storm() -> StormDocument {
         let cloud = crate::programs::storm::default_cloud(3);
-        let spline = super::super::strike::propose(
-            &cloud,
-            super::super::strike::Target::Ground,
-            9,
-        )
-        .unwrap();
+        let spline =
+            super::super::strike::propose(&cloud, super::super::strike::Target::Ground, 9).unwrap();
         StormDocument {
             bolts: vec![spline.bolt().unwrap()],
             clouds: vec![cloud],
@@ -248,7 +247,11 @@ mod tests {
         assert!(camera.spherical().eye().abs_diff_eq(camera.eye, 1e-4));
         let bolt_text = serde_json::to_string(&bolt_document(&s.splines[0], &s.bolts[0])).unwrap();
         let cut = BoltDocument::parse(&bolt_text).unwrap();
-        assert_eq!(cut.bolt(), s.bolts[0], "a bolt cut out of the file is the bolt");
+        assert_eq!(
+            cut.bolt(),
+            s.bolts[0],
+            "a bolt cut out of the file is the bolt"
+        );
     }
 
     #[test]
@@ -279,7 +282,9 @@ mod tests {
         assert!(m.contains("colors"), "{m}");
         let m = refused(&|v| v["bolts"] = serde_json::json!([]));
         assert!(m.contains("0 bolts for 1 splines"), "{m}");
-        let m = StormDocument::parse("{nope", "s.json").unwrap_err().to_string();
+        let m = StormDocument::parse("{nope", "s.json")
+            .unwrap_err()
+            .to_string();
         assert!(m.starts_with("s.json: not a storm file"), "{m}");
         let mut v = good.clone();
         v.as_object_mut().unwrap().remove("bolts");

@@ -472,6 +472,38 @@ mod tests {
     }
 
     #[test]
+    fn one_undo_history_takes_back_cloud_and_spline_edits_in_turn() {
+        let mut e = editor();
+        let (eye, forward) = (Vec3::new(0.0, 0.0, 10.0), Vec3::NEG_Z);
+        e.place(eye, forward, forward).unwrap();
+        e.edit_splines(|s| s.start(Vec3::new(0.0, 3.0, 0.0), 1))
+            .unwrap();
+        let before_move = e.splines().clone();
+        e.edit_splines(|s| s.move_point(Vec3::new(0.5, 3.0, -1.0)))
+            .unwrap();
+        assert!(
+            e.edit_splines(|s| s.delete_point()).is_err(),
+            "a refused spline edit leaves no step"
+        );
+        assert_eq!(e.undo_len(), 3);
+        let e = undo(e);
+        assert_eq!(e.splines(), &before_move, "the move is taken back");
+        let e = undo(e);
+        assert!(e.splines().is_empty(), "then the new spline");
+        assert_eq!(
+            e.clouds().next().unwrap().balls.len(),
+            2,
+            "the ball is still there"
+        );
+        let e = undo(e);
+        assert_eq!(
+            e.clouds().next().unwrap().balls.len(),
+            1,
+            "then the placed ball"
+        );
+    }
+
+    #[test]
     fn a_round_past_the_ball_limit_is_refused_before_it_runs() {
         let mut cloud = cloud_at(0.0);
         let ball = cloud.balls[0];

@@ -498,7 +498,9 @@ impl Program for Storm {
         for path in &flags.splines {
             documents.push(world::load_spline(path)?);
         }
-        let colors = storm.as_ref().map_or_else(BoltColors::default, |s| s.colors);
+        let colors = storm
+            .as_ref()
+            .map_or_else(BoltColors::default, |s| s.colors);
         let splines = Splines::new(documents, colors)?;
         if flags.strike == Some(StrikeTo::Cloud) && clouds.len() < 2 {
             anyhow::bail!(

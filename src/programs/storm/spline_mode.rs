@@ -35,7 +35,9 @@ pub enum Command {
     Grab,
     /// The cursor moved while a point is held: in the view plane, or with `depth`
     /// (Shift) along the view axis.
-    Drag { depth: bool },
+    Drag {
+        depth: bool,
+    },
     /// The held point is let go.
     Release,
     Delete,
@@ -57,7 +59,10 @@ pub enum Command {
         params: SplineModel,
     },
     /// The panel's channel and glow colours (every bolt's).
-    Colors { channel: Vec3, glow: Vec3 },
+    Colors {
+        channel: Vec3,
+        glow: Vec3,
+    },
     /// Taken from the camera controls, and nothing done: the release of the right
     /// button that picked.
     Nothing,
@@ -239,8 +244,7 @@ impl SplineMode {
                 let seed = self.seed(editor);
                 let from = editor.selected_cloud();
                 let target = self.target.filter(|&t| t != from);
-                propose(editor, from, target, seed)
-                    .and_then(|d| editor.edit_splines(|s| s.push(d)))
+                propose(editor, from, target, seed).and_then(|d| editor.edit_splines(|s| s.push(d)))
             }
             Command::Target => {
                 let clouds = editor.clouds().count();
@@ -346,13 +350,47 @@ impl SplineMode {
                     ui.end_row();
                 };
                 row(ui, "order", egui::DragValue::new(&mut order).range(2..=8));
-                row(ui, "resolution", egui::DragValue::new(&mut resolution).range(2..=20_000));
+                row(
+                    ui,
+                    "resolution",
+                    egui::DragValue::new(&mut resolution).range(2..=20_000),
+                );
                 row(ui, "seed", egui::DragValue::new(&mut seed));
-                row(ui, "angle mean", egui::DragValue::new(&mut p.mean_angle).range(0.0..=180.0).speed(0.2));
-                row(ui, "angle spread", egui::DragValue::new(&mut p.angle_sd).range(0.0..=90.0).speed(0.05));
-                row(ui, "segment length", egui::DragValue::new(&mut p.segment_length).range(0.005..=2.0).speed(0.002));
-                row(ui, "branch probability", egui::DragValue::new(&mut p.branch_prob).range(0.0..=1.0).speed(0.005));
-                row(ui, "height share", egui::DragValue::new(&mut p.low_share).range(0.0..=1.0).speed(0.01));
+                row(
+                    ui,
+                    "angle mean",
+                    egui::DragValue::new(&mut p.mean_angle)
+                        .range(0.0..=180.0)
+                        .speed(0.2),
+                );
+                row(
+                    ui,
+                    "angle spread",
+                    egui::DragValue::new(&mut p.angle_sd)
+                        .range(0.0..=90.0)
+                        .speed(0.05),
+                );
+                row(
+                    ui,
+                    "segment length",
+                    egui::DragValue::new(&mut p.segment_length)
+                        .range(0.005..=2.0)
+                        .speed(0.002),
+                );
+                row(
+                    ui,
+                    "branch probability",
+                    egui::DragValue::new(&mut p.branch_prob)
+                        .range(0.0..=1.0)
+                        .speed(0.005),
+                );
+                row(
+                    ui,
+                    "height share",
+                    egui::DragValue::new(&mut p.low_share)
+                        .range(0.0..=1.0)
+                        .speed(0.01),
+                );
             });
             if edited {
                 changed = Some(Command::Set {
@@ -407,8 +445,7 @@ fn propose(
                 .ok_or_else(|| anyhow::anyhow!("there is no cloud {t} to strike"))?,
         ),
     };
-    strike::propose(source, to, seed)
-        .map_err(|e| e.context(format!("no strike from cloud {from}")))
+    strike::propose(source, to, seed).map_err(|e| e.context(format!("no strike from cloud {from}")))
 }
 
 /// The target after `now`: the ground, then each cloud but `from`, in order.

@@ -142,7 +142,13 @@ impl Splines {
                 }
                 let angle = angle(direction, to);
                 if angle < PICK_ANGLE && best.is_none_or(|(a, _)| angle < a) {
-                    best = Some((angle, PointRef { spline: s, point: p }));
+                    best = Some((
+                        angle,
+                        PointRef {
+                            spline: s,
+                            point: p,
+                        },
+                    ));
                 }
             }
         }
@@ -183,7 +189,12 @@ impl Splines {
         forward: Vec3,
         fallback: Vec3,
     ) -> anyhow::Result<PointRef> {
-        let at = on_plane(origin, direction, forward, self.placement_depth(origin, forward, fallback));
+        let at = on_plane(
+            origin,
+            direction,
+            forward,
+            self.placement_depth(origin, forward, fallback),
+        );
         let Some(s) = self.selected_index() else {
             return self.start(at, 0);
         };
@@ -192,7 +203,10 @@ impl Splines {
             .map_or(self.items[s].document.control.len(), |p| p.point + 1);
         self.edit(s, |d| d.control.insert(index, at))?;
         self.point = Some(index);
-        Ok(PointRef { spline: s, point: index })
+        Ok(PointRef {
+            spline: s,
+            point: index,
+        })
     }
 
     /// Starts a new spline at `top`: a vertical stroke of `NEW_ORDER` points going
@@ -225,18 +239,18 @@ impl Splines {
 
     /// Moves the selected control point to `to`.
     pub fn move_point(&mut self, to: Vec3) -> anyhow::Result<()> {
-        let p = self
-            .point()
-            .ok_or_else(|| anyhow::anyhow!("no control point is selected (right-click picks one)"))?;
+        let p = self.point().ok_or_else(|| {
+            anyhow::anyhow!("no control point is selected (right-click picks one)")
+        })?;
         self.edit(p.spline, |d| d.control[p.point] = to)
     }
 
     /// Removes the selected control point and selects the one before it; refused
     /// when the spline has no more points than its order.
     pub fn delete_point(&mut self) -> anyhow::Result<()> {
-        let p = self
-            .point()
-            .ok_or_else(|| anyhow::anyhow!("no control point is selected (right-click picks one)"))?;
+        let p = self.point().ok_or_else(|| {
+            anyhow::anyhow!("no control point is selected (right-click picks one)")
+        })?;
         let d = &self.items[p.spline].document;
         if d.control.len() <= d.order {
             anyhow::bail!(
@@ -255,7 +269,10 @@ impl Splines {
     /// Raises (`step` > 0) or lowers the selected spline's order by one.
     pub fn step_order(&mut self, step: i32) -> anyhow::Result<()> {
         let s = self.require()?;
-        let order = self.items[s].document.order.saturating_add_signed(step as isize);
+        let order = self.items[s]
+            .document
+            .order
+            .saturating_add_signed(step as isize);
         self.set_order(order)
     }
 
@@ -278,7 +295,11 @@ impl Splines {
     pub fn step_resolution(&mut self, step: i32) -> anyhow::Result<()> {
         let s = self.require()?;
         let now = self.items[s].document.resolution;
-        self.set_resolution(if step > 0 { now.saturating_mul(2) } else { now / 2 })
+        self.set_resolution(if step > 0 {
+            now.saturating_mul(2)
+        } else {
+            now / 2
+        })
     }
 
     /// Sets the selected spline's resolution, within 2 and the segment budget.
@@ -361,16 +382,34 @@ mod tests {
         let mut s = one_spline();
         let (eye, dir) = ray(1.0, 1.0);
         let added = s.add_point(eye, dir, FORWARD, Vec3::ZERO).unwrap();
-        assert_eq!(added, PointRef { spline: 0, point: 1 });
+        assert_eq!(
+            added,
+            PointRef {
+                spline: 0,
+                point: 1
+            }
+        );
         let d = s.selected().unwrap().document();
-        assert!(d.control[1].abs_diff_eq(Vec3::new(1.0, 1.0, 0.0), 1e-5), "{}", d.control[1]);
+        assert!(
+            d.control[1].abs_diff_eq(Vec3::new(1.0, 1.0, 0.0), 1e-5),
+            "{}",
+            d.control[1]
+        );
         assert_eq!(d.control.len(), 4);
-        assert_eq!(s.selected().unwrap().bolt(), &d.bolt().unwrap(), "the bolt follows");
+        assert_eq!(
+            s.selected().unwrap().bolt(),
+            &d.bolt().unwrap(),
+            "the bolt follows"
+        );
         // PageUp pushes the plane away: the next point is deeper.
         s.move_depth(eye, FORWARD, Vec3::ZERO, 2, 100.0);
-        s.add_point(eye, ray(0.0, 0.0).1, FORWARD, Vec3::ZERO).unwrap();
+        s.add_point(eye, ray(0.0, 0.0).1, FORWARD, Vec3::ZERO)
+            .unwrap();
         let z = s.point_position().unwrap().z;
-        assert!((z - (10.0 - 10.0 * DEPTH_STEP * DEPTH_STEP)).abs() < 1e-3, "{z}");
+        assert!(
+            (z - (10.0 - 10.0 * DEPTH_STEP * DEPTH_STEP)).abs() < 1e-3,
+            "{z}"
+        );
     }
 
     #[test]
@@ -381,11 +420,17 @@ mod tests {
         let towards = |p: Vec3| (p - eye).normalize();
         assert_eq!(
             s.pick(eye, towards(Vec3::new(0.0, 1.0, 0.0))),
-            Some(PointRef { spline: 0, point: 1 })
+            Some(PointRef {
+                spline: 0,
+                point: 1
+            })
         );
         assert_eq!(
             s.pick(eye, towards(Vec3::new(3.0, 2.0, -4.0))),
-            Some(PointRef { spline: 1, point: 0 })
+            Some(PointRef {
+                spline: 1,
+                point: 0
+            })
         );
         assert_eq!(s.pick(eye, towards(Vec3::new(-3.0, 0.0, 0.0))), None);
         assert_eq!(s.point(), None);
@@ -394,7 +439,10 @@ mod tests {
     #[test]
     fn moving_a_point_in_depth_makes_the_bolt_leave_the_plane() {
         let mut s = one_spline();
-        s.pick(ray(0.0, 0.0).0, (Vec3::new(0.0, 1.0, 0.0) - ray(0.0, 0.0).0).normalize());
+        s.pick(
+            ray(0.0, 0.0).0,
+            (Vec3::new(0.0, 1.0, 0.0) - ray(0.0, 0.0).0).normalize(),
+        );
         s.move_point(Vec3::new(0.0, 1.0, -3.0)).unwrap();
         let bolt = s.selected().unwrap().bolt();
         let deepest = bolt.segments.iter().map(|g| g.end.z).fold(0.0f32, f32::min);
@@ -411,7 +459,12 @@ mod tests {
                 .contains("keeps at least 3 control points")
         );
         let before = s.clone();
-        assert!(s.step_order(1).unwrap_err().to_string().contains("between 2 and 3"));
+        assert!(
+            s.step_order(1)
+                .unwrap_err()
+                .to_string()
+                .contains("between 2 and 3")
+        );
         assert_eq!(s, before, "a refused edit changes nothing");
         s.step_order(-1).unwrap();
         assert!(s.step_order(-1).is_err(), "order 2 is the lowest");
@@ -431,11 +484,20 @@ mod tests {
     #[test]
     fn with_no_spline_a_click_starts_one_and_edits_say_why_not() {
         let mut s = Splines::default();
-        assert!(s.step_order(1).unwrap_err().to_string().contains("N starts one"));
+        assert!(
+            s.step_order(1)
+                .unwrap_err()
+                .to_string()
+                .contains("N starts one")
+        );
         let (eye, dir) = ray(0.5, 0.5);
         s.add_point(eye, dir, FORWARD, Vec3::ZERO).unwrap();
         assert_eq!(s.len(), 1);
         s.next();
-        assert_eq!((s.selected_index(), s.point()), (Some(0), None), "Tab wraps");
+        assert_eq!(
+            (s.selected_index(), s.point()),
+            (Some(0), None),
+            "Tab wraps"
+        );
     }
 }

@@ -163,7 +163,10 @@ mod tests {
         for seed in 0..20 {
             let d = propose(&cloud, Target::Ground, seed).unwrap();
             let (start, end) = (d.control[0], *d.control.last().unwrap());
-            assert!(cloud.field(start) > cloud.threshold(), "seed {seed}: {start}");
+            assert!(
+                cloud.field(start) > cloud.threshold(),
+                "seed {seed}: {start}"
+            );
             assert!(start.y < 0.2, "in the lower part: {start}");
             assert_eq!(end.y, GROUND_Y);
             assert!(d.bolt().is_ok());
@@ -184,7 +187,10 @@ mod tests {
             "on the surface: {}",
             to.field(end)
         );
-        assert!(end.x > 5.0 && end.x < 8.0, "the near side of the target: {end}");
+        assert!(
+            end.x > 5.0 && end.x < 8.0,
+            "the near side of the target: {end}"
+        );
     }
 
     #[test]
