@@ -523,11 +523,11 @@ fn ball_file(dir: &Path, name: &str, count: usize, grid: u32) -> PathBuf {
     path
 }
 
-/// The radius of each ball in a saved cloud file.
+/// The radius of each ball of the first cloud in a saved storm file.
 fn saved_radii(path: &Path) -> Vec<f64> {
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    doc["balls"]
+    doc["clouds"][0]["balls"]
         .as_array()
         .unwrap()
         .iter()
@@ -624,5 +624,99 @@ fn escape_cancels_a_growth_round_and_the_window_goes_on() {
     assert!(log.contains("growing the clouds was cancelled"), "{log}");
     assert_eq!(saved_radii(&saved).len(), 200, "the round was cancelled");
     assert!(app.alive(), "Escape cancelled the round, and did not quit");
+    app.quit(&x);
+}
+
+/// The spline mode in a window: M switches to it (the view stays), N starts a spline
+/// under the cursor, a click adds a point after the selected one, a Shift drag moves
+/// that point away along the view axis, F5 saves; M twice goes round the modes and F9
+/// loads the save. The panel shows the spline's numbers; the validation layer stays
+/// silent (it would fail the exit code).
+#[test]
+fn the_spline_mode_edits_in_depth_in_a_window() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let dir = support::output_dir().join("windowed-spline-files");
+    std::fs::create_dir_all(&dir).unwrap();
+    let saved = dir.join("storm.json");
+    let _ = std::fs::remove_file(&saved);
+    let mut app = start_with(
+        &x,
+        "windowed-spline",
+        "storm",
+        &["--save", saved.to_str().unwrap()],
+    );
+    let w = app.window.clone();
+    let cloud_mode = app.screenshot(&x);
+    x.xdotool(&["key", "m"]).unwrap();
+    let spline_mode = app.screenshot(&x);
+    let sky = |image: &RgbaImage| *image.get_pixel(320, 40);
+    assert_eq!(sky(&cloud_mode), sky(&spline_mode), "M keeps the view");
+    x.xdotool(&["mousemove", "--window", &w, "80", "60"])
+        .unwrap();
+    x.xdotool(&["key", "n"]).unwrap();
+    x.xdotool(&["mousemove", "--window", &w, "120", "150"])
+        .unwrap();
+    x.xdotool(&["click", "1"]).unwrap();
+    x.xdotool(&["keydown", "shift"]).unwrap();
+    x.xdotool(&["mousedown", "1"]).unwrap();
+    for y in ["130", "110", "90"] {
+        x.xdotool(&["mousemove", "--window", &w, "120", y]).unwrap();
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    x.xdotool(&["mouseup", "1"]).unwrap();
+    x.xdotool(&["keyup", "shift"]).unwrap();
+    let edited = app.screenshot(&x);
+    x.xdotool(&["key", "F5"]).unwrap();
+    wait_for("the save", Duration::from_secs(30), || {
+        let log = std::fs::read_to_string(&app.log).unwrap();
+        log.contains("storm: saved").then_some(())
+    });
+    let storm: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&saved).unwrap()).unwrap();
+    let point = |k: usize| {
+        let p = &storm["splines"][0]["control"][k];
+        glam::Vec3::new(
+            p[0].as_f64().unwrap() as f32,
+            p[1].as_f64().unwrap() as f32,
+            p[2].as_f64().unwrap() as f32,
+        )
+    };
+    let camera = |key: &str| {
+        let p = &storm["camera"][key];
+        glam::Vec3::new(
+            p[0].as_f64().unwrap() as f32,
+            p[1].as_f64().unwrap() as f32,
+            p[2].as_f64().unwrap() as f32,
+        )
+    };
+    let (eye, target) = (camera("eye"), camera("target"));
+    let depth = |p: glam::Vec3| (p - eye).dot((target - eye).normalize());
+    assert_eq!(storm["splines"][0]["control"].as_array().unwrap().len(), 4);
+    assert!(
+        depth(point(1)) > depth(point(0)) + 1.0,
+        "the Shift drag moved the clicked point away: {} against {}",
+        depth(point(1)),
+        depth(point(0))
+    );
+    let changed = edited
+        .pixels()
+        .zip(spline_mode.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed > 500,
+        "the spline and its bolt show: {changed} pixels"
+    );
+    x.xdotool(&["key", "m", "m", "F9"]).unwrap();
+    let log = wait_for("the load", Duration::from_secs(30), || {
+        let log = std::fs::read_to_string(&app.log).unwrap();
+        log.contains("loaded 1 clouds and 1 splines").then_some(log)
+    });
+    assert!(!log.contains("not made"), "{log}");
+    assert!(app.alive());
     app.quit(&x);
 }

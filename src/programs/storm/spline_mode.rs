@@ -309,7 +309,7 @@ impl SplineMode {
     }
 
     fn seed(&self, editor: &Editor) -> u64 {
-        editor.seed() ^ self.drawn.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        editor.seed().wrapping_add(self.drawn)
     }
 
     /// The panel: the splines, the selected one's numbers (editable), the strike
@@ -343,55 +343,64 @@ impl SplineMode {
                     .map_or(String::new(), |r| format!(", point {} selected", r.point))
             ));
             let mut edited = false;
-            egui::Grid::new("spline numbers").show(ui, |ui| {
-                let mut row = |ui: &mut egui::Ui, name: &str, widget: egui::DragValue<'_>| {
-                    ui.label(name);
-                    edited |= ui.add(widget).changed();
-                    ui.end_row();
-                };
-                row(ui, "order", egui::DragValue::new(&mut order).range(2..=8));
-                row(
-                    ui,
-                    "resolution",
-                    egui::DragValue::new(&mut resolution).range(2..=20_000),
-                );
-                row(ui, "seed", egui::DragValue::new(&mut seed));
-                row(
-                    ui,
-                    "angle mean",
-                    egui::DragValue::new(&mut p.mean_angle)
-                        .range(0.0..=180.0)
-                        .speed(0.2),
-                );
-                row(
-                    ui,
-                    "angle spread",
-                    egui::DragValue::new(&mut p.angle_sd)
-                        .range(0.0..=90.0)
-                        .speed(0.05),
-                );
-                row(
-                    ui,
-                    "segment length",
-                    egui::DragValue::new(&mut p.segment_length)
-                        .range(0.005..=2.0)
-                        .speed(0.002),
-                );
-                row(
-                    ui,
-                    "branch probability",
-                    egui::DragValue::new(&mut p.branch_prob)
-                        .range(0.0..=1.0)
-                        .speed(0.005),
-                );
-                row(
-                    ui,
-                    "height share",
-                    egui::DragValue::new(&mut p.low_share)
-                        .range(0.0..=1.0)
-                        .speed(0.01),
-                );
-            });
+            egui::CollapsingHeader::new("numbers")
+                .default_open(false)
+                .show(ui, |ui| {
+                    egui::Grid::new("spline numbers").show(ui, |ui| {
+                        let mut pair =
+                            |ui: &mut egui::Ui, name: &str, widget: egui::DragValue<'_>| {
+                                ui.label(name);
+                                edited |= ui.add(widget).changed();
+                            };
+                        pair(ui, "order", egui::DragValue::new(&mut order).range(2..=8));
+                        pair(
+                            ui,
+                            "resolution",
+                            egui::DragValue::new(&mut resolution).range(2..=20_000),
+                        );
+                        ui.end_row();
+                        pair(ui, "seed", egui::DragValue::new(&mut seed));
+                        pair(
+                            ui,
+                            "segment length",
+                            egui::DragValue::new(&mut p.segment_length)
+                                .range(0.005..=2.0)
+                                .speed(0.002),
+                        );
+                        ui.end_row();
+                        pair(
+                            ui,
+                            "angle mean",
+                            egui::DragValue::new(&mut p.mean_angle)
+                                .range(0.0..=180.0)
+                                .speed(0.2),
+                        );
+                        pair(
+                            ui,
+                            "angle spread",
+                            egui::DragValue::new(&mut p.angle_sd)
+                                .range(0.0..=90.0)
+                                .speed(0.05),
+                        );
+                        ui.end_row();
+                        pair(
+                            ui,
+                            "branch probability",
+                            egui::DragValue::new(&mut p.branch_prob)
+                                .range(0.0..=1.0)
+                                .speed(0.005),
+                        );
+                        pair(
+                            ui,
+                            "height share",
+                            egui::DragValue::new(&mut p.low_share)
+                                .range(0.0..=1.0)
+                                .speed(0.01),
+                        );
+                        ui.end_row();
+                    });
+                    changed = colors(ui, splines.colors);
+                });
             if edited {
                 changed = Some(Command::Set {
                     order,
@@ -401,29 +410,30 @@ impl SplineMode {
                 });
             }
         }
-        let colors = splines.colors;
-        let (mut channel, mut glow) = (colors.channel.to_array(), colors.glow.to_array());
-        let recolored = ui
-            .horizontal(|ui| {
-                ui.label("channel");
-                let a = ui.color_edit_button_rgb(&mut channel).changed();
-                ui.label("glow");
-                a | ui.color_edit_button_rgb(&mut glow).changed()
-            })
-            .inner;
-        if recolored {
-            changed = Some(Command::Colors {
-                channel: channel.into(),
-                glow: glow.into(),
-            });
-        }
         ui.small(
             "click add · right-click select · drag move · Shift+drag depth · PageUp/PageDown \
-             plane · Del · +/- order · ,/. resolution · N new · Tab next · R seed · S strike · \
+             plane · Del\n+/- order · ,/. resolution · N new · Tab next · R seed · S strike · \
              T target · U undo · M mode · F5 save · F9 load",
         );
         changed
     }
+}
+
+/// The channel and glow colour buttons; the command of a change.
+fn colors(ui: &mut egui::Ui, now: BoltColors) -> Option<Command> {
+    let (mut channel, mut glow) = (now.channel.to_array(), now.glow.to_array());
+    let recolored = ui
+        .horizontal(|ui| {
+            ui.label("channel");
+            let a = ui.color_edit_button_rgb(&mut channel).changed();
+            ui.label("glow");
+            a | ui.color_edit_button_rgb(&mut glow).changed()
+        })
+        .inner;
+    recolored.then(|| Command::Colors {
+        channel: channel.into(),
+        glow: glow.into(),
+    })
 }
 
 /// The strike from cloud `from` to cloud `target` (the ground when `None`).
