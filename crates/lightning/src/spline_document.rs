@@ -51,7 +51,7 @@ impl Default for SplineModel {
             mean_angle: p.mean_angle_deg,
             angle_sd: p.angle_sd_deg,
             segment_length: 0.06,
-            radius: 0.025,
+            radius: 0.05,
             branch_prob: p.branch_probability,
             low_share: p.low_share,
             branch_length: 0.6,
