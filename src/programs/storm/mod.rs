@@ -538,6 +538,8 @@ impl Program for Storm {
             movable_color: Vec3::splat(0.45),
             movable: SphericalCamera::new(0.8, 0.6, 60.0),
         };
+        // Framed as loaded (growth rounds leave the view as it was).
+        let loaded = clouds.clone();
         let (mut editor, _) = Job::spawn("meshing the clouds", move |p| {
             Ok((Editor::with_progress(&clouds, splines, seed, p)?, None))
         })
@@ -570,13 +572,12 @@ impl Program for Storm {
                 .map_err(|e| e.context("--strike: no strike from the first cloud"))?;
             editor.splines_mut().push(strike)?;
         }
-        let all: Vec<Cloud> = editor.clouds().cloned().collect();
         let points: Vec<Vec3> = editor
             .splines()
             .iter()
             .flat_map(|s| s.document().control.iter().copied())
             .collect();
-        let (centre, radius) = framed_sphere(&all, &points);
+        let (centre, radius) = framed_sphere(&loaded, &points);
         let start_camera = match storm.as_ref().and_then(|s| s.camera) {
             Some(camera) => {
                 scene.camera = camera.spherical();

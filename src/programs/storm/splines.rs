@@ -8,6 +8,8 @@
 //! an order or resolution past its limit, a bolt past its budget) is refused and
 //! changes nothing.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 use lightning::spline_document::{MAX_ORDER, SPLINE_BUDGET};
 use lightning::{Bolt, SplineDocument, SplineModel};
@@ -21,20 +23,27 @@ pub const DEPTH_STEP: f32 = 1.15;
 /// The order and resolution of a new spline.
 pub const NEW_ORDER: usize = 3;
 pub const NEW_RESOLUTION: usize = 64;
+/// The most splines a storm has, and the most segments all their bolts have together
+/// (each bolt has at most `SPLINE_BUDGET`): a storm file of many small splines can
+/// ask for no more than this.
+pub const MAX_SPLINES: usize = 256;
+pub const MAX_SEGMENTS: usize = 200_000;
 /// A new spline's length: it starts as a short vertical stroke, top down.
 const NEW_LENGTH: f32 = 2.0;
 
-/// A spline and the bolt it generates.
+/// A spline and the bolt it generates. The bolt is shared between copies (the undo
+/// history's), so a step costs the documents, not the bolts: one bolt of up to the
+/// budget per spline edited.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EditedSpline {
     document: SplineDocument,
-    bolt: Bolt,
+    bolt: Arc<Bolt>,
 }
 
 impl EditedSpline {
     /// The spline and its bolt; the model's refusal when it has none.
     pub fn new(document: SplineDocument) -> anyhow::Result<Self> {
-        let bolt = document.bolt()?;
+        let bolt = Arc::new(document.bolt()?);
         Ok(Self { document, bolt })
     }
 
@@ -69,16 +78,24 @@ pub struct Splines {
 impl Splines {
     /// The splines of `documents`, each with its bolt, drawn in `colors`.
     pub fn new(documents: Vec<SplineDocument>, colors: BoltColors) -> anyhow::Result<Self> {
+        if documents.len() > MAX_SPLINES {
+            anyhow::bail!(
+                "{} splines; a storm may have at most {MAX_SPLINES}",
+                documents.len()
+            );
+        }
         let items = documents
             .into_iter()
             .enumerate()
             .map(|(k, d)| EditedSpline::new(d).map_err(|e| e.context(format!("spline {k}"))))
             .collect::<anyhow::Result<_>>()?;
-        Ok(Self {
+        let splines = Self {
             items,
             colors,
             ..Self::default()
-        })
+        };
+        splines.check_segments()?;
+        Ok(splines)
     }
 
     pub fn iter(&self) -> impl Iterator<Item = &EditedSpline> {
@@ -99,7 +116,7 @@ impl Splines {
 
     /// Every spline's bolt, in order.
     pub fn bolts(&self) -> impl Iterator<Item = &Bolt> {
-        self.items.iter().map(|s| &s.bolt)
+        self.items.iter().map(|s| s.bolt.as_ref())
     }
 
     /// The selected spline, if there is any.
@@ -231,7 +248,14 @@ impl Splines {
 
     /// Adds a spline (a strike's, or a new one) and selects it, with no point selected.
     pub fn push(&mut self, document: SplineDocument) -> anyhow::Result<()> {
+        if self.items.len() == MAX_SPLINES {
+            anyhow::bail!("a storm may have at most {MAX_SPLINES} splines");
+        }
         self.items.push(EditedSpline::new(document)?);
+        if let Err(e) = self.check_segments() {
+            self.items.pop();
+            return Err(e);
+        }
         self.selected = self.items.len() - 1;
         self.point = None;
         Ok(())
@@ -330,7 +354,23 @@ impl Splines {
     fn edit(&mut self, s: usize, change: impl FnOnce(&mut SplineDocument)) -> anyhow::Result<()> {
         let mut document = self.items[s].document.clone();
         change(&mut document);
-        self.items[s] = EditedSpline::new(document)?;
+        let before = std::mem::replace(&mut self.items[s], EditedSpline::new(document)?);
+        if let Err(e) = self.check_segments() {
+            self.items[s] = before;
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Refuses bolts of more than `MAX_SEGMENTS` segments together.
+    fn check_segments(&self) -> anyhow::Result<()> {
+        let total: usize = self.bolts().map(|b| b.segments.len()).sum();
+        if total > MAX_SEGMENTS {
+            anyhow::bail!(
+                "the bolts would have {total} segments together; a storm's may have at most \
+                 {MAX_SEGMENTS} (lower a resolution or lengthen the segments)"
+            );
+        }
         Ok(())
     }
 }
@@ -479,6 +519,32 @@ mod tests {
         assert_eq!(steps, 8, "64 doubles to 16384, not past 20000");
         while s.step_resolution(-1).is_ok() {}
         assert_eq!(s.selected().unwrap().document().resolution, 2);
+    }
+
+    #[test]
+    fn the_storm_holds_a_bounded_number_of_splines_and_segments() {
+        let long = |seed| SplineDocument {
+            order: 2,
+            resolution: 4,
+            control: vec![Vec3::ZERO, Vec3::new(0.0, -1000.0, 0.0)],
+            seed,
+            params: SplineModel {
+                branch_prob: 0.0,
+                ..SplineModel::default()
+            },
+        };
+        let mut s = Splines::default();
+        let mut pushed = 0;
+        while s.push(long(pushed)).is_ok() {
+            pushed += 1;
+        }
+        let total: usize = s.bolts().map(|b| b.segments.len()).sum();
+        assert!(
+            total <= MAX_SEGMENTS && pushed >= 1,
+            "{pushed} bolts, {total} segments"
+        );
+        let many = vec![long(0); MAX_SPLINES + 1];
+        assert!(Splines::new(many, BoltColors::default()).is_err());
     }
 
     #[test]
