@@ -711,6 +711,23 @@ fn the_spline_mode_edits_in_depth_in_a_window() {
         changed > 500,
         "the spline and its bolt show: {changed} pixels"
     );
+    // The panel's numbers fold open on a click on their header.
+    x.xdotool(&["mousemove", "--window", &w, "50", "313"])
+        .unwrap();
+    x.xdotool(&["click", "1"]).unwrap();
+    let open = app.screenshot(&x);
+    let panel_changed = open
+        .enumerate_pixels()
+        .filter(|(_, y, _)| *y < 250)
+        .zip(edited.enumerate_pixels().filter(|(_, y, _)| *y < 250))
+        .filter(|((_, _, a), (_, _, b))| a != b)
+        .count();
+    assert!(
+        panel_changed > 2000,
+        "the numbers opened: {panel_changed} pixels"
+    );
+    x.xdotool(&["mousemove", "--window", &w, "600", "40"])
+        .unwrap();
     x.xdotool(&["key", "m", "m", "F9"]).unwrap();
     let log = wait_for("the load", Duration::from_secs(30), || {
         let log = std::fs::read_to_string(&app.log).unwrap();

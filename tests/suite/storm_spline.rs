@@ -197,6 +197,26 @@ fn strikes_go_to_the_ground_and_between_clouds_and_round_trip() {
         arg(&dir),
     ]);
     support::bin::assert_success(&out);
+    let twice = dir.join("twice");
+    let out = storm(&[
+        "--headless",
+        "--mode",
+        "spline",
+        "--strike",
+        "ground",
+        "--seed",
+        "3",
+        "--size",
+        "64x48",
+        "--out",
+        arg(&twice),
+    ]);
+    support::bin::assert_success(&out);
+    assert_eq!(
+        std::fs::read(dir.join("storm-0000.png")).unwrap(),
+        std::fs::read(twice.join("storm-0000.png")).unwrap(),
+        "the same seed, time and size give the same image"
+    );
     let first = load(&ground);
     let end = *first.splines[0].control.last().unwrap();
     assert_eq!(end.y, GROUND_Y, "a ground strike ends on the ground");

@@ -572,6 +572,12 @@ impl Program for Storm {
                 .map_err(|e| e.context("--strike: no strike from the first cloud"))?;
             editor.splines_mut().push(strike)?;
         }
+        if flags.export_gltf.is_some() && !editor.splines().is_empty() {
+            // With the splines' bolts too, once they are made: the glTF holds them all.
+            let all: Vec<lightning::Bolt> =
+                editor.splines().bolts().chain(&bolts).cloned().collect();
+            export::check_bolts(&all, &style)?;
+        }
         let points: Vec<Vec3> = editor
             .splines()
             .iter()
