@@ -323,6 +323,88 @@ fn strikes_go_to_the_ground_and_between_clouds_and_round_trip() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A strike grown by DBM, headless with `--strike-model dbm` and in a script with D:
+/// from inside the first cloud to the ground, kept in the storm file as it grew, and
+/// exported with the splines' bolts.
+#[test]
+fn dbm_strikes_grow_from_the_cloud_and_are_kept_in_the_storm_file() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("spline-dbm");
+    let saved = dir.join("dbm.json");
+    let bolts = dir.join("bolts");
+    let script = dir.join("d.txt");
+    std::fs::write(&script, "0.05 key D\n").unwrap();
+    let out = storm(&[
+        "--headless",
+        "--mode",
+        "spline",
+        "--strike",
+        "ground",
+        "--strike-model",
+        "dbm",
+        "--seed",
+        "2",
+        "--size",
+        "64x48",
+        "--frames",
+        "2",
+        "--fps",
+        "10",
+        "--script",
+        arg(&script),
+        "--save",
+        arg(&saved),
+        "--export-bolts",
+        arg(&bolts),
+        "--out",
+        arg(&dir),
+    ]);
+    support::bin::assert_success(&out);
+    let first = load(&saved);
+    assert_eq!(
+        (first.splines.len(), first.strikes.len()),
+        (0, 1),
+        "--save is written before D"
+    );
+    let strike = first.strikes[0].bolt();
+    assert_eq!(first.strikes[0].model.as_deref(), Some("dbm"));
+    let main = strike.main_channel();
+    assert!(first.clouds[0].field(main[0].start) > first.clouds[0].threshold());
+    assert!(
+        (main.last().unwrap().end.y - GROUND_Y).abs() < 1e-3,
+        "it strikes the ground"
+    );
+    let exported = std::fs::read_to_string(bolts.join("bolt-1.json")).unwrap();
+    assert_eq!(
+        lightning::document::BoltDocument::parse(&exported)
+            .unwrap()
+            .bolt(),
+        strike
+    );
+    assert_ne!(frame(&dir, 0), frame(&dir, 1), "D grew a second strike");
+    let again = dir.join("again.json");
+    let out = storm(&[
+        "--headless",
+        "--storm",
+        arg(&saved),
+        "--size",
+        "64x48",
+        "--save",
+        arg(&again),
+        "--out",
+        arg(&dir),
+    ]);
+    support::bin::assert_success(&out);
+    assert_eq!(
+        std::fs::read_to_string(&saved).unwrap(),
+        std::fs::read_to_string(&again).unwrap(),
+        "strikes are kept as they grew"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn bad_splines_storms_and_strikes_are_refused_and_nothing_is_written() {
     let dir = support::temp_dir("spline-bad");
@@ -449,6 +531,17 @@ fn bad_splines_storms_and_strikes_are_refused_and_nothing_is_written() {
             "give two clouds",
         ),
         (vec!["--strike", "sideways"], "invalid value 'sideways'"),
+        (
+            vec![
+                "--cloud",
+                arg(&thin),
+                "--strike",
+                "ground",
+                "--strike-model",
+                "dbm",
+            ],
+            "has no inside",
+        ),
     ] {
         let mut all = vec!["--headless", "--save", arg(&saved), "--out", arg(&frames)];
         all.extend(args);

@@ -43,8 +43,10 @@ macro_rules! with_keys {
             F5 [F5],
             F9 [F9],
             H [KeyH],
-            // storm's mode key and the spline mode's: new spline, resolution down and up.
+            // storm's mode key and the spline mode's: a DBM strike, a new spline,
+            // resolution down and up.
             M [KeyM],
+            D [KeyD],
             N [KeyN],
             Comma [Comma],
             Period [Period],

@@ -11,8 +11,10 @@
 //! Each cloud is a cloud file's document, each spline a `lightning::SplineDocument`
 //! and each bolt the `bolt` program's document (so `raytrace --bolt` renders a bolt
 //! cut out of it). The bolts are exactly what the splines and their seeds generate:
-//! loading regenerates each and refuses a file whose bolt differs. `clouds` is
-//! required; `splines`, `bolts` (regenerated when left out) and `camera` may be left
+//! loading regenerates each and refuses a file whose bolt differs. `strikes` are
+//! bolts grown by DBM (`bolt` documents, model "dbm"), kept as they are. `clouds` is
+//! required; `splines`, `bolts` (regenerated when left out), `strikes`, `camera` and
+//! `colors` (`{"channel": [r, g, b], "glow": [r, g, b]}`, every bolt's) may be left
 //! out. Unknown fields are refused.
 
 use clouds::Cloud;
@@ -100,6 +102,8 @@ pub struct StormDocument {
     pub splines: Vec<SplineDocument>,
     /// Each spline's bolt, regenerated from it.
     pub bolts: Vec<Bolt>,
+    /// The strikes grown by DBM, bolt documents kept as they are.
+    pub strikes: Vec<BoltDocument>,
     pub camera: Option<CameraDocument>,
     pub colors: BoltColors,
 }
@@ -113,6 +117,8 @@ struct FileIn {
     #[serde(default)]
     bolts: Option<Vec<Box<RawValue>>>,
     #[serde(default)]
+    strikes: Vec<Box<RawValue>>,
+    #[serde(default)]
     camera: Option<CameraDocument>,
     #[serde(default)]
     colors: BoltColors,
@@ -123,6 +129,8 @@ struct FileOut<'a> {
     clouds: &'a [Cloud],
     splines: &'a [SplineDocument],
     bolts: Vec<BoltDocument>,
+    #[serde(skip_serializing_if = "<[BoltDocument]>::is_empty")]
+    strikes: &'a [BoltDocument],
     #[serde(skip_serializing_if = "Option::is_none")]
     camera: Option<CameraDocument>,
     colors: BoltColors,
@@ -172,6 +180,15 @@ impl StormDocument {
                 );
             }
         }
+        let strikes = raw
+            .strikes
+            .iter()
+            .enumerate()
+            .map(|(k, text)| {
+                BoltDocument::parse(text.get())
+                    .map_err(|e| anyhow::anyhow!("{file}: strikes[{k}]: {e}"))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
         if let Some(camera) = &raw.camera {
             camera.check().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         }
@@ -182,6 +199,7 @@ impl StormDocument {
             clouds,
             splines: raw.splines,
             bolts,
+            strikes,
             camera: raw.camera,
             colors: raw.colors,
         })
@@ -199,6 +217,7 @@ impl StormDocument {
             clouds: &self.clouds,
             splines: &self.splines,
             bolts,
+            strikes: &self.strikes,
             camera: self.camera,
             colors: self.colors,
         };
@@ -226,6 +245,10 @@ mod tests {
             super::super::strike::propose(&cloud, super::super::strike::Target::Ground, 9).unwrap();
         StormDocument {
             bolts: vec![spline.bolt().unwrap()],
+            strikes: vec![
+                super::super::strike::grow(&cloud, super::super::strike::Target::Ground, &[], 4)
+                    .unwrap(),
+            ],
             clouds: vec![cloud],
             splines: vec![spline],
             camera: Some(CameraDocument {
@@ -280,6 +303,8 @@ mod tests {
         assert!(m.contains("clouds[0]"), "{m}");
         let m = refused(&|v| v["colors"]["glow"] = serde_json::json!([0, -1, 0]));
         assert!(m.contains("colors"), "{m}");
+        let m = refused(&|v| v["strikes"][0]["segments"][0]["radius"] = (-1).into());
+        assert!(m.contains("strikes[0]"), "{m}");
         let m = refused(&|v| v["bolts"] = serde_json::json!([]));
         assert!(m.contains("0 bolts for 1 splines"), "{m}");
         let m = StormDocument::parse("{nope", "s.json")
@@ -289,6 +314,14 @@ mod tests {
         let mut v = good.clone();
         v.as_object_mut().unwrap().remove("bolts");
         let regenerated = StormDocument::parse(&v.to_string(), "s.json").unwrap();
-        assert_eq!(regenerated, storm(), "bolts left out are regenerated");
+        // (Through a `serde_json::Value` the strikes' parameters come back with their
+        // keys sorted: their text differs, their bolts do not.)
+        let original = storm();
+        assert_eq!(
+            (&regenerated.splines, &regenerated.bolts),
+            (&original.splines, &original.bolts),
+            "bolts left out are regenerated"
+        );
+        assert_eq!(regenerated.strikes[0].bolt(), original.strikes[0].bolt());
     }
 }

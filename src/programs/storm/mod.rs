@@ -35,6 +35,7 @@ pub use world::World;
 
 use document::{BoltColors, CameraDocument};
 use splines::Splines;
+use strike::StrikeModel;
 
 use crate::logic::camera::SphericalCamera;
 use crate::logic::input::{InputEvent, Key, MouseButton};
@@ -99,6 +100,10 @@ pub struct StormFlags {
     /// second cloud
     #[arg(long, value_enum, value_name = "TO")]
     pub strike: Option<StrikeTo>,
+    /// How `--strike` makes the strike: a spline to edit, or grown by the dielectric
+    /// breakdown model around the other clouds
+    #[arg(long, value_enum, value_name = "MODEL", default_value_t = StrikeModel::Spline)]
+    pub strike_model: StrikeModel,
     /// Growth rounds before the first frame
     #[arg(long, value_name = "K", default_value_t = 0,
           value_parser = clap::value_parser!(u32).range(0..=i64::from(MAX_ROUNDS)))]
@@ -343,7 +348,7 @@ fn shared(command: Shared, world: &mut World, context: &InputContext) -> Action 
                         storm.splines.len(),
                         path.display()
                     );
-                    let splines = Splines::new(storm.splines, storm.colors)?;
+                    let splines = Splines::new(storm.splines, storm.strikes, storm.colors)?;
                     Ok((e.replaced(&storm.clouds, splines, p)?, Some(said)))
                 },
             ))
@@ -501,7 +506,8 @@ impl Program for Storm {
         let colors = storm
             .as_ref()
             .map_or_else(BoltColors::default, |s| s.colors);
-        let splines = Splines::new(documents, colors)?;
+        let strikes = storm.as_ref().map_or_else(Vec::new, |s| s.strikes.clone());
+        let splines = Splines::new(documents, strikes, colors)?;
         if flags.strike == Some(StrikeTo::Cloud) && clouds.len() < 2 {
             anyhow::bail!(
                 "--strike cloud strikes from the first cloud to the second: give two clouds \
@@ -563,14 +569,28 @@ impl Program for Storm {
         }
         let spline_mode = SplineMode::new((flags.strike == Some(StrikeTo::Cloud)).then_some(1));
         if let Some(to) = flags.strike {
-            let clouds: Vec<&Cloud> = editor.clouds().collect();
-            let target = match to {
-                StrikeTo::Ground => strike::Target::Ground,
-                StrikeTo::Cloud => strike::Target::Cloud(clouds[1]),
-            };
-            let strike = strike::propose(clouds[0], target, seed)
-                .map_err(|e| e.context("--strike: no strike from the first cloud"))?;
-            editor.splines_mut().push(strike)?;
+            let target = (to == StrikeTo::Cloud).then_some(1);
+            let refused = |e: anyhow::Error| e.context("--strike");
+            match flags.strike_model {
+                StrikeModel::Spline => {
+                    let strike = spline_mode::propose(&editor, 0, target, seed).map_err(refused)?;
+                    editor.splines_mut().push(strike)?;
+                }
+                StrikeModel::Dbm => {
+                    let copy = editor.clone();
+                    let job = Job::spawn("growing the strike (DBM)", move |_| {
+                        let document = spline_mode::grow(&copy, 0, target, seed)?;
+                        let mut grown = copy;
+                        grown.splines_mut().push_strike(document)?;
+                        Ok((grown, None))
+                    });
+                    editor = match job.wait() {
+                        Ok((grown, _)) => grown,
+                        Err(e) if crate::shell::run::is_interrupted(&e) => return Err(e),
+                        Err(e) => return Err(refused(e)),
+                    };
+                }
+            }
         }
         if flags.export_gltf.is_some() && !editor.splines().is_empty() {
             // With the splines' bolts too, once they are made: the glTF holds them all.

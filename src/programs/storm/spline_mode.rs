@@ -8,11 +8,13 @@
 //! or another cloud); U undoes, in either mode. Every spline's bolt is regenerated on
 //! every edit and drawn with the live glow.
 
+use clouds::Cloud;
 use glam::{Vec2, Vec3};
 use lightning::SplineModel;
 
 use super::document::BoltColors;
 use super::editor::Editor;
+use super::job::Job;
 use super::splines::{PICK_ANGLE, Splines, angle, on_plane};
 use super::strike::{self, GROUND_Y, Target};
 use super::world::World;
@@ -47,6 +49,8 @@ pub enum Command {
     Next,
     Reseed,
     Strike,
+    /// A strike grown by DBM (long work: a job).
+    Grow,
     /// The next strike target: the ground, then each other cloud.
     Target,
     /// Move the placement plane away (+1) or nearer (-1).
@@ -145,6 +149,7 @@ impl SplineMode {
             InputEvent::KeyDown(Key::Tab) => Command::Next,
             InputEvent::KeyDown(Key::R) => Command::Reseed,
             InputEvent::KeyDown(Key::S) => Command::Strike,
+            InputEvent::KeyDown(Key::D) => Command::Grow,
             InputEvent::KeyDown(Key::T) => Command::Target,
             InputEvent::KeyDown(Key::PageUp) => Command::Depth(1),
             InputEvent::KeyDown(Key::PageDown) => Command::Depth(-1),
@@ -246,6 +251,19 @@ impl SplineMode {
                 let target = self.target.filter(|&t| t != from);
                 propose(editor, from, target, seed).and_then(|d| editor.edit_splines(|s| s.push(d)))
             }
+            Command::Grow => {
+                self.drawn += 1;
+                let seed = self.seed(editor);
+                let from = editor.selected_cloud();
+                let target = self.target.filter(|&t| t != from);
+                let e = editor.clone();
+                return Action::Start(Job::spawn("growing a strike (DBM)", move |_| {
+                    let document = grow(&e, from, target, seed)?;
+                    let mut e = e;
+                    e.edit_splines(|s| s.push_strike(document))?;
+                    Ok((e, None))
+                }));
+            }
             Command::Target => {
                 let clouds = editor.clouds().count();
                 let from = editor.selected_cloud();
@@ -323,8 +341,10 @@ impl SplineMode {
             _ => "the ground".into(),
         };
         ui.label(format!(
-            "{} splines · strike from cloud {} to {target} (S strikes, T changes the target)",
+            "{} splines, {} grown strikes · strike from cloud {} to {target} (S a spline, D \
+             grown by DBM, T changes the target)",
             splines.len(),
+            splines.strikes().count(),
             editor.selected_cloud()
         ));
         let mut changed = None;
@@ -413,7 +433,7 @@ impl SplineMode {
         ui.small(
             "click add · right-click select · drag move · Shift+drag depth · PageUp/PageDown \
              plane · Del\n+/- order · ,/. resolution · N new · Tab next · R seed · S strike · \
-             T target · U undo · M mode · F5 save · F9 load",
+             D DBM strike · T target · U undo · M mode · F5 save · F9 load",
         );
         changed
     }
@@ -436,26 +456,49 @@ fn colors(ui: &mut egui::Ui, now: BoltColors) -> Option<Command> {
     })
 }
 
-/// The strike from cloud `from` to cloud `target` (the ground when `None`).
-fn propose(
+/// Checks the clouds a strike starts in and ends on (`None`: the ground).
+fn check_ends(clouds: &[&Cloud], from: usize, target: Option<usize>) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        from < clouds.len(),
+        "there is no cloud {from} to strike from"
+    );
+    if let Some(t) = target {
+        anyhow::ensure!(t < clouds.len(), "there is no cloud {t} to strike");
+    }
+    Ok(())
+}
+
+/// The strike's spline from cloud `from` to cloud `target` (the ground when `None`).
+pub fn propose(
     editor: &Editor,
     from: usize,
     target: Option<usize>,
     seed: u64,
 ) -> anyhow::Result<lightning::SplineDocument> {
-    let clouds: Vec<_> = editor.clouds().collect();
-    let source = clouds
-        .get(from)
-        .ok_or_else(|| anyhow::anyhow!("there is no cloud {from} to strike from"))?;
-    let to = match target {
-        None => Target::Ground,
-        Some(t) => Target::Cloud(
-            clouds
-                .get(t)
-                .ok_or_else(|| anyhow::anyhow!("there is no cloud {t} to strike"))?,
-        ),
-    };
-    strike::propose(source, to, seed).map_err(|e| e.context(format!("no strike from cloud {from}")))
+    let clouds: Vec<&Cloud> = editor.clouds().collect();
+    check_ends(&clouds, from, target)?;
+    let to = target.map_or(Target::Ground, |t| Target::Cloud(clouds[t]));
+    strike::propose(clouds[from], to, seed)
+        .map_err(|e| e.context(format!("no strike from cloud {from}")))
+}
+
+/// The strike from cloud `from` to cloud `target` (the ground when `None`) grown by
+/// DBM, around every other cloud.
+pub fn grow(
+    editor: &Editor,
+    from: usize,
+    target: Option<usize>,
+    seed: u64,
+) -> anyhow::Result<lightning::document::BoltDocument> {
+    let clouds: Vec<&Cloud> = editor.clouds().collect();
+    check_ends(&clouds, from, target)?;
+    let to = target.map_or(Target::Ground, |t| Target::Cloud(clouds[t]));
+    let obstacles: Vec<&Cloud> = (0..clouds.len())
+        .filter(|&k| k != from && Some(k) != target)
+        .map(|k| clouds[k])
+        .collect();
+    strike::grow(clouds[from], to, &obstacles, seed)
+        .map_err(|e| e.context(format!("no strike grown from cloud {from}")))
 }
 
 /// The target after `now`: the ground, then each cloud but `from`, in order.

@@ -11,6 +11,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
+use lightning::document::BoltDocument;
 use lightning::spline_document::{MAX_ORDER, SPLINE_BUDGET};
 use lightning::{Bolt, SplineDocument, SplineModel};
 
@@ -23,9 +24,9 @@ pub const DEPTH_STEP: f32 = 1.15;
 /// The order and resolution of a new spline.
 pub const NEW_ORDER: usize = 3;
 pub const NEW_RESOLUTION: usize = 64;
-/// The most splines a storm has, and the most segments all their bolts have together
-/// (each bolt has at most `SPLINE_BUDGET`): a storm file of many small splines can
-/// ask for no more than this.
+/// The most splines and grown strikes a storm has, and the most segments all their
+/// bolts have together (a spline's bolt has at most `SPLINE_BUDGET`): a storm file of
+/// many small splines can ask for no more than this.
 pub const MAX_SPLINES: usize = 256;
 pub const MAX_SEGMENTS: usize = 200_000;
 /// A new spline's length: it starts as a short vertical stroke, top down.
@@ -56,6 +57,29 @@ impl EditedSpline {
     }
 }
 
+/// A strike grown by DBM (`super::strike::grow`): its bolt's document, kept as it
+/// grew (growing it again takes time), and the bolt.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GrownStrike {
+    document: BoltDocument,
+    bolt: Arc<Bolt>,
+}
+
+impl GrownStrike {
+    pub fn new(document: BoltDocument) -> Self {
+        let bolt = Arc::new(document.bolt());
+        Self { document, bolt }
+    }
+
+    pub fn document(&self) -> &BoltDocument {
+        &self.document
+    }
+
+    pub fn bolt(&self) -> &Bolt {
+        &self.bolt
+    }
+}
+
 /// The selected control point: its spline and index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PointRef {
@@ -71,17 +95,25 @@ pub struct Splines {
     /// The placement plane's distance from the eye along the view direction; `None`
     /// puts it through the selected point (or the selected spline's last point).
     depth: Option<f32>,
+    /// The strikes grown by DBM, which have no spline.
+    strikes: Vec<GrownStrike>,
     /// The channel and glow colours every bolt is drawn in.
     pub colors: BoltColors,
 }
 
 impl Splines {
-    /// The splines of `documents`, each with its bolt, drawn in `colors`.
-    pub fn new(documents: Vec<SplineDocument>, colors: BoltColors) -> anyhow::Result<Self> {
-        if documents.len() > MAX_SPLINES {
+    /// The splines of `documents`, each with its bolt, and the grown `strikes`, drawn
+    /// in `colors`.
+    pub fn new(
+        documents: Vec<SplineDocument>,
+        strikes: Vec<BoltDocument>,
+        colors: BoltColors,
+    ) -> anyhow::Result<Self> {
+        if documents.len() + strikes.len() > MAX_SPLINES {
             anyhow::bail!(
-                "{} splines; a storm may have at most {MAX_SPLINES}",
-                documents.len()
+                "{} splines and {} strikes; a storm may have at most {MAX_SPLINES} together",
+                documents.len(),
+                strikes.len()
             );
         }
         let items = documents
@@ -91,6 +123,7 @@ impl Splines {
             .collect::<anyhow::Result<_>>()?;
         let splines = Self {
             items,
+            strikes: strikes.into_iter().map(GrownStrike::new).collect(),
             colors,
             ..Self::default()
         };
@@ -117,6 +150,30 @@ impl Splines {
     /// Every spline's bolt, in order.
     pub fn bolts(&self) -> impl Iterator<Item = &Bolt> {
         self.items.iter().map(|s| s.bolt.as_ref())
+    }
+
+    /// The strikes grown by DBM.
+    pub fn strikes(&self) -> impl Iterator<Item = &GrownStrike> {
+        self.strikes.iter()
+    }
+
+    /// Every bolt drawn: the splines', then the grown strikes'.
+    pub fn all_bolts(&self) -> impl Iterator<Item = &Bolt> {
+        self.bolts()
+            .chain(self.strikes.iter().map(GrownStrike::bolt))
+    }
+
+    /// Adds a strike grown by DBM.
+    pub fn push_strike(&mut self, document: BoltDocument) -> anyhow::Result<()> {
+        if self.items.len() + self.strikes.len() >= MAX_SPLINES {
+            anyhow::bail!("a storm may have at most {MAX_SPLINES} splines and strikes");
+        }
+        self.strikes.push(GrownStrike::new(document));
+        if let Err(e) = self.check_segments() {
+            self.strikes.pop();
+            return Err(e);
+        }
+        Ok(())
     }
 
     /// The selected spline, if there is any.
@@ -248,8 +305,8 @@ impl Splines {
 
     /// Adds a spline (a strike's, or a new one) and selects it, with no point selected.
     pub fn push(&mut self, document: SplineDocument) -> anyhow::Result<()> {
-        if self.items.len() == MAX_SPLINES {
-            anyhow::bail!("a storm may have at most {MAX_SPLINES} splines");
+        if self.items.len() + self.strikes.len() >= MAX_SPLINES {
+            anyhow::bail!("a storm may have at most {MAX_SPLINES} splines and strikes");
         }
         self.items.push(EditedSpline::new(document)?);
         if let Err(e) = self.check_segments() {
@@ -364,7 +421,7 @@ impl Splines {
 
     /// Refuses bolts of more than `MAX_SEGMENTS` segments together.
     fn check_segments(&self) -> anyhow::Result<()> {
-        let total: usize = self.bolts().map(|b| b.segments.len()).sum();
+        let total: usize = self.all_bolts().map(|b| b.segments.len()).sum();
         if total > MAX_SEGMENTS {
             anyhow::bail!(
                 "the bolts would have {total} segments together; a storm's may have at most \
@@ -544,7 +601,7 @@ mod tests {
             "{pushed} bolts, {total} segments"
         );
         let many = vec![long(0); MAX_SPLINES + 1];
-        assert!(Splines::new(many, BoltColors::default()).is_err());
+        assert!(Splines::new(many, Vec::new(), BoltColors::default()).is_err());
     }
 
     #[test]

@@ -3,9 +3,15 @@
 //! ground below it, or to another cloud's surface (found by its field) for
 //! cloud-to-cloud lightning. The proposal is a few control points from start to end
 //! with a seeded lateral wander; it is then edited like any other spline.
+//!
+//! Or the strike is grown by the dielectric breakdown model (`lightning::dbm`) from
+//! the same start to the same target, around the other clouds as obstacles: a bolt,
+//! not a spline, kept as it grew.
 
 use clouds::Cloud;
 use glam::Vec3;
+use lightning::dbm::{self, DbmParams, Shape};
+use lightning::document::BoltDocument;
 use lightning::{SplineDocument, SplineModel};
 
 use crate::logic::random::SplitMix64;
@@ -27,6 +33,88 @@ const START_DEPTHS: [f32; 3] = [0.6, 0.3, 0.0];
 pub enum Target<'a> {
     Ground,
     Cloud(&'a Cloud),
+}
+
+/// How a strike is made.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum StrikeModel {
+    /// A spline from start to end, edited as any other
+    #[default]
+    Spline,
+    /// Grown by the dielectric breakdown model around the other clouds
+    Dbm,
+}
+
+/// The DBM strike's grid (cells along the box's longest side) and growth exponent:
+/// about a tenth of a second a strike on one core (docs/DBM.md).
+pub const DBM_GRID: u32 = 64;
+pub const DBM_ETA: f32 = 3.0;
+/// A DBM strike's main channel radius, as the splines' bolts have by default.
+const DBM_RADIUS: f32 = 0.05;
+
+/// A cloud's inside as the DBM's metaball field (the modified Wyvill profile): each
+/// ball keeps its support radius, and the threshold is where a lone ball's surface
+/// falls at its radius, scaled as the cloud's threshold is from its function's
+/// default. Merged balls' surfaces differ from the cloud's own function a little.
+pub fn dbm_field(cloud: &Cloud) -> dbm::Field {
+    let function = cloud.function;
+    let a = 1.0 / function.support(1.0);
+    let lone = (1.0 - a * a).powi(3);
+    dbm::Field {
+        balls: cloud
+            .balls
+            .iter()
+            .map(|b| (b.center, function.support(b.radius)))
+            .collect(),
+        threshold: lone * cloud.threshold() / function.default_threshold(),
+    }
+}
+
+/// A strike grown by DBM from inside `from` to `target`, around `obstacles` (the
+/// other clouds), seeded by `seed`: the bolt's document, model "dbm" with its
+/// parameters.
+pub fn grow(
+    from: &Cloud,
+    target: Target<'_>,
+    obstacles: &[&Cloud],
+    seed: u64,
+) -> anyhow::Result<BoltDocument> {
+    let mut rng = SplitMix64::new(seed ^ 0x5791_7E5E_ED00_0001);
+    let start = start_inside(from, &mut rng)?;
+    let target = match target {
+        Target::Ground => {
+            if start.y - GROUND_Y < 0.5 {
+                anyhow::bail!(
+                    "the cloud's inside is not above the ground (y = {GROUND_Y}): nothing to \
+                     strike down to"
+                );
+            }
+            Shape::Ground { y: GROUND_Y }
+        }
+        Target::Cloud(cloud) => {
+            surface_towards(cloud, start)?;
+            Shape::Field(dbm_field(cloud))
+        }
+    };
+    let params = DbmParams {
+        start: dbm::Start::Point(start),
+        target,
+        obstacles: obstacles
+            .iter()
+            .map(|c| Shape::Field(dbm_field(c)))
+            .collect(),
+        grid: DBM_GRID,
+        eta: DBM_ETA,
+        radius: DBM_RADIUS,
+        ..DbmParams::default()
+    };
+    let grown = dbm::dbm(&params, seed)?;
+    let params = serde_json::value::to_raw_value(&params)?;
+    Ok(BoltDocument::new(
+        &grown.bolt,
+        Some(("dbm", params)),
+        Some(seed),
+    ))
 }
 
 /// A strike's spline from inside `from` to `target`, seeded by `seed`.
@@ -191,6 +279,47 @@ mod tests {
             end.x > 5.0 && end.x < 8.0,
             "the near side of the target: {end}"
         );
+    }
+
+    #[test]
+    fn a_dbm_strike_grows_from_inside_to_the_ground_around_another_cloud() {
+        let from = cloud_at(0.0);
+        let field = dbm_field(&from);
+        for b in &from.balls {
+            // A lone ball's surface stays where it was.
+            let mut lone = from.clone();
+            lone.balls = vec![*b];
+            let f = dbm_field(&lone);
+            let at = b.center + Vec3::X * b.radius;
+            assert!((f.value(at) - f.threshold).abs() < 1e-4);
+        }
+        assert!(field.value(from.balls[0].center) > field.threshold);
+        let mut below = cloud_at(0.0);
+        for b in &mut below.balls {
+            b.center += Vec3::new(0.0, -2.6, 0.0);
+            b.radius *= 0.5;
+        }
+        let document = grow(&from, Target::Ground, &[&below], 2).unwrap();
+        let bolt = document.bolt();
+        assert_eq!(document.model.as_deref(), Some("dbm"));
+        let main = bolt.main_channel();
+        assert!(
+            from.field(main[0].start) > from.threshold(),
+            "starts inside"
+        );
+        assert!(
+            (main.last().unwrap().end.y - GROUND_Y).abs() < 1e-3,
+            "ends on the ground"
+        );
+        let obstacle = dbm_field(&below);
+        assert!(
+            bolt.segments
+                .iter()
+                .all(|s| obstacle.value(s.end) < obstacle.threshold),
+            "no segment enters the cloud in the way"
+        );
+        let again = grow(&from, Target::Ground, &[&below], 2).unwrap();
+        assert_eq!(again.bolt(), bolt, "seeded");
     }
 
     #[test]

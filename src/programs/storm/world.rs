@@ -115,6 +115,7 @@ impl World {
             clouds: self.editor.clouds().cloned().collect(),
             splines: splines.documents(),
             bolts: splines.bolts().cloned().collect(),
+            strikes: splines.strikes().map(|s| s.document().clone()).collect(),
             camera,
             colors: splines.colors,
         }
@@ -137,17 +138,20 @@ impl World {
         }
     }
 
-    /// Writes each spline's bolt into `dir` (made if missing) as `bolt-K.json`, the
-    /// `bolt` program's document. Returns the paths written.
+    /// Writes each spline's bolt, then each grown strike, into `dir` (made if
+    /// missing) as `bolt-K.json`, the `bolt` program's document. Returns the paths
+    /// written.
     pub fn export_bolts(&self, dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
         let splines = self.editor.splines();
-        splines
+        let documents = splines
             .iter()
+            .map(|s| super::document::bolt_document(s.document(), s.bolt()))
+            .chain(splines.strikes().map(|s| s.document().clone()));
+        documents
             .enumerate()
-            .map(|(k, s)| {
+            .map(|(k, document)| {
                 let path = dir.join(format!("bolt-{}.json", k + 1));
-                let document = super::document::bolt_document(s.document(), s.bolt());
                 let text = serde_json::to_string_pretty(&document)? + "\n";
                 crate::shell::files::write_bytes(&path, text.as_bytes())
                     .with_context(|| format!("exporting {}", path.display()))?;
@@ -156,9 +160,9 @@ impl World {
             .collect()
     }
 
-    /// The splines' bolts as the glow pass takes them.
+    /// The splines' and strikes' bolts as the glow pass takes them.
     pub fn trace_segments(&self) -> Vec<raytrace::TraceSegment> {
-        raytrace::segments_of(self.editor.splines().bolts(), None)
+        raytrace::segments_of(self.editor.splines().all_bolts(), None)
     }
 
     /// Points along the splines' main channels that light the scene, in the glow's
@@ -166,7 +170,7 @@ impl World {
     pub fn bolt_lights(&self) -> Vec<PointLight> {
         let splines = self.editor.splines();
         let main: Vec<&lightning::Segment> =
-            splines.bolts().flat_map(|b| b.main_channel()).collect();
+            splines.all_bolts().flat_map(|b| b.main_channel()).collect();
         let count = main.len().min(BOLT_LIGHTS);
         let color = splines.colors.glow * BOLT_LIGHT_POWER;
         (0..count)
@@ -266,7 +270,7 @@ impl World {
         for (k, mesher) in self.editor.meshers().iter().enumerate() {
             scene.cloud(&format!("cloud {}", k + 1), &mesher.mesh())?;
         }
-        let bolts = self.editor.splines().bolts().chain(&self.bolts);
+        let bolts = self.editor.splines().all_bolts().chain(&self.bolts);
         for (k, bolt) in bolts.enumerate() {
             scene.bolt(&format!("bolt {}", k + 1), bolt, style)?;
         }
