@@ -260,18 +260,8 @@ impl RasterPass {
                 &scene.spark_lights,
             )],
         )?;
-        let lines = if scene.lines.is_empty() {
-            None
-        } else {
-            self.lines.write(slot, &scene.lines)?;
-            self.lines.get(slot)
-        };
-        let overlay_lines = if scene.overlay_lines.is_empty() {
-            None
-        } else {
-            self.overlay_lines.write(slot, &scene.overlay_lines)?;
-            self.overlay_lines.get(slot)
-        };
+        let lines = write_lines(&mut self.lines, slot, &scene.lines)?;
+        let overlay_lines = write_lines(&mut self.overlay_lines, slot, &scene.overlay_lines)?;
         frame.begin_pass("raster")?;
         let recorder = frame.recorder;
         let view = frame.view;
@@ -302,36 +292,43 @@ impl RasterPass {
                 self.marker.draw(recorder)?;
             }
         }
-        if let Some((buffer, count)) = lines {
-            recorder.bind_graphics_pipeline(&self.line_pipeline);
-            recorder.push_constants(
-                &self.layout,
-                &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
-            )?;
-            recorder.bind_vertex_buffer(buffer)?;
-            recorder.draw(count as u32, 0)?;
+        if lines && let Some((buffer, count)) = self.lines.get(slot) {
+            self.draw_lines(recorder, &self.line_pipeline, Mat4::IDENTITY, buffer, count)?;
         }
         if view.axes {
-            recorder.bind_graphics_pipeline(&self.line_pipeline);
-            recorder.push_constants(
-                &self.layout,
-                &DrawPush::new(AXES_LIFT, &Material::emissive(Vec3::ONE)),
-            )?;
-            recorder.bind_vertex_buffer(&self.axes)?;
-            recorder.draw(self.axes_vertex_count, 0)?;
+            let count = self.axes_vertex_count as usize;
+            self.draw_lines(recorder, &self.line_pipeline, AXES_LIFT, &self.axes, count)?;
         }
-        if let Some((buffer, count)) = overlay_lines {
-            recorder.bind_graphics_pipeline(&self.overlay_pipeline);
-            recorder.push_constants(
-                &self.layout,
-                &DrawPush::new(Mat4::IDENTITY, &Material::emissive(Vec3::ONE)),
+        if overlay_lines && let Some((buffer, count)) = self.overlay_lines.get(slot) {
+            self.draw_lines(
+                recorder,
+                &self.overlay_pipeline,
+                Mat4::IDENTITY,
+                buffer,
+                count,
             )?;
-            recorder.bind_vertex_buffer(buffer)?;
-            recorder.draw(count as u32, 0)?;
         }
         recorder.end_rendering()?;
         frame.end_pass()?;
         Ok(())
+    }
+
+    /// Draws `count` line vertices of `buffer` with `pipeline`, moved by `transform`.
+    fn draw_lines(
+        &self,
+        recorder: &Recorder<'_>,
+        pipeline: &GraphicsPipeline,
+        transform: Mat4,
+        buffer: &Buffer,
+        count: usize,
+    ) -> gpu::Result<()> {
+        recorder.bind_graphics_pipeline(pipeline);
+        recorder.push_constants(
+            &self.layout,
+            &DrawPush::new(transform, &Material::emissive(Vec3::ONE)),
+        )?;
+        recorder.bind_vertex_buffer(buffer)?;
+        recorder.draw(count as u32, 0)
     }
 
     fn draw_objects(
@@ -352,6 +349,18 @@ impl RasterPass {
         }
         Ok(())
     }
+}
+
+/// Writes `lines` into `buffer`'s `slot`; whether there are any to draw.
+fn write_lines(
+    buffer: &mut FrameBuffer<LineVertex>,
+    slot: usize,
+    lines: &[LineVertex],
+) -> gpu::Result<bool> {
+    if !lines.is_empty() {
+        buffer.write(slot, lines)?;
+    }
+    Ok(!lines.is_empty())
 }
 
 // A line vertex's position and colour sit where a mesh vertex's position and normal
