@@ -156,10 +156,15 @@ interface! {
             GlowUniforms {
                 inverse_view_proj: mat4,
                 eye: vec4,
-                channel_color: vec4,
-                glow_color: vec4,
                 /// The width, height, tiles across and the segment count.
                 size: uvec4,
+            }
+            /// A bolt's colours: every segment of it is drawn in them.
+            BoltColors {
+                /// rgb: the channel's.
+                channel: vec4,
+                /// rgb: the glow's.
+                glow: vec4,
             }
         }
         bindings {
@@ -177,6 +182,10 @@ interface! {
             GLOW = 5: storage_image;
             /// The tiles of the bolt's span, one workgroup each.
             ACTIVE = 6: storage;
+            /// Each bolt's `BoltColors`.
+            PALETTE = 7: storage;
+            /// Each segment's bolt: its entry in the palette.
+            BOLT_OF = 8: storage;
         }
     }
     /// The raster scene's shaders (frame.glsl).

@@ -1,5 +1,6 @@
 // The paper's channel and glow of a spark, live: one ray per pixel through the raster
 // frame's camera, summed over the segments binned into the workgroup's 16 x 16 tile,
+// each in its bolt's colours,
 // stopped at the raster depth (a segment behind a surface adds nothing), written as
 // linear colour into a storage image that a full-screen pass adds to the frame. Only
 // the tiles of the bolt's span are dispatched, and those no segment reaches store black.
@@ -25,9 +26,12 @@ layout(set = 0, binding = GLOW_BINDING, rgba16f) uniform writeonly image2D glow_
 // The tiles of the bolt's span: one workgroup each (those no segment reaches store
 // black, so the image needs no clearing).
 layout(set = 0, binding = ACTIVE_BINDING) readonly buffer Active { uint active_tiles[]; };
+layout(set = 0, binding = PALETTE_BINDING) readonly buffer Palette { BoltColors palette[]; };
+layout(set = 0, binding = BOLT_OF_BINDING) readonly buffer BoltOf { uint bolt_of[]; };
 
 const uint STAGED = TILE * TILE;
 shared Segment staged[STAGED];
+shared uint staged_bolt[STAGED];
 
 vec3 world(vec2 ndc, float depth) {
     vec4 p = g.inverse_view_proj * vec4(ndc, depth, 1.0);
@@ -58,23 +62,26 @@ void main() {
             limit = length(world(ndc, depth) - o);
         }
     }
-    vec2 sum = vec2(0.0);
+    vec3 colour = vec3(0.0);
     for (uint base = begin; base < end; base += STAGED) {
         uint k = base + gl_LocalInvocationIndex;
         if (k < end) {
-            staged[gl_LocalInvocationIndex] = segments[indices[k]];
+            uint s = indices[k];
+            staged[gl_LocalInvocationIndex] = segments[s];
+            staged_bolt[gl_LocalInvocationIndex] = bolt_of[s];
         }
         barrier();
         uint n = min(STAGED, end - base);
         if (inside) {
             for (uint m = 0u; m < n; m++) {
-                sum += channel_glow(staged[m], o, d, limit);
+                vec2 cg = channel_glow(staged[m], o, d, limit);
+                BoltColors c = palette[staged_bolt[m]];
+                colour += c.channel.rgb * cg.x + c.glow.rgb * cg.y;
             }
         }
         barrier();
     }
     if (inside) {
-        vec3 colour = g.channel_color.rgb * sum.x + g.glow_color.rgb * sum.y;
         imageStore(glow_image, ivec2(pixel), vec4(colour, 1.0));
     }
 }

@@ -18,7 +18,7 @@ use crate::logic::light::PointLight;
 use crate::logic::material::palette;
 use crate::logic::random::SplitMix64;
 use crate::logic::scene::{ObjectId, Scene};
-use crate::render::spark_glow::{Glowed, SparkGlow};
+use crate::render::spark_glow::{GlowBolt, Glowed, SPARK_CHANNEL, SPARK_GLOW, SparkGlow};
 use crate::render::{Frame, GpuSetup, RasterPass};
 use crate::shell::{InputContext, Program, Stage};
 
@@ -421,7 +421,14 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
     fn record(&mut self, gpu: &mut SparkGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         gpu.raster.record(frame, &self.show.scene)?;
         if self.glow
-            && let Glowed::LeftOut(why) = gpu.glow.record(frame, &self.show.trace_segments())?
+            && let Glowed::LeftOut(why) = gpu.glow.record(
+                frame,
+                &[GlowBolt {
+                    segments: self.show.trace_segments(),
+                    channel: SPARK_CHANNEL,
+                    glow: SPARK_GLOW,
+                }],
+            )?
         {
             self.glow_left_out += 1;
             if self.glow_left_out == 1 {

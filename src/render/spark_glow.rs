@@ -1,6 +1,7 @@
-//! The paper's glow of a spark, live over the raster frame (G in ex5a to ex5c): after
-//! the raster pass, a compute pass reads the frame's depth and writes each pixel's
-//! channel and glow (only the segments binned into its tile, stopped at the depth)
+//! The paper's glow of a spark, live over the raster frame (G in ex5a to ex5c, and
+//! storm's bolts): after the raster pass, a compute pass reads the frame's depth and
+//! writes each pixel's channel and glow, each bolt in its own colours (only the
+//! segments binned into its tile, stopped at the depth)
 //! into a storage image, cleared first and computed only in the tiles a segment
 //! reaches; a full-screen pass then adds that image to the output. A frame whose
 //! lists one storage buffer of the device cannot hold is drawn without the glow.
@@ -18,10 +19,21 @@ use raytrace::{Camera, TraceSegment, bin};
 use super::frame::{Frame, GpuSetup};
 use super::interface::common::Segment;
 use super::interface::glow_composite;
-use super::interface::spark_glow::{BINDINGS, GlowUniforms, binding};
+use super::interface::spark_glow::{BINDINGS, BoltColors, GlowUniforms, binding};
 use super::shaders;
 
 const GLOW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+
+/// The colours ex5's sparks are drawn in.
+pub const SPARK_CHANNEL: Vec3 = Vec3::new(0.85, 0.9, 1.0);
+pub const SPARK_GLOW: Vec3 = Vec3::new(0.45, 0.5, 1.0);
+
+/// A bolt for the glow: its segments and the colours they are drawn in.
+pub struct GlowBolt {
+    pub segments: Vec<TraceSegment>,
+    pub channel: Vec3,
+    pub glow: Vec3,
+}
 
 /// What `SparkGlow::record` did with a frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,6 +51,8 @@ pub struct SparkGlow {
     offsets: FrameBuffer<u32>,
     indices: FrameBuffer<u32>,
     active: FrameBuffer<u32>,
+    palette: FrameBuffer<BoltColors>,
+    bolt_of: FrameBuffer<u32>,
     /// The compute pass, a descriptor set per frame in flight.
     pass: ComputePass,
     compute: ComputePipeline,
@@ -48,8 +62,6 @@ pub struct SparkGlow {
     sampler: Sampler,
     composite: GraphicsPipeline,
     composite_layout: PipelineLayout,
-    pub channel_color: Vec3,
-    pub glow_color: Vec3,
 }
 
 impl SparkGlow {
@@ -88,6 +100,8 @@ impl SparkGlow {
             offsets: FrameBuffer::new(device, "glow tile offsets", storage, 256),
             indices: FrameBuffer::new(device, "glow tile indices", storage, 256),
             active: FrameBuffer::new(device, "glow active tiles", storage, 256),
+            palette: FrameBuffer::new(device, "glow bolt colours", storage, 16),
+            bolt_of: FrameBuffer::new(device, "glow segments' bolts", storage, 256),
             pass,
             compute,
             composite_sets,
@@ -95,19 +109,29 @@ impl SparkGlow {
             sampler: Sampler::new(device, SamplerDesc::NEAREST_CLAMP)?,
             composite,
             composite_layout,
-            channel_color: Vec3::new(0.85, 0.9, 1.0),
-            glow_color: Vec3::new(0.45, 0.5, 1.0),
         })
     }
 
-    /// Records the glow of `segments` over the frame, after the raster pass (the
-    /// output in `ColorAttachment` use, the depth as the raster pass left it), as
-    /// passes "glow" and "composite"; or nothing, if its lists do not fit.
-    pub fn record(
-        &mut self,
-        frame: &mut Frame<'_>,
-        segments: &[TraceSegment],
-    ) -> anyhow::Result<Glowed> {
+    /// Records the glow of `bolts` over the frame, after the raster pass (the output
+    /// in `ColorAttachment` use, the depth as the raster pass left it), as passes
+    /// "glow" and "composite"; or nothing, if its lists do not fit.
+    pub fn record(&mut self, frame: &mut Frame<'_>, bolts: &[GlowBolt]) -> anyhow::Result<Glowed> {
+        let segments: Vec<TraceSegment> = bolts
+            .iter()
+            .flat_map(|b| b.segments.iter().copied())
+            .collect();
+        let bolt_of: Vec<u32> = (0u32..)
+            .zip(bolts)
+            .flat_map(|(k, b)| std::iter::repeat_n(k, b.segments.len()))
+            .collect();
+        let palette: Vec<BoltColors> = bolts
+            .iter()
+            .map(|b| BoltColors {
+                channel: b.channel.extend(0.0).to_array(),
+                glow: b.glow.extend(0.0).to_array(),
+            })
+            .collect();
+        let segments = &segments[..];
         let extent = frame.extent();
         if self
             .image
@@ -148,8 +172,6 @@ impl SparkGlow {
         let uniforms = GlowUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
-            channel_color: self.channel_color.extend(0.0).to_array(),
-            glow_color: self.glow_color.extend(0.0).to_array(),
             size: [
                 extent.width,
                 extent.height,
@@ -163,6 +185,8 @@ impl SparkGlow {
             self.offsets.check(tiles.offsets.len()),
             self.indices.check(tiles.indices.len()),
             self.active.check(active.len()),
+            self.palette.check(palette.len()),
+            self.bolt_of.check(bolt_of.len()),
         ];
         if let Some(too_large) = fits.into_iter().find_map(Result::err) {
             return Ok(Glowed::LeftOut(too_large.to_string()));
@@ -191,6 +215,14 @@ impl SparkGlow {
                 (
                     binding::ACTIVE,
                     Resource::Buffer(self.active.write(slot, &active)?),
+                ),
+                (
+                    binding::PALETTE,
+                    Resource::Buffer(self.palette.write(slot, &palette)?),
+                ),
+                (
+                    binding::BOLT_OF,
+                    Resource::Buffer(self.bolt_of.write(slot, &bolt_of)?),
                 ),
                 (
                     binding::DEPTH,

@@ -6,7 +6,7 @@ use crate::support;
 use frankenlab::logic::camera::Projection;
 use frankenlab::logic::detail::Detail;
 use frankenlab::programs::sparks::{self, Ex5a, Ex5b, Ex5c, OnOff, SparkKind, SparkShow};
-use frankenlab::render::spark_glow::Glowed;
+use frankenlab::render::spark_glow::{GlowBolt, Glowed};
 use frankenlab::render::{Frame, GpuSetup};
 use frankenlab::shell::{Program, Stage};
 use glam::{Vec3, Vec4Swizzles};
@@ -283,7 +283,12 @@ impl Program for CrowdedGlow {
         gpu.raster.record(frame, &self.0.show.scene)?;
         let eye = frame.camera.eye;
         let segment = raytrace::TraceSegment::new(eye + Vec3::X * 0.01, eye - Vec3::X * 0.01, 0.01);
-        let glowed = gpu.glow.record(frame, &vec![segment; CROWD])?;
+        let crowd = GlowBolt {
+            segments: vec![segment; CROWD],
+            channel: Vec3::ONE,
+            glow: Vec3::ONE,
+        };
+        let glowed = gpu.glow.record(frame, &[crowd])?;
         let Glowed::LeftOut(why) = glowed else {
             panic!("a glow list of {CROWD} segments in every tile was drawn");
         };

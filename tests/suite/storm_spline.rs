@@ -405,6 +405,63 @@ fn dbm_strikes_grow_from_the_cloud_and_are_kept_in_the_storm_file() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Each spline's bolt is drawn in its own colours: a red one left of the cloud and a
+/// green one right of it (the cloud mode, with no handles over them).
+#[test]
+fn each_spline_has_its_own_colours() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("spline-colours");
+    let spline = |x: f32, name: &str, rgb: [f32; 3]| {
+        let path = dir.join(name);
+        let text = format!(
+            r#"{{"order": 2, "resolution": 8, "control": [[{x}, 2, 0], [{x}, -3, 0]],
+                 "colors": {{"channel": {rgb:?}, "glow": {rgb:?}}}}}"#
+        );
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let (red, green) = (
+        spline(-4.0, "red.json", [1.0, 0.0, 0.0]),
+        spline(4.0, "green.json", [0.0, 1.0, 0.0]),
+    );
+    let out = storm(&[
+        "--headless",
+        "--spline",
+        arg(&red),
+        "--spline",
+        arg(&green),
+        "--size",
+        "320x180",
+        "--out",
+        arg(&dir),
+    ]);
+    support::bin::assert_success(&out);
+    let image = frame(&dir, 0);
+    let count = |half: std::ops::Range<u32>, hue: fn(&image::Rgba<u8>) -> bool| {
+        image
+            .enumerate_pixels()
+            .filter(|(x, _, p)| half.contains(x) && hue(p))
+            .count()
+    };
+    let reddish = |p: &image::Rgba<u8>| i32::from(p[0]) > i32::from(p[1]) + 60;
+    let greenish = |p: &image::Rgba<u8>| i32::from(p[1]) > i32::from(p[0]) + 60 && p[1] > 200;
+    // The outer thirds: the axes and the cloud (lit by both) are in the middle.
+    let (left, right) = (0..110, 210..320);
+    assert!(
+        count(left.clone(), reddish) > 20,
+        "the red bolt on the left"
+    );
+    assert!(
+        count(right.clone(), greenish) > 20,
+        "the green bolt on the right"
+    );
+    assert_eq!(count(left, greenish), 0, "no green on the left");
+    assert_eq!(count(right, reddish), 0, "no red on the right");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn bad_splines_storms_and_strikes_are_refused_and_nothing_is_written() {
     let dir = support::temp_dir("spline-bad");

@@ -47,6 +47,8 @@ pub enum LightningError {
     BranchRangeOrder { min: usize, max: usize },
     #[error("the bolt came out with a non-finite coordinate (parameters too extreme)")]
     NonFiniteGeometry,
+    #[error("a colour component must be a number from 0 to {max}, got {value}")]
+    Color { max: f32, value: f32 },
     #[error("{what} is outside the grid's box")]
     DbmOutside { what: &'static str },
     #[error("{0}")]

@@ -1,7 +1,8 @@
 //! A spline bolt as storm's files hold it: the B-spline (order, resolution, control
 //! points), the seed and the model's parameters, from which the bolt is regenerated
-//! exactly. `order`, `resolution` and `control` are required; `seed` defaults to 0 and
-//! every parameter to [`SplineModel::default`]:
+//! exactly. `order`, `resolution` and `control` are required; `seed` defaults to 0,
+//! every parameter to [`SplineModel::default`], and `colors` (how the bolt is drawn,
+//! `{"channel": [r, g, b], "glow": [r, g, b]}`) to the program's:
 //!
 //! ```json
 //! {"order": 3, "resolution": 64, "control": [[0, 3, 0], [0.5, 1.5, 0.2], [0, 0, 0]],
@@ -60,6 +61,17 @@ impl Default for SplineModel {
     }
 }
 
+/// The brightest colour component a spline may give.
+pub const MAX_COLOR: f32 = 100.0;
+
+/// The colours a spline's bolt is drawn in, linear RGB: the channel's and the glow's.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SplineColors {
+    pub channel: Vec3,
+    pub glow: Vec3,
+}
+
 /// One spline of a storm file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -72,6 +84,9 @@ pub struct SplineDocument {
     pub seed: u64,
     #[serde(default)]
     pub params: SplineModel,
+    /// How its bolt is drawn; `None` takes the program's colours.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub colors: Option<SplineColors>,
 }
 
 impl SplineDocument {
@@ -110,6 +125,16 @@ impl SplineDocument {
                 max: MAX_CONTROL_POINTS,
                 value: self.control.len(),
             });
+        }
+        if let Some(c) = self.colors {
+            for value in c.channel.to_array().into_iter().chain(c.glow.to_array()) {
+                if !(0.0..=MAX_COLOR).contains(&value) {
+                    return Err(LightningError::Color {
+                        max: MAX_COLOR,
+                        value,
+                    });
+                }
+            }
         }
         self.params().validate()
     }
@@ -189,6 +214,8 @@ mod tests {
                 .contains("unknown field `angle`")
         );
         assert!(refused("not json").starts_with("not a spline"));
+        let dark = r#"{"order": 2, "resolution": 8, "control": [[0,0,0],[1,1,1]], "colors": {"channel": [1, 1, 1], "glow": [0, -1, 0]}}"#;
+        assert!(refused(dark).contains("colour component"));
         let nan = r#"{"order": 3, "resolution": 8, "control": [[0,0,0],[1,1,1],[2,0,0]], "params": {"radius": -1}}"#;
         assert!(refused(nan).contains("radius"));
     }

@@ -13,9 +13,8 @@
 //! cut out of it). The bolts are exactly what the splines and their seeds generate:
 //! loading regenerates each and refuses a file whose bolt differs. `strikes` are
 //! bolts grown by DBM (`bolt` documents, model "dbm"), kept as they are. `clouds` is
-//! required; `splines`, `bolts` (regenerated when left out), `strikes`, `camera` and
-//! `colors` (`{"channel": [r, g, b], "glow": [r, g, b]}`, every bolt's) may be left
-//! out. Unknown fields are refused.
+//! required; `splines`, `bolts` (regenerated when left out), `strikes` and `camera`
+//! may be left out. Unknown fields are refused.
 
 use clouds::Cloud;
 use glam::Vec3;
@@ -62,39 +61,6 @@ impl CameraDocument {
     }
 }
 
-/// The colours every bolt of a storm is drawn in: the channel's and the glow's,
-/// linear RGB (the raytrace pass's defaults when a file gives none).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BoltColors {
-    pub channel: Vec3,
-    pub glow: Vec3,
-}
-
-impl Default for BoltColors {
-    fn default() -> Self {
-        Self {
-            channel: raytrace::CHANNEL_COLOR,
-            glow: raytrace::GLOW_COLOR,
-        }
-    }
-}
-
-/// The brightest colour component a file may give.
-pub const MAX_COLOR: f32 = 100.0;
-
-impl BoltColors {
-    fn check(&self) -> anyhow::Result<()> {
-        let fine =
-            |v: Vec3| v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= MAX_COLOR;
-        anyhow::ensure!(
-            fine(self.channel) && fine(self.glow),
-            "colors: every component must be a number from 0 to {MAX_COLOR}"
-        );
-        Ok(())
-    }
-}
-
 /// A storm, as its file holds it (checked).
 #[derive(Clone, Debug, PartialEq)]
 pub struct StormDocument {
@@ -105,7 +71,6 @@ pub struct StormDocument {
     /// The strikes grown by DBM, bolt documents kept as they are.
     pub strikes: Vec<BoltDocument>,
     pub camera: Option<CameraDocument>,
-    pub colors: BoltColors,
 }
 
 #[derive(Deserialize)]
@@ -120,8 +85,6 @@ struct FileIn {
     strikes: Vec<Box<RawValue>>,
     #[serde(default)]
     camera: Option<CameraDocument>,
-    #[serde(default)]
-    colors: BoltColors,
 }
 
 #[derive(Serialize)]
@@ -133,7 +96,6 @@ struct FileOut<'a> {
     strikes: &'a [BoltDocument],
     #[serde(skip_serializing_if = "Option::is_none")]
     camera: Option<CameraDocument>,
-    colors: BoltColors,
 }
 
 impl StormDocument {
@@ -192,16 +154,12 @@ impl StormDocument {
         if let Some(camera) = &raw.camera {
             camera.check().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         }
-        raw.colors
-            .check()
-            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         Ok(Self {
             clouds,
             splines: raw.splines,
             bolts,
             strikes,
             camera: raw.camera,
-            colors: raw.colors,
         })
     }
 
@@ -219,7 +177,6 @@ impl StormDocument {
             bolts,
             strikes: &self.strikes,
             camera: self.camera,
-            colors: self.colors,
         };
         let mut text = serde_json::to_string_pretty(&out).expect("a storm always serialises");
         text.push('\n');
@@ -255,7 +212,6 @@ mod tests {
                 eye: Vec3::new(1.0, 2.0, 9.0),
                 target: Vec3::new(0.0, -1.0, 0.0),
             }),
-            colors: BoltColors::default(),
         }
     }
 
@@ -301,8 +257,11 @@ mod tests {
         assert!(m.contains("camera"), "{m}");
         let m = refused(&|v| v["clouds"][0]["balls"][0]["radius"] = (-1).into());
         assert!(m.contains("clouds[0]"), "{m}");
-        let m = refused(&|v| v["colors"]["glow"] = serde_json::json!([0, -1, 0]));
-        assert!(m.contains("colors"), "{m}");
+        let m = refused(&|v| {
+            v["splines"][0]["colors"] =
+                serde_json::json!({"channel": [1, 1, 1], "glow": [0, 200, 0]})
+        });
+        assert!(m.contains("splines[0]: a colour component"), "{m}");
         let m = refused(&|v| v["strikes"][0]["segments"][0]["radius"] = (-1).into());
         assert!(m.contains("strikes[0]"), "{m}");
         let m = refused(&|v| v["bolts"] = serde_json::json!([]));

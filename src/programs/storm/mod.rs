@@ -33,7 +33,7 @@ pub use job::{Job, MAX_QUEUED, Pending};
 pub use spline_mode::SplineMode;
 pub use world::World;
 
-use document::{BoltColors, CameraDocument};
+use document::CameraDocument;
 use splines::Splines;
 use strike::StrikeModel;
 
@@ -348,7 +348,7 @@ fn shared(command: Shared, world: &mut World, context: &InputContext) -> Action 
                         storm.splines.len(),
                         path.display()
                     );
-                    let splines = Splines::new(storm.splines, storm.strikes, storm.colors)?;
+                    let splines = Splines::new(storm.splines, storm.strikes)?;
                     Ok((e.replaced(&storm.clouds, splines, p)?, Some(said)))
                 },
             ))
@@ -503,11 +503,8 @@ impl Program for Storm {
         for path in &flags.splines {
             documents.push(world::load_spline(path)?);
         }
-        let colors = storm
-            .as_ref()
-            .map_or_else(BoltColors::default, |s| s.colors);
         let strikes = storm.as_ref().map_or_else(Vec::new, |s| s.strikes.clone());
-        let splines = Splines::new(documents, strikes, colors)?;
+        let splines = Splines::new(documents, strikes)?;
         if flags.strike == Some(StrikeTo::Cloud) && clouds.len() < 2 {
             anyhow::bail!(
                 "--strike cloud strikes from the first cloud to the second: give two clouds \
@@ -761,14 +758,11 @@ impl Program for Storm {
 
     fn record(&mut self, gpu: &mut StormGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         gpu.raster.record(frame, &self.world.scene)?;
-        let segments = self.world.trace_segments();
-        if segments.is_empty() {
+        let bolts = self.world.glow_bolts();
+        if bolts.is_empty() {
             return Ok(());
         }
-        let colors = self.world.editor.splines().colors;
-        gpu.glow.channel_color = colors.channel;
-        gpu.glow.glow_color = colors.glow;
-        if let Glowed::LeftOut(why) = gpu.glow.record(frame, &segments)? {
+        if let Glowed::LeftOut(why) = gpu.glow.record(frame, &bolts)? {
             self.glow_left_out += 1;
             if self.glow_left_out == 1 {
                 note(format_args!(

@@ -12,7 +12,6 @@ use clouds::Cloud;
 use glam::{Vec2, Vec3};
 use lightning::SplineModel;
 
-use super::document::BoltColors;
 use super::editor::Editor;
 use super::job::Job;
 use super::splines::{PICK_ANGLE, Splines, angle, on_plane};
@@ -21,6 +20,7 @@ use super::world::World;
 use super::{Action, Pointer};
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::shell::InputContext;
+use lightning::spline_document::SplineColors;
 
 /// How far a pixel of vertical Shift + drag moves a point along the view axis, as a
 /// share of its distance from the eye.
@@ -62,7 +62,7 @@ pub enum Command {
         seed: u64,
         params: SplineModel,
     },
-    /// The panel's channel and glow colours (every bolt's).
+    /// The panel's channel and glow colours for the selected spline's bolt.
     Colors {
         channel: Vec3,
         glow: Vec3,
@@ -287,10 +287,9 @@ impl SplineMode {
                 s.set_resolution(resolution)?;
                 s.set_model(seed, params)
             }),
-            Command::Colors { channel, glow } => {
-                editor.splines_mut().colors = BoltColors { channel, glow };
-                Ok(())
-            }
+            Command::Colors { channel, glow } => editor
+                .splines_mut()
+                .set_colors(SplineColors { channel, glow }),
             Command::Nothing => Ok(()),
         };
         Action::Edited(result)
@@ -419,7 +418,7 @@ impl SplineMode {
                         );
                         ui.end_row();
                     });
-                    changed = colors(ui, splines.colors);
+                    changed = colors(ui, spline.colors());
                 });
             if edited {
                 changed = Some(Command::Set {
@@ -440,7 +439,7 @@ impl SplineMode {
 }
 
 /// The channel and glow colour buttons; the command of a change.
-fn colors(ui: &mut egui::Ui, now: BoltColors) -> Option<Command> {
+fn colors(ui: &mut egui::Ui, now: SplineColors) -> Option<Command> {
     let (mut channel, mut glow) = (now.channel.to_array(), now.glow.to_array());
     let recolored = ui
         .horizontal(|ui| {

@@ -12,10 +12,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use lightning::document::BoltDocument;
-use lightning::spline_document::{MAX_ORDER, SPLINE_BUDGET};
+use lightning::spline_document::{MAX_ORDER, SPLINE_BUDGET, SplineColors};
 use lightning::{Bolt, SplineDocument, SplineModel};
-
-use super::document::BoltColors;
 
 /// How far from the cursor's ray a control point may be to be picked, in radians.
 pub const PICK_ANGLE: f32 = 0.035;
@@ -31,6 +29,13 @@ pub const MAX_SPLINES: usize = 256;
 pub const MAX_SEGMENTS: usize = 200_000;
 /// A new spline's length: it starts as a short vertical stroke, top down.
 const NEW_LENGTH: f32 = 2.0;
+
+/// The colours of a bolt whose spline gives none, and of the grown strikes: the
+/// raytrace pass's.
+pub const DEFAULT_COLORS: SplineColors = SplineColors {
+    channel: raytrace::CHANNEL_COLOR,
+    glow: raytrace::GLOW_COLOR,
+};
 
 /// A spline and the bolt it generates. The bolt is shared between copies (the undo
 /// history's), so a step costs the documents, not the bolts: one bolt of up to the
@@ -54,6 +59,11 @@ impl EditedSpline {
 
     pub fn bolt(&self) -> &Bolt {
         &self.bolt
+    }
+
+    /// The colours its bolt is drawn in.
+    pub fn colors(&self) -> SplineColors {
+        self.document.colors.unwrap_or(DEFAULT_COLORS)
     }
 }
 
@@ -95,20 +105,13 @@ pub struct Splines {
     /// The placement plane's distance from the eye along the view direction; `None`
     /// puts it through the selected point (or the selected spline's last point).
     depth: Option<f32>,
-    /// The strikes grown by DBM, which have no spline.
+    /// The strikes grown by DBM, which have no spline (drawn in `DEFAULT_COLORS`).
     strikes: Vec<GrownStrike>,
-    /// The channel and glow colours every bolt is drawn in.
-    pub colors: BoltColors,
 }
 
 impl Splines {
-    /// The splines of `documents`, each with its bolt, and the grown `strikes`, drawn
-    /// in `colors`.
-    pub fn new(
-        documents: Vec<SplineDocument>,
-        strikes: Vec<BoltDocument>,
-        colors: BoltColors,
-    ) -> anyhow::Result<Self> {
+    /// The splines of `documents`, each with its bolt, and the grown `strikes`.
+    pub fn new(documents: Vec<SplineDocument>, strikes: Vec<BoltDocument>) -> anyhow::Result<Self> {
         if documents.len() + strikes.len() > MAX_SPLINES {
             anyhow::bail!(
                 "{} splines and {} strikes; a storm may have at most {MAX_SPLINES} together",
@@ -124,7 +127,6 @@ impl Splines {
         let splines = Self {
             items,
             strikes: strikes.into_iter().map(GrownStrike::new).collect(),
-            colors,
             ..Self::default()
         };
         splines.check_segments()?;
@@ -159,8 +161,13 @@ impl Splines {
 
     /// Every bolt drawn: the splines', then the grown strikes'.
     pub fn all_bolts(&self) -> impl Iterator<Item = &Bolt> {
-        self.bolts()
-            .chain(self.strikes.iter().map(GrownStrike::bolt))
+        self.colored_bolts().map(|(bolt, _)| bolt)
+    }
+
+    /// Every bolt drawn, with the colours it is drawn in.
+    pub fn colored_bolts(&self) -> impl Iterator<Item = (&Bolt, SplineColors)> {
+        let splines = self.items.iter().map(|s| (s.bolt(), s.colors()));
+        splines.chain(self.strikes.iter().map(|s| (s.bolt(), DEFAULT_COLORS)))
     }
 
     /// Adds a strike grown by DBM.
@@ -295,6 +302,7 @@ impl Splines {
             control,
             seed,
             params: SplineModel::default(),
+            colors: None,
         })?;
         self.point = Some(0);
         Ok(PointRef {
@@ -390,6 +398,12 @@ impl Splines {
             anyhow::bail!("the resolution stays between 2 and {SPLINE_BUDGET}");
         }
         self.edit(s, |d| d.resolution = resolution)
+    }
+
+    /// Sets the colours the selected spline's bolt is drawn in.
+    pub fn set_colors(&mut self, colors: SplineColors) -> anyhow::Result<()> {
+        let s = self.require()?;
+        self.edit(s, |d| d.colors = Some(colors))
     }
 
     /// Sets the selected spline's seed and model parameters.
@@ -589,6 +603,7 @@ mod tests {
                 branch_prob: 0.0,
                 ..SplineModel::default()
             },
+            colors: None,
         };
         let mut s = Splines::default();
         let mut pushed = 0;
@@ -601,7 +616,7 @@ mod tests {
             "{pushed} bolts, {total} segments"
         );
         let many = vec![long(0); MAX_SPLINES + 1];
-        assert!(Splines::new(many, Vec::new(), BoltColors::default()).is_err());
+        assert!(Splines::new(many, Vec::new()).is_err());
     }
 
     #[test]

@@ -157,6 +157,7 @@ pub fn propose(from: &Cloud, target: Target<'_>, seed: u64) -> anyhow::Result<Sp
         control,
         seed,
         params: SplineModel::default(),
+        colors: None,
     })
 }
 

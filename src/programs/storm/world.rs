@@ -15,6 +15,7 @@ use crate::logic::camera::CameraView;
 use crate::logic::light::PointLight;
 use crate::logic::material::Material;
 use crate::logic::scene::{MeshId, Scene};
+use crate::render::spark_glow::GlowBolt;
 
 const CLOUD_WHITE: Material = Material::new(
     Vec3::new(0.3, 0.31, 0.34),
@@ -117,7 +118,6 @@ impl World {
             bolts: splines.bolts().cloned().collect(),
             strikes: splines.strikes().map(|s| s.document().clone()).collect(),
             camera,
-            colors: splines.colors,
         }
     }
 
@@ -160,25 +160,37 @@ impl World {
             .collect()
     }
 
-    /// The splines' and strikes' bolts as the glow pass takes them.
-    pub fn trace_segments(&self) -> Vec<raytrace::TraceSegment> {
-        raytrace::segments_of(self.editor.splines().all_bolts(), None)
+    /// The splines' and strikes' bolts as the glow pass takes them, each in its
+    /// colours.
+    pub fn glow_bolts(&self) -> Vec<GlowBolt> {
+        self.editor
+            .splines()
+            .colored_bolts()
+            .map(|(bolt, colors)| GlowBolt {
+                segments: raytrace::segments_of([bolt], None),
+                channel: colors.channel,
+                glow: colors.glow,
+            })
+            .collect()
     }
 
-    /// Points along the splines' main channels that light the scene, in the glow's
-    /// colour: `BOLT_LIGHTS` at most, spread evenly over every main channel.
+    /// Points along the bolts' main channels that light the scene, each in its
+    /// bolt's glow colour: `BOLT_LIGHTS` at most, spread evenly over every main
+    /// channel.
     pub fn bolt_lights(&self) -> Vec<PointLight> {
-        let splines = self.editor.splines();
-        let main: Vec<&lightning::Segment> =
-            splines.all_bolts().flat_map(|b| b.main_channel()).collect();
+        let main: Vec<(&lightning::Segment, Vec3)> = self
+            .editor
+            .splines()
+            .colored_bolts()
+            .flat_map(|(b, colors)| b.main_channel().iter().map(move |s| (s, colors.glow)))
+            .collect();
         let count = main.len().min(BOLT_LIGHTS);
-        let color = splines.colors.glow * BOLT_LIGHT_POWER;
         (0..count)
             .map(|k| {
-                let s = main[(2 * k + 1) * main.len() / (2 * count)];
+                let (s, glow) = main[(2 * k + 1) * main.len() / (2 * count)];
                 PointLight {
                     position: (s.start + s.end) * 0.5,
-                    color,
+                    color: glow * BOLT_LIGHT_POWER,
                 }
             })
             .collect()
