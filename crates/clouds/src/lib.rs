@@ -6,7 +6,9 @@
 //! bounds ([`Mesher`]), with vertices shared between cells, normals from central
 //! differences, and re-meshing of only the chunks a change touches; growth rounds
 //! that put smaller balls on a random share of the mesh's triangles ([`grow`]);
-//! clouds as JSON ([`Cloud`]) and meshes as OBJ.
+//! clouds as JSON ([`Cloud`]) and meshes as OBJ; and the clouds as a participating
+//! medium ([`volume`]: density, transmittance and in-scattering by a ray march, the
+//! CPU reference of a volumetric render, with [`noise`]'s Perlin-Worley erosion).
 //!
 //! ```
 //! use clouds::{Cloud, Metaball, Mesher};
@@ -21,8 +23,10 @@ mod field;
 mod growth;
 mod mesh;
 mod mesher;
+pub mod noise;
 mod progress;
 mod tables;
+pub mod volume;
 
 pub use cloud::{Cloud, CloudError, MAX_BALLS, MAX_FILE_BYTES, MAX_GRID, MAX_POINTS, Metaball};
 pub use field::FieldFunction;
