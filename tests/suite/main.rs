@@ -21,3 +21,4 @@ mod shell;
 mod spark_render;
 mod storm;
 mod storm_spline;
+mod volume_reference;

@@ -65,21 +65,21 @@ pub struct VolumeParams {
 impl Default for VolumeParams {
     fn default() -> Self {
         Self {
-            edge: 0.6,
-            scattering: 6.0,
-            absorption: 0.2,
+            edge: 0.8,
+            scattering: 2.5,
+            absorption: 0.05,
             g_forward: 0.6,
             g_back: -0.3,
             forward_share: 0.7,
             sun_direction: Vec3::new(0.4, 0.8, 0.3).normalize(),
-            sun: Vec3::splat(3.0),
-            sky: Vec3::new(0.35, 0.45, 0.65),
-            octaves: 3,
-            octave_extinction: 0.5,
-            octave_scattering: 0.5,
+            sun: Vec3::splat(8.0),
+            sky: Vec3::new(1.2, 1.5, 2.2),
+            octaves: 4,
+            octave_extinction: 0.3,
+            octave_scattering: 0.7,
             octave_phase: 0.5,
-            erosion: 0.35,
-            noise_frequency: 1.5,
+            erosion: 0.7,
+            noise_frequency: 2.0,
             seed: 0,
             steps: 96,
             shadow_steps: 12,
@@ -349,6 +349,7 @@ mod tests {
         let clouds = [ball(FieldFunction::ModifiedWyvill, 4.0)];
         let params = VolumeParams {
             erosion: 0.0,
+            edge: 0.5,
             ..VolumeParams::default()
         };
         let volume = Volume::new(&clouds, params);
@@ -384,6 +385,7 @@ mod tests {
         let params = VolumeParams {
             sun: Vec3::ZERO,
             sky: Vec3::ZERO,
+            erosion: 0.0,
             ..VolumeParams::default()
         };
         let volume = Volume::new(&clouds, params);
