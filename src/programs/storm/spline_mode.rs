@@ -521,6 +521,145 @@ fn world_size(editor: &Editor) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::logic::camera::{CameraRig, CameraView, SphericalCamera};
+    use crate::logic::scene::Scene;
+    use crate::shell::program::Modifiers;
+
+    const SIZE: (u32, u32) = (640, 360);
+
+    /// A world of the default cumulus and one spline with its top point selected, seen
+    /// by the default camera.
+    fn world() -> (World, InputContext) {
+        let camera = SphericalCamera::new(0.3, 0.25, 10.0);
+        let mut editor = Editor::new(&[super::super::default_cloud(0)], 1).unwrap();
+        editor
+            .splines_mut()
+            .start(Vec3::new(-3.0, 1.0, 0.0), 2)
+            .unwrap();
+        let world = World::new(
+            Scene::new(camera),
+            editor,
+            Vec::new(),
+            "unused.json".into(),
+            super::super::Mode::Spline,
+        );
+        let context = InputContext {
+            camera: CameraView::of(&CameraRig::new(camera), SIZE.0, SIZE.1),
+            width: SIZE.0,
+            height: SIZE.1,
+            modifiers: Modifiers::default(),
+        };
+        (world, context)
+    }
+
+    /// Where `p` is on the output, in pixels.
+    fn pixel(context: &InputContext, p: Vec3) -> Vec2 {
+        let ndc = context.camera.view_proj().project_point3(p);
+        Vec2::new(
+            (ndc.x + 1.0) * 0.5 * SIZE.0 as f32,
+            (ndc.y + 1.0) * 0.5 * SIZE.1 as f32,
+        )
+    }
+
+    /// Reads `event` as the mode would and carries its command out.
+    fn send(
+        mode: &mut SplineMode,
+        world: &mut World,
+        pointer: &mut Pointer,
+        context: &InputContext,
+        event: InputEvent,
+    ) -> Option<Command> {
+        if let InputEvent::MouseMove { x, y } = event {
+            pointer.cursor = Vec2::new(x, y);
+        }
+        let command = mode.command(world, &event, pointer, context)?;
+        let Action::Edited(result) = mode.apply(command, world, pointer, context) else {
+            panic!("{command:?} started a job");
+        };
+        result.unwrap();
+        Some(command)
+    }
+
+    #[test]
+    fn a_drag_on_the_selected_point_moves_it_in_the_view_plane_and_with_shift_in_depth() {
+        let (mut world, mut context) = world();
+        let mut mode = SplineMode::default();
+        let mut pointer = Pointer::default();
+        let forward = context.camera.forward();
+        let depth = |w: &World| {
+            (w.editor.splines().point_position().unwrap() - context.camera.eye).dot(forward)
+        };
+        let start = world.editor.splines().point_position().unwrap();
+        let at = pixel(&context, start);
+        let (before, steps) = (depth(&world), world.editor.undo_len());
+        let press = InputEvent::Button {
+            button: MouseButton::Left,
+            pressed: true,
+        };
+        let release = InputEvent::Button {
+            button: MouseButton::Left,
+            pressed: false,
+        };
+        let moved = |x: f32, y: f32| InputEvent::MouseMove { x, y };
+
+        // Away from the point a press is the camera's.
+        pointer.cursor = at + Vec2::new(100.0, 0.0);
+        assert_eq!(mode.command(&world, &press, &pointer, &context), None);
+        pointer.cursor = at;
+        assert_eq!(
+            send(&mut mode, &mut world, &mut pointer, &context, press),
+            Some(Command::Grab)
+        );
+        let dragged = send(
+            &mut mode,
+            &mut world,
+            &mut pointer,
+            &context,
+            moved(at.x + 40.0, at.y),
+        );
+        assert_eq!(dragged, Some(Command::Drag { depth: false }));
+        let now = world.editor.splines().point_position().unwrap();
+        assert!((depth(&world) - before).abs() < 1e-3, "in the view plane");
+        assert!(
+            pixel(&context, now).abs_diff_eq(at + Vec2::new(40.0, 0.0), 0.05),
+            "under the cursor"
+        );
+
+        context.modifiers.shift = true;
+        let deeper = send(
+            &mut mode,
+            &mut world,
+            &mut pointer,
+            &context,
+            moved(at.x + 40.0, at.y - 50.0),
+        );
+        assert_eq!(deeper, Some(Command::Drag { depth: true }));
+        let expected = before * (1.0 + 50.0 * DEPTH_PER_PIXEL);
+        assert!(
+            (depth(&world) - expected).abs() < 1e-3,
+            "{} against {expected}",
+            depth(&world)
+        );
+        assert_eq!(
+            send(&mut mode, &mut world, &mut pointer, &context, release),
+            Some(Command::Release)
+        );
+        assert_eq!(
+            world.editor.undo_len(),
+            steps + 1,
+            "the whole drag is one edit"
+        );
+        let (undone, _) = world
+            .editor
+            .clone()
+            .undone(&clouds::Progress::new())
+            .unwrap();
+        assert_eq!(
+            undone.splines().point_position(),
+            Some(start),
+            "undo puts it back"
+        );
+    }
 
     #[test]
     fn the_target_cycles_through_the_ground_and_the_other_clouds() {
