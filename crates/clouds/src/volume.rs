@@ -22,6 +22,7 @@
 //!   within the first step.
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::Cloud;
 use crate::noise::{DetailNoise, remap};
@@ -103,6 +104,28 @@ pub struct Radiance {
     pub transmittance: f32,
 }
 
+/// The most voxels along a baked volume's longest side.
+pub const MAX_BAKE: u32 = 256;
+
+/// The medium sampled on a grid for a GPU march: the density at each voxel's centre
+/// and the optical depth from there to the sun, x fastest, then y, then z.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Baked {
+    pub lo: Vec3,
+    pub hi: Vec3,
+    pub dims: [u32; 3],
+    pub density: Vec<f32>,
+    pub sun_depth: Vec<f32>,
+}
+
+impl Baked {
+    /// The voxel `[x, y, z]`'s centre.
+    pub fn centre(&self, v: [u32; 3]) -> Vec3 {
+        let size = (self.hi - self.lo) / Vec3::new(self.dims[0] as f32, self.dims[1] as f32, self.dims[2] as f32);
+        self.lo + (Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) + 0.5) * size
+    }
+}
+
 /// The clouds as a medium.
 pub struct Volume<'a> {
     clouds: &'a [Cloud],
@@ -165,6 +188,68 @@ impl<'a> Volume<'a> {
             lo,
             hi,
         }
+    }
+
+    /// The box the clouds' balls reach, empty (low above high) with no balls.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        (self.lo, self.hi)
+    }
+
+    /// The medium baked on a grid of `longest` voxels along the box's longest side
+    /// (at most `MAX_BAKE`), the others in proportion: the density, then the optical
+    /// depth towards the sun marched through the baked density. Planes of voxels are
+    /// baked in parallel. `None` when there are no balls.
+    pub fn bake(&self, longest: u32) -> Option<Baked> {
+        if !(self.lo.cmple(self.hi).all()) {
+            return None;
+        }
+        let span = (self.hi - self.lo).max(Vec3::splat(1e-3));
+        let longest = longest.clamp(2, MAX_BAKE);
+        let voxel = span.max_element() / longest as f32;
+        let dims = (span / voxel).ceil().as_uvec3().max(glam::UVec3::ONE).to_array();
+        let hi = self.lo + Vec3::new(dims[0] as f32, dims[1] as f32, dims[2] as f32) * voxel;
+        let mut baked = Baked {
+            lo: self.lo,
+            hi,
+            dims,
+            density: Vec::new(),
+            sun_depth: Vec::new(),
+        };
+        let shape = baked.clone();
+        let plane = dims[0] * dims[1];
+        let voxels = |f: &(dyn Fn(Vec3) -> f32 + Sync)| -> Vec<f32> {
+            (0..dims[2])
+                .into_par_iter()
+                .flat_map_iter(|z| {
+                    let shape = &shape;
+                    (0..plane).map(move |i| f(shape.centre([i % dims[0], i / dims[0], z])))
+                })
+                .collect()
+        };
+        baked.density = voxels(&|p| self.density(p));
+        let density = &baked.density;
+        let sample = |p: Vec3| -> f32 {
+            let c = ((p - self.lo) / voxel - 0.5).round().as_ivec3();
+            if c.cmplt(glam::IVec3::ZERO).any() || c.cmpge(glam::UVec3::from(dims).as_ivec3()).any() {
+                return 0.0;
+            }
+            let (x, y, z) = (c.x as usize, c.y as usize, c.z as usize);
+            density[x + dims[0] as usize * (y + dims[1] as usize * z)]
+        };
+        let sun = self.params.sun_direction;
+        let steps = self.params.shadow_steps.max(1);
+        let sun_depth = voxels(&|p| {
+            let Some((_, far)) = ray_box(p, sun, self.lo, hi) else {
+                return 0.0;
+            };
+            let dt = far / steps as f32;
+            (0..steps)
+                .map(|k| sample(p + sun * ((k as f32 + 0.5) * dt)))
+                .sum::<f32>()
+                * dt
+        });
+        baked.sun_depth = sun_depth;
+        Some(baked)
     }
 
     /// The density at `p`: the densest cloud's there, eroded.
@@ -377,6 +462,24 @@ mod tests {
             );
             assert!((t - (-sigma * length).exp()).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn the_bake_samples_the_density_and_the_depth_towards_the_sun() {
+        let clouds = [ball(FieldFunction::Wyvill, 1.0)];
+        let volume = Volume::new(&clouds, VolumeParams::default());
+        let baked = volume.bake(24).unwrap();
+        let [w, h, d] = baked.dims;
+        assert_eq!(baked.density.len(), (w * h * d) as usize);
+        for (i, &density) in baked.density.iter().enumerate() {
+            let i = i as u32;
+            let p = baked.centre([i % w, (i / w) % h, i / (w * h)]);
+            assert_eq!(density, volume.density(p), "{p}");
+        }
+        let middle = (w / 2 + w * (h / 2 + h * (d / 2))) as usize;
+        let top = (w / 2 + w * (h - 1 + h * (d / 2))) as usize;
+        assert!(baked.sun_depth[middle] > baked.sun_depth[top], "deeper inside");
+        assert_eq!(Volume::new(&[], VolumeParams::default()).bake(8), None);
     }
 
     #[test]
