@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Makes docs/CLOUDS.md's spline-mode pictures, headless: a strike to the ground from
-# the grown cumulus, a cloud-to-cloud strike between two copies of it, and one spline
+# the grown cumulus (and the same storm in the render mode), a cloud-to-cloud strike
+# between two copies of it, and one spline
 # placed as the seed's flat editor could (every control point on one screen plane)
 # beside the same spline with its points moved in depth, both seen from the side.
 set -euo pipefail
@@ -16,6 +17,9 @@ common=(--headless --mode spline --size 480x360)
 "$storm" "${common[@]}" --grow 2 --strike ground --seed 3 --save "$work/ground.json" \
   --out "$work/ground"
 cp "$work/ground/storm-0000.png" "$images/storm-strike-ground.png"
+# The same storm in the render mode: the clouds as a medium.
+"$storm" --headless --mode render --size 480x270 --storm "$work/ground.json" --out "$work/render"
+cp "$work/render/storm-0000.png" "$images/storm-render.png"
 
 jq '.clouds[0]' "$work/ground.json" >"$work/a.json"
 jq '.balls |= map(.center |= [.[0] + 10, .[1] + 1.5, .[2] - 2])' "$work/a.json" >"$work/b.json"

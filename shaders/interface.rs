@@ -206,6 +206,61 @@ interface! {
             GLOW = 0: sampled;
         }
     }
+    /// The volumetric clouds' ray march (volume_march.comp), the CPU reference's
+    /// medium (`clouds::volume`) on baked textures.
+    mod volume {
+        consts {
+            /// The march's workgroup side, in pixels.
+            VOLUME_TILE: uint = 8;
+        }
+        structs {
+            VolumeUniforms {
+                inverse_view_proj: mat4,
+                /// xyz: the eye.
+                eye: vec4,
+                /// xyz: the baked box's low corner.
+                lo: vec4,
+                /// xyz: the baked box's high corner.
+                hi: vec4,
+                /// x scattering, y absorption, z the forward lobe's g, w the back's.
+                medium: vec4,
+                /// x the forward lobe's share; y, z, w Wrenninge's a, b, c.
+                octaves: vec4,
+                /// xyz towards the sun (unit); w the octaves.
+                sun_direction: vec4,
+                /// rgb the sun; w the point lights' softening radius.
+                sun: vec4,
+                /// rgb the sky; w the exposure the light is tone mapped by.
+                sky: vec4,
+                /// The width, height, the steps a ray and the point lights.
+                size: uvec4,
+                /// x the shadow steps towards each point light; y the jitter's seed.
+                counts: uvec4,
+                lights: GpuLight[MAX_SPARK_LIGHTS],
+            }
+        }
+        bindings {
+            /// `VolumeUniforms`.
+            UNIFORMS = 0: uniform;
+            /// The baked density.
+            DENSITY = 1: sampled;
+            /// The baked optical depth towards the sun.
+            SUN_DEPTH = 2: sampled;
+            /// The raster frame's depth: the march stops at what is drawn.
+            DEPTH = 3: sampled;
+            /// rgb the light scattered to the eye over a = 1 - transmittance; a.
+            IMAGE = 4: storage_image;
+        }
+    }
+    /// The full-screen pass that lays the clouds over the frame (volume_composite.frag).
+    mod volume_composite {
+        consts {}
+        structs {}
+        bindings {
+            /// The march's image.
+            IMAGE = 0: sampled;
+        }
+    }
     /// The gpu crate's checks (tests/gpu_features.rs): check_fill.comp.
     mod check_fill {
         consts {}

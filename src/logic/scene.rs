@@ -151,6 +151,11 @@ impl Scene {
         self.objects.iter()
     }
 
+    /// Every object, to change (show or hide them all).
+    pub fn objects_mut(&mut self) -> impl Iterator<Item = (ObjectId, &mut Object)> {
+        self.objects.iter_mut()
+    }
+
     /// The objects to draw this frame.
     pub fn visible_objects(&self) -> impl Iterator<Item = &Object> {
         self.objects.values().filter(|o| o.visible)

@@ -11,6 +11,7 @@ pub mod raster;
 pub mod shaders;
 pub mod spark_glow;
 pub mod uniforms;
+pub mod volume_pass;
 
 pub use frame::{Frame, GpuSetup};
 pub use raster::RasterPass;

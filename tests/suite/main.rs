@@ -20,5 +20,6 @@ mod raytrace;
 mod shell;
 mod spark_render;
 mod storm;
+mod storm_render;
 mod storm_spline;
 mod volume_reference;

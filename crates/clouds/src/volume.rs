@@ -121,7 +121,12 @@ pub struct Baked {
 impl Baked {
     /// The voxel `[x, y, z]`'s centre.
     pub fn centre(&self, v: [u32; 3]) -> Vec3 {
-        let size = (self.hi - self.lo) / Vec3::new(self.dims[0] as f32, self.dims[1] as f32, self.dims[2] as f32);
+        let size = (self.hi - self.lo)
+            / Vec3::new(
+                self.dims[0] as f32,
+                self.dims[1] as f32,
+                self.dims[2] as f32,
+            );
         self.lo + (Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) + 0.5) * size
     }
 }
@@ -206,7 +211,11 @@ impl<'a> Volume<'a> {
         let span = (self.hi - self.lo).max(Vec3::splat(1e-3));
         let longest = longest.clamp(2, MAX_BAKE);
         let voxel = span.max_element() / longest as f32;
-        let dims = (span / voxel).ceil().as_uvec3().max(glam::UVec3::ONE).to_array();
+        let dims = (span / voxel)
+            .ceil()
+            .as_uvec3()
+            .max(glam::UVec3::ONE)
+            .to_array();
         let hi = self.lo + Vec3::new(dims[0] as f32, dims[1] as f32, dims[2] as f32) * voxel;
         let mut baked = Baked {
             lo: self.lo,
@@ -230,7 +239,8 @@ impl<'a> Volume<'a> {
         let density = &baked.density;
         let sample = |p: Vec3| -> f32 {
             let c = ((p - self.lo) / voxel - 0.5).round().as_ivec3();
-            if c.cmplt(glam::IVec3::ZERO).any() || c.cmpge(glam::UVec3::from(dims).as_ivec3()).any() {
+            if c.cmplt(glam::IVec3::ZERO).any() || c.cmpge(glam::UVec3::from(dims).as_ivec3()).any()
+            {
                 return 0.0;
             }
             let (x, y, z) = (c.x as usize, c.y as usize, c.z as usize);
@@ -478,7 +488,10 @@ mod tests {
         }
         let middle = (w / 2 + w * (h / 2 + h * (d / 2))) as usize;
         let top = (w / 2 + w * (h - 1 + h * (d / 2))) as usize;
-        assert!(baked.sun_depth[middle] > baked.sun_depth[top], "deeper inside");
+        assert!(
+            baked.sun_depth[middle] > baked.sun_depth[top],
+            "deeper inside"
+        );
         assert_eq!(Volume::new(&[], VolumeParams::default()).bake(8), None);
     }
 

@@ -42,6 +42,7 @@ use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::logic::light::{Lights, PointLight};
 use crate::logic::scene::Scene;
 use crate::render::spark_glow::{Glowed, SparkGlow};
+use crate::render::volume_pass::VolumePass;
 use crate::render::{Frame, GpuSetup, RasterPass};
 use crate::shell::stdout::note;
 use crate::shell::{InputContext, Program, Stage};
@@ -61,6 +62,9 @@ pub enum Mode {
     Cloud,
     /// 3-D B-splines and their bolts among the clouds: edit, strike, save
     Spline,
+    /// Volumetric clouds lit by the sun, the sky and the bolts (the first cut: not yet
+    /// interactive on lavapipe)
+    Render,
 }
 
 impl Mode {
@@ -68,7 +72,8 @@ impl Mode {
     fn next(self) -> Self {
         match self {
             Self::Cloud => Self::Spline,
-            Self::Spline => Self::Cloud,
+            Self::Spline => Self::Render,
+            Self::Render => Self::Cloud,
         }
     }
 }
@@ -283,14 +288,16 @@ impl Modes {
                 .spline
                 .command(world, event, pointer, context)
                 .map(ModeCommand::Spline),
+            Mode::Render => None,
         }
     }
 
     /// The command of a click (`Pointer::track`).
-    fn click(&mut self) -> ModeCommand {
+    fn click(&mut self) -> Option<ModeCommand> {
         match self.shows {
-            Mode::Cloud => ModeCommand::Cloud(Command::Place),
-            Mode::Spline => ModeCommand::Spline(self.spline.click()),
+            Mode::Cloud => Some(ModeCommand::Cloud(Command::Place)),
+            Mode::Spline => Some(ModeCommand::Spline(self.spline.click())),
+            Mode::Render => None,
         }
     }
 
@@ -315,8 +322,27 @@ impl Modes {
                 None
             }
             Mode::Spline => self.spline.ui(world, ui).map(ModeCommand::Spline),
+            Mode::Render => {
+                render_panel(world, ui);
+                None
+            }
         }
     }
+}
+
+/// The render mode's panel: what is drawn and how.
+fn render_panel(world: &World, ui: &mut egui::Ui) {
+    let v = &world.volume;
+    ui.strong("render mode: volumetric clouds");
+    ui.label(format!(
+        "{} steps a ray, {} towards each bolt light · scattering {}, absorption {}, phase g \
+         {} / {}",
+        v.steps, v.shadow_steps, v.scattering, v.absorption, v.g_forward, v.g_back
+    ));
+    ui.small(
+        "the medium is baked on the CPU after each edit and marched on the GPU · U undo · M \
+         mode · F5 save · F9 load",
+    );
 }
 
 /// Carries out a command every mode has.
@@ -377,6 +403,8 @@ pub struct Storm {
     last_context: Option<InputContext>,
     /// Frames drawn without the glow because its lists did not fit (said once).
     glow_left_out: u64,
+    /// A new bake waits to be uploaded (the render mode).
+    upload_bake: bool,
 }
 
 impl Storm {
@@ -647,6 +675,7 @@ impl Program for Storm {
             start_camera,
             last_context: None,
             glow_left_out: 0,
+            upload_bake: false,
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
@@ -682,6 +711,7 @@ impl Program for Storm {
         Ok(StormGpu {
             raster: RasterPass::new(setup, &self.world.scene)?,
             glow: SparkGlow::new(setup)?,
+            volume: VolumePass::new(setup)?,
         })
     }
 
@@ -703,7 +733,7 @@ impl Program for Storm {
         }
         // A click's release goes on to the camera controls too (it ends their drag).
         let (command, used) = if self.pointer.track(event) {
-            (Some(self.modes.click()), false)
+            (self.modes.click(), false)
         } else {
             let command = self
                 .modes
@@ -729,6 +759,7 @@ impl Program for Storm {
             self.land(outcome);
             self.run_queue();
         }
+        self.upload_bake |= self.world.bake_if_stale();
     }
 
     fn ui(&mut self, ctx: &egui::Context) {
@@ -758,6 +789,22 @@ impl Program for Storm {
 
     fn record(&mut self, gpu: &mut StormGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         gpu.raster.record(frame, &self.world.scene)?;
+        self.record_glow(gpu, frame)?;
+        if self.world.shows == Mode::Render {
+            if std::mem::take(&mut self.upload_bake) {
+                gpu.volume.upload(self.world.baked())?;
+            }
+            let lights = self.world.volume_lights();
+            gpu.volume
+                .record(frame, &self.world.volume, &lights, world::EXPOSURE)?;
+        }
+        Ok(())
+    }
+}
+
+impl Storm {
+    /// The bolts' glow over the raster frame.
+    fn record_glow(&mut self, gpu: &mut StormGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         let bolts = self.world.glow_bolts();
         if bolts.is_empty() {
             return Ok(());
@@ -774,8 +821,10 @@ impl Program for Storm {
     }
 }
 
-/// storm's passes: the raster pass and the bolts' glow over it.
+/// storm's passes: the raster pass, the bolts' glow over it and the volumetric
+/// clouds (render mode).
 pub struct StormGpu {
     pub raster: RasterPass,
     pub glow: SparkGlow,
+    pub volume: VolumePass,
 }

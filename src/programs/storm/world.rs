@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use clouds::volume::{Baked, Volume, VolumeParams};
 use clouds::{Changes, Cloud, CloudMesh};
 use glam::{Mat4, Vec3};
 
@@ -57,7 +58,22 @@ pub struct World {
     parts: Vec<Vec<Option<MeshId>>>,
     /// Where F5 saves and F9 loads the storm file.
     pub save_path: PathBuf,
+    /// The render mode's medium, and its bake (made when the render mode shows the
+    /// clouds after an edit).
+    pub volume: VolumeParams,
+    baked: Option<Baked>,
+    bake_stale: bool,
 }
+
+/// The render mode's exposure: the clouds' light is tone mapped as 1 - exp(-exposure x
+/// light).
+pub const EXPOSURE: f32 = 1.0;
+/// Voxels along the baked box's longest side.
+const BAKE_VOXELS: u32 = 96;
+/// How brightly the bolts' points light the volumetric clouds, times the glow colour.
+const BOLT_VOLUME_POWER: f32 = 6.0;
+/// The bolt's points the volumetric march samples (each costs a shadow march a step).
+const VOLUME_LIGHTS: usize = 4;
 
 /// How many points of the splines' bolts light the scene, and how brightly.
 const BOLT_LIGHTS: usize = crate::programs::sparks::SPARK_LIGHTS;
@@ -80,6 +96,13 @@ impl World {
             bolts,
             parts: Vec::new(),
             save_path,
+            volume: VolumeParams {
+                steps: 64,
+                shadow_steps: 4,
+                ..VolumeParams::default()
+            },
+            baked: None,
+            bake_stale: true,
         };
         world.refresh();
         world
@@ -207,6 +230,9 @@ impl World {
     /// re-meshed, and the selected ball outlined by three circles.
     pub fn refresh(&mut self) {
         let changes = self.editor.take_changes();
+        self.bake_stale |= changes
+            .iter()
+            .any(|c| !matches!(c, Changes::Chunks(v) if v.is_empty()));
         while self.parts.len() > changes.len() {
             for id in self.parts.pop().into_iter().flatten().flatten() {
                 self.scene.remove_mesh(id);
@@ -254,14 +280,52 @@ impl World {
                 .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
                 .map(|ball| selection_rings(ball.center, ball.radius))
                 .unwrap_or_default(),
-            Mode::Spline => super::spline_lines::ground(self.centre()),
+            Mode::Spline | Mode::Render => super::spline_lines::ground(self.centre()),
         };
         self.scene.overlay_lines = match self.shows {
-            Mode::Cloud => Vec::new(),
+            Mode::Cloud | Mode::Render => Vec::new(),
             Mode::Spline => super::spline_lines::handles(self.editor.splines()),
         };
+        // The render mode draws the clouds as a medium, not as meshes.
+        let meshes = self.shows != Mode::Render;
+        for (_, object) in self.scene.objects_mut() {
+            object.visible = meshes;
+        }
         self.scene.lines.extend_from_slice(&self.bolt_lines);
         self.scene.spark_lights = self.bolt_lights();
+    }
+
+    /// Bakes the medium when the render mode shows it and the clouds changed since the
+    /// last bake; whether it did.
+    pub fn bake_if_stale(&mut self) -> bool {
+        if self.shows != Mode::Render || !self.bake_stale {
+            return false;
+        }
+        let clouds: Vec<Cloud> = self.editor.clouds().cloned().collect();
+        self.baked = Volume::new(&clouds, self.volume).bake(BAKE_VOXELS);
+        self.bake_stale = false;
+        true
+    }
+
+    /// The last bake, if there are clouds.
+    pub fn baked(&self) -> Option<&Baked> {
+        self.baked.as_ref()
+    }
+
+    /// The bolts' points that light the volumetric clouds: `VOLUME_LIGHTS` of the
+    /// scene's bolt lights, spread over them, brighter.
+    pub fn volume_lights(&self) -> Vec<clouds::volume::PointLight> {
+        let lights = self.bolt_lights();
+        let count = lights.len().min(VOLUME_LIGHTS);
+        (0..count)
+            .map(|k| {
+                let l = lights[(2 * k + 1) * lights.len() / (2 * count)];
+                clouds::volume::PointLight {
+                    position: l.position,
+                    intensity: l.color / BOLT_LIGHT_POWER * BOLT_VOLUME_POWER,
+                }
+            })
+            .collect()
     }
 
     /// Whether cloud `k`'s mesh has any triangle (a chunk part in the scene).

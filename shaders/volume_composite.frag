@@ -1,0 +1,12 @@
+#version 460
+// Lays the clouds over the frame: the march's light over its alpha, blended as
+// alpha (so the frame shows through by the clouds' transmittance).
+#extension GL_GOOGLE_include_directive : require
+#include "interface/volume_composite.glsl"
+layout(location = 0) in vec2 uv;
+layout(location = 0) out vec4 out_color;
+layout(set = 0, binding = IMAGE_BINDING) uniform sampler2D march;
+
+void main() {
+    out_color = texture(march, uv);
+}
