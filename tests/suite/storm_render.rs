@@ -1,6 +1,7 @@
 //! storm's render mode (the first cut of the volumetric clouds): the cumulus marched
-//! on the GPU over the sky, a bolt inside it lighting it around the bolt, and a bolt
-//! of no light leaving the image as it is without one.
+//! on the GPU over the sky, against the CPU reference at sampled pixels; a bolt inside
+//! it lighting it around the bolt, and a bolt of no light leaving the image as it is
+//! without one.
 
 use std::path::Path;
 
@@ -78,5 +79,102 @@ fn the_cumulus_as_a_medium_lit_by_a_bolt_inside_it() {
     assert!(raised.iter().all(|&(_, _, d)| d >= 0), "light only adds");
     let total: i64 = raised.iter().map(|r| r.2).sum();
     assert!(total > 2000, "the bolt lights the cloud: {total}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn to_linear(c: u8) -> f32 {
+    let c = f32::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn to_srgb(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    255.0
+        * if c <= 0.0031308 {
+            c * 12.92
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+}
+
+/// The GPU march (on the baked medium, jittered) against the CPU reference (the
+/// medium itself, a step's middle) at pixels across the cloud, composited alike:
+/// within 10 of 255 a channel (the bake's voxels and the jitter account for it;
+/// measured: at most 4.7 on lavapipe).
+#[test]
+fn the_gpu_march_agrees_with_the_cpu_reference() {
+    use clouds::volume::{Volume, VolumeParams};
+    use frankenlab::logic::camera::{CameraRig, CameraView};
+    use frankenlab::programs::storm::document::CameraDocument;
+    use glam::Vec3;
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("storm-render-reference");
+    let cloud = frankenlab::programs::storm::default_cloud(0);
+    // From below, looking up a little: the sky alone behind the cloud.
+    let camera = CameraDocument {
+        eye: Vec3::new(2.5, -1.0, 8.5),
+        target: Vec3::new(0.2, 0.6, 0.0),
+    };
+    let storm = serde_json::json!({
+        "clouds": [serde_json::from_str::<serde_json::Value>(&cloud.to_json()).unwrap()],
+        "camera": {"eye": camera.eye.to_array(), "target": camera.target.to_array()},
+    });
+    let file = dir.join("storm.json");
+    std::fs::write(&file, storm.to_string()).unwrap();
+    // L hides the axes, which would stop the march where they are drawn.
+    let script = dir.join("axes.txt");
+    std::fs::write(&script, "0 key L\n").unwrap();
+    let gpu = render(
+        &dir,
+        "reference",
+        &[
+            "--storm",
+            file.to_str().unwrap(),
+            "--script",
+            script.to_str().unwrap(),
+        ],
+    );
+    let (w, h) = gpu.dimensions();
+    let view = CameraView::of(&CameraRig::new(camera.spherical()), w, h);
+    let clouds = [cloud];
+    let params = VolumeParams {
+        steps: 64,
+        shadow_steps: 4,
+        ..VolumeParams::default()
+    };
+    let reference = Volume::new(&clouds, params);
+    let (mut compared, mut worst) = (0, 0.0f32);
+    for y in (h / 4..3 * h / 4).step_by(9) {
+        for x in (w / 4..3 * w / 4).step_by(11) {
+            let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+            let r = reference.march(origin, direction, &[], 0.5);
+            if r.transmittance > 0.9 {
+                continue;
+            }
+            compared += 1;
+            // The frame behind: the sky at the pixel's row, left of the cloud.
+            let behind = gpu.get_pixel(2, y);
+            let alpha = 1.0 - r.transmittance;
+            let light = r.light / alpha;
+            for c in 0..3 {
+                let tone = 1.0 - (-light[c]).exp();
+                let expected = to_srgb(tone * alpha + to_linear(behind[c]) * r.transmittance);
+                let got = f32::from(gpu.get_pixel(x, y)[c]);
+                worst = worst.max((got - expected).abs());
+                assert!(
+                    (got - expected).abs() <= 10.0,
+                    "pixel {x}, {y} channel {c}: {got} on the GPU, {expected} on the CPU"
+                );
+            }
+        }
+    }
+    assert!(compared > 20, "{compared} pixels of cloud compared");
+    eprintln!("{compared} pixels compared, at most {worst:.1} of 255 apart");
     std::fs::remove_dir_all(&dir).unwrap();
 }
