@@ -238,6 +238,30 @@ impl Mesher {
         (&self.values, self.dims)
     }
 
+    /// The sampled field at `p`, interpolated trilinearly between grid points (0
+    /// outside the grid): the field as the mesh sees it, with no sum over balls.
+    pub fn field_at(&self, p: Vec3) -> f32 {
+        let g = (p - self.origin) / self.cell;
+        let top = Vec3::new(
+            (self.dims[0] - 1) as f32,
+            (self.dims[1] - 1) as f32,
+            (self.dims[2] - 1) as f32,
+        );
+        if !(g.cmpge(Vec3::ZERO).all() && g.cmple(top).all()) {
+            return 0.0;
+        }
+        let base = g.floor().min(top - 1.0).max(Vec3::ZERO);
+        let f = g - base;
+        let [x, y, z] = base.to_array().map(|v| v as u32);
+        let at = |dx: u32, dy: u32, dz: u32| self.values[self.index([x + dx, y + dy, z + dz])];
+        let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
+        let x00 = lerp(at(0, 0, 0), at(1, 0, 0), f.x);
+        let x10 = lerp(at(0, 1, 0), at(1, 1, 0), f.x);
+        let x01 = lerp(at(0, 0, 1), at(1, 0, 1), f.x);
+        let x11 = lerp(at(0, 1, 1), at(1, 1, 1), f.x);
+        lerp(lerp(x00, x10, f.y), lerp(x01, x11, f.y), f.z)
+    }
+
     /// The threshold the mesh is at.
     pub fn threshold(&self) -> f32 {
         self.threshold

@@ -24,8 +24,8 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::Cloud;
 use crate::noise::{DetailNoise, remap};
+use crate::{Cloud, Mesher};
 
 /// The most steps a view ray may take.
 pub const MAX_STEPS: u32 = 1024;
@@ -131,9 +131,41 @@ impl Baked {
     }
 }
 
+/// Where a cloud's field comes from: summed over every ball at each point (the
+/// reference), or interpolated in a mesher's sampled field (summed once over the balls
+/// near each grid point: fast for any number of balls).
+#[derive(Clone, Copy)]
+pub enum Field<'a> {
+    Exact(&'a Cloud),
+    Sampled(&'a Mesher),
+}
+
+impl Field<'_> {
+    fn value(&self, p: Vec3) -> f32 {
+        match self {
+            Self::Exact(c) => c.field(p),
+            Self::Sampled(m) => m.field_at(p),
+        }
+    }
+
+    fn threshold(&self) -> f32 {
+        match self {
+            Self::Exact(c) => c.threshold(),
+            Self::Sampled(m) => m.threshold(),
+        }
+    }
+
+    fn cloud(&self) -> &Cloud {
+        match self {
+            Self::Exact(c) => c,
+            Self::Sampled(m) => m.cloud(),
+        }
+    }
+}
+
 /// The clouds as a medium.
 pub struct Volume<'a> {
-    clouds: &'a [Cloud],
+    fields: Vec<Field<'a>>,
     params: VolumeParams,
     noise: DetailNoise,
     lo: Vec3,
@@ -180,14 +212,24 @@ fn ray_box(origin: Vec3, direction: Vec3, lo: Vec3, hi: Vec3) -> Option<(f32, f3
 }
 
 impl<'a> Volume<'a> {
+    /// The medium of `clouds`, each point's field summed over every ball.
     pub fn new(clouds: &'a [Cloud], params: VolumeParams) -> Self {
+        Self::of(clouds.iter().map(Field::Exact).collect(), params)
+    }
+
+    /// The medium of the meshers' sampled fields.
+    pub fn sampled(meshers: &'a [Mesher], params: VolumeParams) -> Self {
+        Self::of(meshers.iter().map(Field::Sampled).collect(), params)
+    }
+
+    fn of(fields: Vec<Field<'a>>, params: VolumeParams) -> Self {
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for cloud in clouds.iter().filter(|c| !c.balls.is_empty()) {
-            let (l, h) = cloud.bounds();
+        for field in fields.iter().filter(|f| !f.cloud().balls.is_empty()) {
+            let (l, h) = field.cloud().bounds();
             (lo, hi) = (lo.min(l), hi.max(h));
         }
         Self {
-            clouds,
+            fields,
             params,
             noise: DetailNoise::new(params.seed),
             lo,
@@ -265,9 +307,9 @@ impl<'a> Volume<'a> {
     /// The density at `p`: the densest cloud's there, eroded.
     pub fn density(&self, p: Vec3) -> f32 {
         let d = self
-            .clouds
+            .fields
             .iter()
-            .map(|c| density_of_field(c.field(p), c.threshold(), self.params.edge))
+            .map(|f| density_of_field(f.value(p), f.threshold(), self.params.edge))
             .fold(0.0, f32::max);
         if d <= 0.0 || self.params.erosion <= 0.0 {
             return d;
@@ -493,6 +535,36 @@ mod tests {
             "deeper inside"
         );
         assert_eq!(Volume::new(&[], VolumeParams::default()).bake(8), None);
+    }
+
+    #[test]
+    fn the_sampled_field_is_near_the_exact_one() {
+        let mut cloud = ball(FieldFunction::Wyvill, 1.0);
+        cloud.balls.push(Metaball {
+            center: Vec3::new(0.9, 0.2, 0.1),
+            radius: 0.6,
+        });
+        cloud.grid = 48;
+        let meshers = [Mesher::new(&cloud).unwrap()];
+        let (exact, sampled) = (
+            Volume::new(std::slice::from_ref(&cloud), VolumeParams::default()),
+            Volume::sampled(&meshers, VolumeParams::default()),
+        );
+        let mut worst = 0.0f32;
+        for k in 0..300 {
+            let p = Vec3::new(-1.5 + k as f32 * 0.011, 0.05 * (k % 9) as f32, -0.2);
+            worst = worst.max((exact.density(p) - sampled.density(p)).abs());
+            assert!(
+                (cloud.field(p) - meshers[0].field_at(p)).abs() < 0.05,
+                "{p}"
+            );
+        }
+        assert!(worst < 0.2, "densities differ by at most {worst}");
+        assert_eq!(
+            meshers[0].field_at(Vec3::splat(50.0)),
+            0.0,
+            "0 outside the grid"
+        );
     }
 
     #[test]

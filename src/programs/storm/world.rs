@@ -296,13 +296,13 @@ impl World {
     }
 
     /// Bakes the medium when the render mode shows it and the clouds changed since the
-    /// last bake; whether it did.
+    /// last bake, from the meshers' sampled fields (no sum over every ball); whether
+    /// it did.
     pub fn bake_if_stale(&mut self) -> bool {
         if self.shows != Mode::Render || !self.bake_stale {
             return false;
         }
-        let clouds: Vec<Cloud> = self.editor.clouds().cloned().collect();
-        self.baked = Volume::new(&clouds, self.volume).bake(BAKE_VOXELS);
+        self.baked = Volume::sampled(self.editor.meshers(), self.volume).bake(BAKE_VOXELS);
         self.bake_stale = false;
         true
     }
