@@ -15,6 +15,7 @@ mod cloud_mode;
 pub mod document;
 mod editor;
 mod job;
+mod render_mode;
 mod spline_lines;
 mod spline_mode;
 pub mod splines;
@@ -248,6 +249,8 @@ pub enum Shared {
 pub enum ModeCommand {
     Cloud(Command),
     Spline(spline_mode::Command),
+    /// The render mode's panel: a new look.
+    Render(render_mode::RenderLook),
     Shared(Shared),
 }
 
@@ -311,6 +314,10 @@ impl Modes {
         match command {
             ModeCommand::Cloud(c) => self.cloud.apply(c, world, pointer, context),
             ModeCommand::Spline(c) => self.spline.apply(c, world, pointer, context),
+            ModeCommand::Render(look) => {
+                world.set_look(look);
+                Action::Edited(Ok(()))
+            }
             ModeCommand::Shared(c) => shared(c, world, context),
         }
     }
@@ -322,27 +329,9 @@ impl Modes {
                 None
             }
             Mode::Spline => self.spline.ui(world, ui).map(ModeCommand::Spline),
-            Mode::Render => {
-                render_panel(world, ui);
-                None
-            }
+            Mode::Render => render_mode::ui(world, ui).map(ModeCommand::Render),
         }
     }
-}
-
-/// The render mode's panel: what is drawn and how.
-fn render_panel(world: &World, ui: &mut egui::Ui) {
-    let v = &world.volume;
-    ui.strong("render mode: volumetric clouds");
-    ui.label(format!(
-        "{} steps a ray, {} towards each bolt light · scattering {}, absorption {}, phase g \
-         {} / {}",
-        v.steps, v.shadow_steps, v.scattering, v.absorption, v.g_forward, v.g_back
-    ));
-    ui.small(
-        "the medium is baked on the CPU after each edit and marched on the GPU · U undo · M \
-         mode · F5 save · F9 load",
-    );
 }
 
 /// Carries out a command every mode has.
@@ -795,8 +784,12 @@ impl Program for Storm {
                 gpu.volume.upload(self.world.baked())?;
             }
             let lights = self.world.volume_lights();
-            gpu.volume
-                .record(frame, &self.world.volume, &lights, world::EXPOSURE)?;
+            gpu.volume.record(
+                frame,
+                &self.world.look.volume,
+                &lights,
+                self.world.look.exposure,
+            )?;
         }
         Ok(())
     }

@@ -5,13 +5,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use clouds::volume::{Baked, Volume, VolumeParams};
+use clouds::volume::{Baked, Volume};
 use clouds::{Changes, Cloud, CloudMesh};
 use glam::{Mat4, Vec3};
 
 use super::Mode;
 use super::document::{CameraDocument, StormDocument};
 use super::editor::Editor;
+use super::render_mode::RenderLook;
 use crate::logic::camera::CameraView;
 use crate::logic::light::PointLight;
 use crate::logic::material::Material;
@@ -58,20 +59,15 @@ pub struct World {
     parts: Vec<Vec<Option<MeshId>>>,
     /// Where F5 saves and F9 loads the storm file.
     pub save_path: PathBuf,
-    /// The render mode's medium, and its bake (made when the render mode shows the
-    /// clouds after an edit).
-    pub volume: VolumeParams,
+    /// The render mode's look, and its medium's bake (made when the render mode shows
+    /// the clouds after an edit or a change of look).
+    pub look: RenderLook,
     baked: Option<Baked>,
     bake_stale: bool,
 }
 
-/// The render mode's exposure: the clouds' light is tone mapped as 1 - exp(-exposure x
-/// light).
-pub const EXPOSURE: f32 = 1.0;
 /// Voxels along the baked box's longest side.
 const BAKE_VOXELS: u32 = 96;
-/// How brightly the bolts' points light the volumetric clouds, times the glow colour.
-const BOLT_VOLUME_POWER: f32 = 6.0;
 /// The bolt's points the volumetric march samples (each costs a shadow march a step).
 const VOLUME_LIGHTS: usize = 4;
 
@@ -96,11 +92,7 @@ impl World {
             bolts,
             parts: Vec::new(),
             save_path,
-            volume: VolumeParams {
-                steps: 64,
-                shadow_steps: 4,
-                ..VolumeParams::default()
-            },
+            look: RenderLook::default(),
             baked: None,
             bake_stale: true,
         };
@@ -302,9 +294,15 @@ impl World {
         if self.shows != Mode::Render || !self.bake_stale {
             return false;
         }
-        self.baked = Volume::sampled(self.editor.meshers(), self.volume).bake(BAKE_VOXELS);
+        self.baked = Volume::sampled(self.editor.meshers(), self.look.volume).bake(BAKE_VOXELS);
         self.bake_stale = false;
         true
+    }
+
+    /// Takes `look` for the render mode; a change of the medium re-bakes it.
+    pub fn set_look(&mut self, look: RenderLook) {
+        self.bake_stale |= look.volume != self.look.volume;
+        self.look = look;
     }
 
     /// The last bake, if there are clouds.
@@ -322,7 +320,7 @@ impl World {
                 let l = lights[(2 * k + 1) * lights.len() / (2 * count)];
                 clouds::volume::PointLight {
                     position: l.position,
-                    intensity: l.color / BOLT_LIGHT_POWER * BOLT_VOLUME_POWER,
+                    intensity: l.color / BOLT_LIGHT_POWER * self.look.bolt_power,
                 }
             })
             .collect()
