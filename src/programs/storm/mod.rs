@@ -8,8 +8,9 @@
 //!
 //! What every mode shares is the `World` (the scene and its one camera, the editor
 //! and its undo history, the bolts); each mode has its own input and panel (`Modes`):
-//! the cloud mode (`cloud_mode`) and the spline mode (`spline_mode`), keys in
-//! docs/CONTROLS.md; M switches. The volumetric render is the next mode.
+//! the cloud mode (`cloud_mode`), the spline mode (`spline_mode`) and the render mode
+//! (`render_mode`: the clouds as a medium, a first cut), keys in docs/CONTROLS.md; M
+//! goes round them.
 
 mod cloud_mode;
 pub mod document;
@@ -56,7 +57,7 @@ pub const GROWTH: GrowthParams = GrowthParams {
     factor: 0.5,
 };
 
-/// What storm shows; M cycles them. The volumetric render comes next.
+/// What storm shows; M cycles them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Mode {
     /// Metaball clouds: load, grow, edit, save
