@@ -4,6 +4,7 @@
 
 mod bolt_plan;
 pub mod bolt_trace;
+mod composite;
 pub mod frame;
 mod gpu_mesh;
 pub mod interface;

@@ -10,12 +10,12 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use gpu::{
-    BindingSets, Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer,
-    GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp, PipelineLayout,
-    Resource, Sampler, SamplerDesc, ShaderModule, vk,
+    Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer, Image, ImageDesc,
+    ImageUse, Resource, Sampler, SamplerDesc, ShaderModule, vk,
 };
 use raytrace::{Camera, TraceSegment, bin};
 
+use super::composite::Composite;
 use super::frame::{Frame, GpuSetup};
 use super::interface::common::Segment;
 use super::interface::glow_composite;
@@ -56,12 +56,10 @@ pub struct SparkGlow {
     /// The compute pass, a descriptor set per frame in flight.
     pass: ComputePass,
     compute: ComputePipeline,
-    /// The composite's sets, one per frame in flight.
-    composite_sets: BindingSets,
+
     image: Option<Image>,
     sampler: Sampler,
-    composite: GraphicsPipeline,
-    composite_layout: PipelineLayout,
+    composite: Composite,
 }
 
 impl SparkGlow {
@@ -74,19 +72,13 @@ impl SparkGlow {
             shaders::SPARK_GLOW_MS_COMP
         };
         let compute = pass.pipeline(&ShaderModule::new(device, shader)?, &[])?;
-        let fragment = vk::ShaderStageFlags::FRAGMENT;
-        let composite_sets =
-            BindingSets::new(device, glow_composite::BINDINGS, fragment, FRAMES_IN_FLIGHT)?;
-        let composite_layout =
-            PipelineLayout::new(device, &[composite_sets.layout()], 0, fragment)?;
-        let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT)?;
-        let frag = ShaderModule::new(device, shaders::GLOW_COMPOSITE_FRAG)?;
-        let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
-            .targets(setup.color_format, Some(gpu::DEPTH_FORMAT), setup.samples)
-            .cull_mode(vk::CullModeFlags::NONE)
-            .depth(false, false)
-            .blend(Blend::Additive);
-        let composite = GraphicsPipeline::new(device, &composite_layout, &desc)?;
+        let composite = Composite::new(
+            setup,
+            glow_composite::BINDINGS,
+            glow_composite::binding::GLOW,
+            shaders::GLOW_COMPOSITE_FRAG,
+            Blend::Additive,
+        )?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         Ok(Self {
             device: device.clone(),
@@ -104,11 +96,9 @@ impl SparkGlow {
             bolt_of: FrameBuffer::new(device, "glow segments' bolts", storage, 256),
             pass,
             compute,
-            composite_sets,
             image: None,
             sampler: Sampler::new(device, SamplerDesc::NEAREST_CLAMP)?,
             composite,
-            composite_layout,
         })
     }
 
@@ -235,16 +225,6 @@ impl SparkGlow {
                 (binding::GLOW, Resource::StorageImage(glow)),
             ],
         )?;
-        self.composite_sets.write(
-            slot,
-            glow_composite::binding::GLOW,
-            Resource::Sampled {
-                image: glow,
-                sampler: &self.sampler,
-                layout_use: ImageUse::ShaderRead,
-            },
-        )?;
-
         let r = frame.recorder;
         frame.begin_pass("glow")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
@@ -259,28 +239,17 @@ impl SparkGlow {
 
         // Only the span is composited (on lavapipe a full-screen pass costs several
         // milliseconds).
-        frame.begin_pass("composite")?;
         if let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) {
-            r.begin_rendering(
-                frame.targets,
-                frame.output,
-                LoadOp::Load {
-                    output_from: ImageUse::ColorAttachment,
-                },
-            )?;
-            r.set_scissor(vk::Rect2D {
+            let span = vk::Rect2D {
                 offset: vk::Offset2D {
                     x: x as i32,
                     y: y as i32,
                 },
                 extent: vk::Extent2D { width, height },
-            })?;
-            r.bind_graphics_pipeline(&self.composite);
-            r.bind_graphics_set(&self.composite_layout, 0, self.composite_sets.set(slot)?);
-            r.draw(3, 0)?;
-            r.end_rendering()?;
+            };
+            self.composite
+                .record(frame, "composite", glow, &self.sampler, Some(span))?;
         }
-        frame.end_pass()?;
         Ok(Glowed::Drawn)
     }
 }

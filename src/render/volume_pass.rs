@@ -9,11 +9,11 @@ use std::sync::Arc;
 
 use clouds::volume::{Baked, PointLight, VolumeParams};
 use gpu::{
-    BindingSets, Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer,
-    GraphicsPipeline, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LoadOp, PipelineLayout,
-    Resource, Sampler, SamplerDesc, ShaderModule, vk,
+    Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer, Image, ImageDesc,
+    ImageUse, Resource, Sampler, SamplerDesc, ShaderModule, vk,
 };
 
+use super::composite::Composite;
 use super::frame::{Frame, GpuSetup};
 use super::interface::common::{GpuLight, MAX_SPARK_LIGHTS};
 use super::interface::volume::{BINDINGS, VOLUME_TILE, VolumeUniforms, binding};
@@ -35,9 +35,7 @@ pub struct VolumePass {
     uniforms: FrameBuffer<VolumeUniforms>,
     pass: ComputePass,
     compute: ComputePipeline,
-    composite_sets: BindingSets,
-    composite: GraphicsPipeline,
-    composite_layout: PipelineLayout,
+    composite: Composite,
     image: Option<Image>,
     textures: Option<Textures>,
     linear: Sampler,
@@ -60,23 +58,13 @@ impl VolumePass {
             shaders::VOLUME_MARCH_MS_COMP
         };
         let compute = pass.pipeline(&ShaderModule::new(device, shader)?, &[])?;
-        let fragment = vk::ShaderStageFlags::FRAGMENT;
-        let composite_sets = BindingSets::new(
-            device,
+        let composite = Composite::new(
+            setup,
             volume_composite::BINDINGS,
-            fragment,
-            FRAMES_IN_FLIGHT,
+            volume_composite::binding::IMAGE,
+            shaders::VOLUME_COMPOSITE_FRAG,
+            Blend::Alpha,
         )?;
-        let composite_layout =
-            PipelineLayout::new(device, &[composite_sets.layout()], 0, fragment)?;
-        let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT)?;
-        let frag = ShaderModule::new(device, shaders::VOLUME_COMPOSITE_FRAG)?;
-        let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
-            .targets(setup.color_format, Some(gpu::DEPTH_FORMAT), setup.samples)
-            .cull_mode(vk::CullModeFlags::NONE)
-            .depth(false, false)
-            .blend(Blend::Alpha);
-        let composite = GraphicsPipeline::new(device, &composite_layout, &desc)?;
         Ok(Self {
             device: device.clone(),
             uniforms: FrameBuffer::new(
@@ -87,9 +75,7 @@ impl VolumePass {
             ),
             pass,
             compute,
-            composite_sets,
             composite,
-            composite_layout,
             image: None,
             textures: None,
             linear: Sampler::new(device, SamplerDesc::LINEAR_CLAMP)?,
@@ -237,11 +223,6 @@ impl VolumePass {
                 (binding::IMAGE, Resource::StorageImage(image.handle())),
             ],
         )?;
-        self.composite_sets.write(
-            slot,
-            volume_composite::binding::IMAGE,
-            sampled(image.handle(), &self.nearest, ImageUse::ShaderRead),
-        )?;
         let r = frame.recorder;
         frame.begin_pass("volume")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
@@ -256,19 +237,13 @@ impl VolumePass {
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
 
-        frame.begin_pass("volume composite")?;
-        r.begin_rendering(
-            frame.targets,
-            frame.output,
-            LoadOp::Load {
-                output_from: ImageUse::ColorAttachment,
-            },
+        self.composite.record(
+            frame,
+            "volume composite",
+            image.handle(),
+            &self.nearest,
+            None,
         )?;
-        r.bind_graphics_pipeline(&self.composite);
-        r.bind_graphics_set(&self.composite_layout, 0, self.composite_sets.set(slot)?);
-        r.draw(3, 0)?;
-        r.end_rendering()?;
-        frame.end_pass()?;
         Ok(())
     }
 }

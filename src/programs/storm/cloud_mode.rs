@@ -7,8 +7,6 @@
 //! long ones (growth, threshold) as a `Job` off the frame thread, and none while a job
 //! runs.
 
-use glam::Vec3;
-
 use super::editor::RESIZE_STEP;
 use super::job::Job;
 use super::world::World;
@@ -43,15 +41,6 @@ pub enum Command {
     /// Taken from the camera controls, and nothing done: the release of the right
     /// button that picked, so that the controls never see half a press.
     Nothing,
-}
-
-/// The eye, the ray through the cursor and the view direction.
-fn ray(pointer: &Pointer, context: &InputContext) -> (Vec3, Vec3, Vec3) {
-    let cursor = pointer.cursor;
-    let (origin, direction) = context
-        .camera
-        .ray(cursor.x, cursor.y, context.width, context.height);
-    (origin, direction, context.camera.forward())
 }
 
 /// An editor call's outcome as an edit's: done or why not (whether anything was
@@ -130,17 +119,17 @@ impl CloudMode {
             }
             Command::Nothing => Action::Edited(Ok(())),
             Command::Depth(steps) => {
-                let (eye, _, forward) = ray(pointer, context);
+                let (eye, _, forward) = pointer.ray(context);
                 editor.move_depth(eye, forward, steps);
                 Action::Edited(Ok(()))
             }
             Command::Pick => {
-                let (origin, direction, _) = ray(pointer, context);
+                let (origin, direction, _) = pointer.ray(context);
                 editor.pick(origin, direction);
                 Action::Edited(Ok(()))
             }
             Command::Place => {
-                let (origin, direction, forward) = ray(pointer, context);
+                let (origin, direction, forward) = pointer.ray(context);
                 done(editor.place(origin, direction, forward))
             }
         }

@@ -164,9 +164,8 @@ pub fn default_cloud(seed: u64) -> Cloud {
 /// control points), at least a unit in radius. `--bolt` bolts are left out: a view
 /// that moved with every `--bolt` would make frames with and without them
 /// incomparable.
-fn framed_sphere(clouds: &[Cloud], points: &[Vec3]) -> (Vec3, f32) {
+fn framed_sphere<'a>(clouds: impl Iterator<Item = &'a Cloud>, points: &[Vec3]) -> (Vec3, f32) {
     let (lo, hi) = clouds
-        .iter()
         .flat_map(|c| &c.balls)
         .flat_map(|b| {
             [
@@ -206,6 +205,15 @@ pub struct Pointer {
 }
 
 impl Pointer {
+    /// The eye, the ray through the cursor and the view direction.
+    pub fn ray(&self, context: &InputContext) -> (Vec3, Vec3, Vec3) {
+        let (origin, direction) =
+            context
+                .camera
+                .ray(self.cursor.x, self.cursor.y, context.width, context.height);
+        (origin, direction, context.camera.forward())
+    }
+
     /// Follows the cursor and the left button: true when `event` ends a click. The
     /// events go on to the camera controls either way (a drag turns the camera).
     fn track(&mut self, event: &InputEvent) -> bool {
@@ -618,7 +626,7 @@ impl Program for Storm {
             .iter()
             .flat_map(|s| s.document().control.iter().copied())
             .collect();
-        let (centre, radius) = framed_sphere(&loaded, &points);
+        let (centre, radius) = framed_sphere(loaded.iter(), &points);
         let start_camera = match storm.as_ref().and_then(|s| s.camera) {
             Some(camera) => {
                 scene.camera = camera.spherical();
@@ -803,7 +811,7 @@ impl Storm {
         if bolts.is_empty() {
             return Ok(());
         }
-        if let Glowed::LeftOut(why) = gpu.glow.record(frame, &bolts)? {
+        if let Glowed::LeftOut(why) = gpu.glow.record(frame, bolts)? {
             self.glow_left_out += 1;
             if self.glow_left_out == 1 {
                 note(format_args!(

@@ -92,15 +92,6 @@ pub struct SplineMode {
     drawn: u64,
 }
 
-/// The eye, the ray through the cursor and the view direction.
-fn ray(pointer: &Pointer, context: &InputContext) -> (Vec3, Vec3, Vec3) {
-    let cursor = pointer.cursor;
-    let (origin, direction) = context
-        .camera
-        .ray(cursor.x, cursor.y, context.width, context.height);
-    (origin, direction, context.camera.forward())
-}
-
 impl SplineMode {
     /// The mode with the strike target given (`--strike cloud` sets cloud 1).
     pub fn new(target: Option<usize>) -> Self {
@@ -177,7 +168,7 @@ impl SplineMode {
 
     /// Whether the cursor is on the selected control point.
     fn on_selected_point(&self, world: &World, pointer: &Pointer, context: &InputContext) -> bool {
-        let (origin, direction, _) = ray(pointer, context);
+        let (origin, direction, _) = pointer.ray(context);
         world
             .editor
             .splines()
@@ -193,7 +184,7 @@ impl SplineMode {
         pointer: &Pointer,
         context: &InputContext,
     ) -> Action {
-        let (eye, direction, forward) = ray(pointer, context);
+        let (eye, direction, forward) = pointer.ray(context);
         let centre = world.centre();
         let editor = &mut world.editor;
         let result = match command {
@@ -311,7 +302,7 @@ impl SplineMode {
         let Some(at) = editor.splines().point_position() else {
             return Ok(());
         };
-        let (eye, direction, forward) = ray(pointer, context);
+        let (eye, direction, forward) = pointer.ray(context);
         let distance = (at - eye).dot(forward);
         let to = if depth {
             let dy = pointer.cursor.y - held.last.y;

@@ -64,6 +64,8 @@ pub struct World {
     pub look: RenderLook,
     baked: Option<Baked>,
     bake_stale: bool,
+    /// The bolts as the glow pass takes them.
+    glow: Vec<GlowBolt>,
 }
 
 /// Voxels along the baked box's longest side.
@@ -95,6 +97,7 @@ impl World {
             look: RenderLook::default(),
             baked: None,
             bake_stale: true,
+            glow: Vec::new(),
         };
         world.refresh();
         world
@@ -120,8 +123,7 @@ impl World {
 
     /// The centre of the clouds' box (what the start camera frames).
     pub fn centre(&self) -> Vec3 {
-        let clouds: Vec<Cloud> = self.editor.clouds().cloned().collect();
-        super::framed_sphere(&clouds, &[]).0
+        super::framed_sphere(self.editor.clouds(), &[]).0
     }
 
     /// The storm as its file holds it, with `camera`.
@@ -176,8 +178,12 @@ impl World {
     }
 
     /// The splines' and strikes' bolts as the glow pass takes them, each in its
-    /// colours.
-    pub fn glow_bolts(&self) -> Vec<GlowBolt> {
+    /// colours (made again by `refresh`, after an edit, not every frame).
+    pub fn glow_bolts(&self) -> &[GlowBolt] {
+        &self.glow
+    }
+
+    fn make_glow_bolts(&self) -> Vec<GlowBolt> {
         self.editor
             .splines()
             .colored_bolts()
@@ -285,6 +291,7 @@ impl World {
         }
         self.scene.lines.extend_from_slice(&self.bolt_lines);
         self.scene.spark_lights = self.bolt_lights();
+        self.glow = self.make_glow_bolts();
     }
 
     /// Bakes the medium when the render mode shows it and the clouds changed since the
@@ -313,7 +320,7 @@ impl World {
     /// The bolts' points that light the volumetric clouds: `VOLUME_LIGHTS` of the
     /// scene's bolt lights, spread over them, brighter.
     pub fn volume_lights(&self) -> Vec<clouds::volume::PointLight> {
-        let lights = self.bolt_lights();
+        let lights = &self.scene.spark_lights;
         let count = lights.len().min(VOLUME_LIGHTS);
         (0..count)
             .map(|k| {

@@ -1,0 +1,90 @@
+//! A full-screen pass that lays an image a compute pass wrote over the frame, blended
+//! as its fragment shader and `Blend` say, within an optional scissor: the live glow's
+//! (additive) and the volumetric clouds' (alpha).
+
+use gpu::{
+    Binding, BindingSets, Blend, FRAMES_IN_FLIGHT, GraphicsPipeline, GraphicsPipelineDesc,
+    ImageHandle, ImageUse, LoadOp, PipelineLayout, Resource, Sampler, ShaderModule, vk,
+};
+
+use super::frame::{Frame, GpuSetup};
+use super::shaders;
+
+pub struct Composite {
+    sets: BindingSets,
+    layout: PipelineLayout,
+    pipeline: GraphicsPipeline,
+    /// The binding the fragment shader samples the image at.
+    binding: u32,
+}
+
+impl Composite {
+    /// The pass of `fragment` (SPIR-V), whose one set is `bindings` with the image at
+    /// `binding`, blended by `blend`.
+    pub fn new(
+        setup: &GpuSetup<'_>,
+        bindings: &'static [Binding],
+        binding: u32,
+        fragment: &[u8],
+        blend: Blend,
+    ) -> gpu::Result<Self> {
+        let device = setup.device;
+        let stage = vk::ShaderStageFlags::FRAGMENT;
+        let sets = BindingSets::new(device, bindings, stage, FRAMES_IN_FLIGHT)?;
+        let layout = PipelineLayout::new(device, &[sets.layout()], 0, stage)?;
+        let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT)?;
+        let frag = ShaderModule::new(device, fragment)?;
+        let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
+            .targets(setup.color_format, Some(gpu::DEPTH_FORMAT), setup.samples)
+            .cull_mode(vk::CullModeFlags::NONE)
+            .depth(false, false)
+            .blend(blend);
+        let pipeline = GraphicsPipeline::new(device, &layout, &desc)?;
+        Ok(Self {
+            sets,
+            layout,
+            pipeline,
+            binding,
+        })
+    }
+
+    /// Records pass `name`: `image` (in `ShaderRead` use) over the frame's output (in
+    /// `ColorAttachment` use), only within `scissor` when given.
+    pub fn record(
+        &self,
+        frame: &mut Frame<'_>,
+        name: &'static str,
+        image: ImageHandle,
+        sampler: &Sampler,
+        scissor: Option<vk::Rect2D>,
+    ) -> anyhow::Result<()> {
+        let slot = frame.slot;
+        self.sets.write(
+            slot,
+            self.binding,
+            Resource::Sampled {
+                image,
+                sampler,
+                layout_use: ImageUse::ShaderRead,
+            },
+        )?;
+        let r = frame.recorder;
+        frame.begin_pass(name)?;
+        r.begin_rendering(
+            frame.targets,
+            frame.output,
+            LoadOp::Load {
+                output_from: ImageUse::ColorAttachment,
+            },
+        )?;
+        if let Some(rect) = scissor {
+            r.set_scissor(rect)?;
+        }
+        r.bind_graphics_pipeline(&self.pipeline);
+        r.bind_graphics_set(&self.layout, 0, self.sets.set(slot)?);
+        r.draw(3, 0)?;
+        r.end_rendering()?;
+        frame.end_pass()?;
+        Ok(())
+    }
+}
