@@ -212,6 +212,8 @@ interface! {
         consts {
             /// The march's workgroup side, in pixels.
             VOLUME_TILE: uint = 8;
+            /// The most of Wrenninge's octaves (`clouds::volume::MAX_OCTAVES`).
+            MAX_OCTAVES: uint = 8;
         }
         structs {
             VolumeUniforms {
@@ -222,34 +224,45 @@ interface! {
                 lo: vec4,
                 /// xyz: the baked box's high corner.
                 hi: vec4,
-                /// x scattering, y absorption, z the forward lobe's g, w the back's.
+                /// x scattering, y extinction (both at density 1, scaled), z the
+                /// forward lobe's g, w the back's.
                 medium: vec4,
                 /// x the forward lobe's share; y, z, w Wrenninge's a, b, c.
                 octaves: vec4,
                 /// xyz towards the sun (unit); w the octaves.
                 sun_direction: vec4,
-                /// rgb the sun; w the point lights' softening radius.
+                /// rgb the sun; w 1 when the bolt light is on.
                 sun: vec4,
                 /// rgb the sky; w the exposure the light is tone mapped by.
                 sky: vec4,
-                /// The width, height, the steps a ray and the point lights.
+                /// x the ground's height, y 1 when there is a ground, z the share of
+                /// the sky's light on it.
+                ground: vec4,
+                /// rgb the ground's albedo.
+                ground_albedo: vec4,
+                /// The ground map's x and z range: x0, z0, x1, z1.
+                ground_box: vec4,
+                /// The width, height, the steps a ray and the jitter's seed.
                 size: uvec4,
-                /// x the shadow steps towards each point light; y the jitter's seed.
-                counts: uvec4,
-                lights: GpuLight[MAX_SPARK_LIGHTS],
+                /// Which pixels this dispatch marches: each invocation takes a block
+                /// of x by x pixels and marches the one at offset (y, z) in it; w 1
+                /// when it writes its result over the whole block (a preview).
+                pattern: uvec4,
             }
         }
         bindings {
             /// `VolumeUniforms`.
             UNIFORMS = 0: uniform;
-            /// The baked density.
-            DENSITY = 1: sampled;
-            /// The baked optical depth towards the sun.
-            SUN_DEPTH = 2: sampled;
+            /// The baked medium: r the density, g the optical depth to the sun.
+            MEDIUM = 1: sampled;
+            /// The bolts' in-scattered light (rgb), a coarser grid over the same box.
+            BOLT_LIGHT = 2: sampled;
+            /// The ground map: rgb the bolts' irradiance, a the sun's transmittance.
+            GROUND = 3: sampled;
             /// The raster frame's depth: the march stops at what is drawn.
-            DEPTH = 3: sampled;
+            DEPTH = 4: sampled;
             /// rgb the light scattered to the eye over a = 1 - transmittance; a.
-            IMAGE = 4: storage_image;
+            IMAGE = 5: storage_image;
         }
     }
     /// The full-screen pass that lays the clouds over the frame (volume_composite.frag).

@@ -1,11 +1,19 @@
 // The clouds' ray march (the CPU reference's medium, `clouds::volume`, on baked
-// textures): one ray a pixel through the baked box, stopped at the raster depth, with
-// a start jittered within a step; Beer-Lambert extinction, two Henyey-Greenstein
-// lobes, the sun's light through the baked depth towards it with Wrenninge's
-// octaves, the sky, and point lights (a bolt's sampled points) through the cloud's
-// own transmittance; each step integrated as Hillaire does. Writes the light over
-// a = 1 - transmittance, and a, for an alpha-blended composite. Included by
-// volume_march.comp and, with MULTISAMPLED defined, volume_march_ms.comp.
+// textures): one ray a pixel through the baked box, stopped at the raster depth and
+// at the ground, with a start jittered within a step; Beer-Lambert extinction, two
+// Henyey-Greenstein lobes (their octaves' values are the same all along a ray, so
+// they are worked out once a ray), the sun's light through the baked depth towards
+// it with Wrenninge's octaves, the sky, and the bolts' light baked through the cloud's
+// own transmittance; each step integrated as Hillaire does. A ray that meets the
+// ground brings back its light (the sun through the clouds' shadow, the sky, the
+// bolts) and nothing of the frame behind. Writes the light over a = 1 -
+// transmittance, and a, for an alpha-blended composite.
+//
+// Each invocation takes a block of `pattern.x` pixels a side and marches the one at
+// offset `pattern.yz`: a full image is one dispatch of 1-pixel blocks; a moving view
+// marches one pixel of each 4 x 4 block and writes it over the block (`pattern.w`),
+// and a still one refines the other fifteen offsets over fifteen frames.
+// Included by volume_march.comp and, with MULTISAMPLED defined, volume_march_ms.comp.
 #extension GL_GOOGLE_include_directive : require
 #include "interface/common.glsl"
 #include "interface/volume.glsl"
@@ -14,8 +22,9 @@
 layout(local_size_x = VOLUME_TILE, local_size_y = VOLUME_TILE) in;
 
 layout(set = 0, binding = UNIFORMS_BINDING) uniform Volume { VolumeUniforms u; };
-layout(set = 0, binding = DENSITY_BINDING) uniform sampler3D density_volume;
-layout(set = 0, binding = SUN_DEPTH_BINDING) uniform sampler3D sun_volume;
+layout(set = 0, binding = MEDIUM_BINDING) uniform sampler3D medium_volume;
+layout(set = 0, binding = BOLT_LIGHT_BINDING) uniform sampler3D bolt_volume;
+layout(set = 0, binding = GROUND_BINDING) uniform sampler2D ground_map;
 #ifdef MULTISAMPLED
 layout(set = 0, binding = DEPTH_BINDING) uniform sampler2DMS depth_image;
 #else
@@ -24,18 +33,11 @@ layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 layout(set = 0, binding = IMAGE_BINDING, rgba16f) uniform writeonly image2D out_image;
 
 const float PI = 3.14159265;
+const float ISOTROPIC = 1.0 / (4.0 * PI);
 
 vec3 world(vec2 ndc, float depth) {
     vec4 p = u.inverse_view_proj * vec4(ndc, depth, 1.0);
     return p.xyz / p.w;
-}
-
-vec3 box_uv(vec3 p) {
-    return (p - u.lo.xyz) / (u.hi.xyz - u.lo.xyz);
-}
-
-float density_at(vec3 p) {
-    return texture(density_volume, box_uv(p)).r;
 }
 
 float hg(float g, float c) {
@@ -53,40 +55,28 @@ vec2 ray_box(vec3 o, vec3 d) {
     return near < far ? vec2(near, far) : vec2(1.0, 0.0);
 }
 
-vec3 in_scattered(vec3 p, vec3 view) {
-    float extinction = u.medium.x + u.medium.y;
-    float c = dot(u.sun_direction.xyz, view);
-    float depth = texture(sun_volume, box_uv(p)).r;
+// The sun's light through each octave (the phase worked out once a ray) and the
+// sky's, at an optical depth `depth` towards the sun (`clouds::volume::sun_and_sky`).
+vec3 sun_and_sky(float depth, float phases[MAX_OCTAVES], uint octaves) {
+    float extinction = u.medium.y;
     vec3 light = vec3(0.0);
-    float a = 1.0, b = 1.0, e = 1.0;
-    for (uint i = 0u; i < uint(u.sun_direction.w); i++) {
-        float phase = u.octaves.x * hg(e * u.medium.z, c) + (1.0 - u.octaves.x) * hg(e * u.medium.w, c);
-        light += u.sun.rgb * (b * phase * exp(-extinction * a * depth));
+    float a = 1.0;
+    for (uint i = 0u; i < octaves; i++) {
+        light += u.sun.rgb * (phases[i] * exp(-extinction * a * depth));
         a *= u.octaves.y;
-        b *= u.octaves.z;
-        e *= u.octaves.w;
     }
-    float isotropic = 1.0 / (4.0 * PI);
-    light += u.sky.rgb * (isotropic * exp(-extinction * 0.25 * depth));
-    uint steps = max(u.counts.x, 1u);
-    for (uint k = 0u; k < u.size.w; k++) {
-        vec3 to = u.lights[k].position.xyz;
-        float d2 = dot(p - to, p - to) + u.sun.w * u.sun.w;
-        float dt = length(to - p) / float(steps);
-        float optical = 0.0;
-        for (uint s = 0u; s < steps; s++) {
-            optical += density_at(mix(p, to, (float(s) + 0.5) / float(steps)));
-        }
-        light += u.lights[k].color.rgb * (isotropic * exp(-extinction * optical * dt) / d2);
-    }
-    return light;
+    return light + u.sky.rgb * (ISOTROPIC * exp(-extinction * 0.25 * depth));
 }
 
-void main() {
-    uvec2 pixel = gl_GlobalInvocationID.xy;
-    if (pixel.x >= u.size.x || pixel.y >= u.size.y) {
-        return;
-    }
+// The ground's light at `q` (`clouds::volume::ground_radiance`).
+vec3 ground_light(vec3 q) {
+    vec2 uv = (q.xz - u.ground_box.xy) / (u.ground_box.zw - u.ground_box.xy);
+    vec4 g = texture(ground_map, uv);
+    float cos_sun = max(u.sun_direction.y, 0.0);
+    return u.ground_albedo.rgb * ((u.sun.rgb * (g.a * cos_sun) + g.rgb) / PI + u.sky.rgb * u.ground.z);
+}
+
+vec4 march(uvec2 pixel) {
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(u.size.xy) * 2.0 - 1.0;
     vec3 o = u.eye.xyz;
     vec3 d = normalize(world(ndc, 1.0) - o);
@@ -96,23 +86,41 @@ void main() {
     if (raster < 1.0) {
         limit = length(world(ndc, raster) - o);
     }
+    float ground = 1.0 / 0.0;
+    if (u.ground.y > 0.0 && o.y > u.ground.x && d.y < 0.0) {
+        ground = (u.ground.x - o.y) / d.y;
+    }
     vec2 span = ray_box(o, d);
-    span.y = min(span.y, limit);
+    span.y = min(span.y, min(limit, ground));
     vec3 light = vec3(0.0);
     float transmittance = 1.0;
     if (span.x < span.y) {
+        uint octaves = clamp(uint(u.sun_direction.w), 1u, MAX_OCTAVES);
+        float phases[MAX_OCTAVES];
+        float c = dot(u.sun_direction.xyz, d), b = 1.0, e = 1.0;
+        for (uint i = 0u; i < octaves; i++) {
+            phases[i] = b * (u.octaves.x * hg(e * u.medium.z, c) + (1.0 - u.octaves.x) * hg(e * u.medium.w, c));
+            b *= u.octaves.z;
+            e *= u.octaves.w;
+        }
         uint steps = max(u.size.z, 1u);
         float dt = (span.y - span.x) / float(steps);
-        float jitter = unit_float(hash(pixel.x + u.size.x * pixel.y + u.counts.y));
-        float extinction = u.medium.x + u.medium.y;
+        float jitter = unit_float(hash(pixel.x + u.size.x * pixel.y + u.size.w));
+        vec3 inverse_span = 1.0 / (u.hi.xyz - u.lo.xyz);
+        bool bolts = u.sun.w > 0.0;
         for (uint k = 0u; k < steps; k++) {
             vec3 p = o + d * (span.x + (float(k) + jitter) * dt);
-            float density = density_at(p);
-            if (density <= 0.0) {
+            vec3 uvw = (p - u.lo.xyz) * inverse_span;
+            vec2 m = texture(medium_volume, uvw).rg;
+            if (m.r <= 0.0) {
                 continue;
             }
-            float sigma = extinction * density;
-            vec3 source = in_scattered(p, d) * (u.medium.x * density);
+            float sigma = u.medium.y * m.r;
+            vec3 scattered = sun_and_sky(m.g, phases, octaves);
+            if (bolts) {
+                scattered += texture(bolt_volume, uvw).rgb;
+            }
+            vec3 source = scattered * (u.medium.x * m.r);
             float step_t = exp(-sigma * dt);
             light += transmittance * (source - source * step_t) / sigma;
             transmittance *= step_t;
@@ -121,8 +129,33 @@ void main() {
             }
         }
     }
+    if (ground < limit) {
+        light += transmittance * ground_light(o + d * ground);
+        transmittance = 0.0;
+    }
     float alpha = 1.0 - transmittance;
     // Tone mapped by exposure (the frame's own colours are in [0, 1] already).
     vec3 colour = alpha > 1e-5 ? 1.0 - exp(-light / alpha * u.sky.w) : vec3(0.0);
-    imageStore(out_image, ivec2(pixel), vec4(colour, alpha));
+    return vec4(colour, alpha);
+}
+
+void main() {
+    uvec2 block = gl_GlobalInvocationID.xy * u.pattern.x;
+    uvec2 pixel = min(block + u.pattern.yz, u.size.xy - 1u);
+    if (block.x >= u.size.x || block.y >= u.size.y) {
+        return;
+    }
+    vec4 result = march(pixel);
+    if (u.pattern.w == 0u) {
+        if (pixel == block + u.pattern.yz) {
+            imageStore(out_image, ivec2(pixel), result);
+        }
+        return;
+    }
+    uvec2 end = min(block + u.pattern.x, u.size.xy);
+    for (uint y = block.y; y < end.y; y++) {
+        for (uint x = block.x; x < end.x; x++) {
+            imageStore(out_image, ivec2(x, y), result);
+        }
+    }
 }

@@ -20,6 +20,9 @@ pub struct GpuSetup<'a> {
     pub samples: vk::SampleCountFlags,
     pub detail: Detail,
     pub extent: vk::Extent2D,
+    /// Frames are shown as they come (a window, `--benchmark`), not each one kept
+    /// (headless PNGs): passes may spread costly work over frames.
+    pub interactive: bool,
 }
 
 /// One frame being recorded. The program records into `recorder`: compute work,

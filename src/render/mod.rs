@@ -9,6 +9,7 @@ pub mod frame;
 mod gpu_mesh;
 pub mod interface;
 pub mod raster;
+pub mod refine;
 pub mod shaders;
 pub mod spark_glow;
 pub mod uniforms;

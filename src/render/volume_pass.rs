@@ -1,13 +1,18 @@
-//! storm's volumetric clouds over the raster frame: the medium baked on the CPU
-//! (`clouds::volume::Baked`: density and the depth towards the sun) is uploaded as two
-//! 3-D textures; each frame a compute pass marches one ray a pixel through them,
-//! stopped at the raster depth, lit by the sun, the sky and the bolt's sampled points,
-//! into a storage image; a full-screen pass lays it over the frame, alpha-blended so
+//! storm's volumetric clouds over the raster frame. The medium baked on the CPU
+//! (`clouds::volume`: density and the depth towards the sun; the bolts' light; the
+//! ground's light and shadow) is uploaded as textures when it is baked; each frame a
+//! compute pass marches rays through them, stopped at the raster depth, into a
+//! storage image that a full-screen pass lays over the frame, alpha-blended so that
 //! the frame shows through by the clouds' transmittance.
+//!
+//! Headless, every frame marches every pixel. In a window (`refine::Refinement`) a
+//! changing view marches a sixteenth of the pixels as a preview, and a still one
+//! refines the rest over the next fifteen frames; then nothing is marched until
+//! something changes.
 
 use std::sync::Arc;
 
-use clouds::volume::{Baked, PointLight, VolumeParams};
+use clouds::volume::{Baked, BoltLight, GroundMap, VolumeParams};
 use gpu::{
     Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer, Image, ImageDesc,
     ImageUse, Resource, Sampler, SamplerDesc, ShaderModule, vk,
@@ -15,19 +20,26 @@ use gpu::{
 
 use super::composite::Composite;
 use super::frame::{Frame, GpuSetup};
-use super::interface::common::{GpuLight, MAX_SPARK_LIGHTS};
 use super::interface::volume::{BINDINGS, VOLUME_TILE, VolumeUniforms, binding};
 use super::interface::volume_composite;
+use super::refine::{Pattern, Refinement, Refiner};
 use super::shaders;
 
 const IMAGE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
-/// The baked medium on the GPU.
-struct Textures {
-    density: Image,
-    sun_depth: Image,
+/// The baked medium's grid on the GPU.
+struct Medium {
+    image: Image,
     lo: glam::Vec3,
     hi: glam::Vec3,
+}
+
+/// The bolts' light and the ground's, on the GPU.
+struct Lighting {
+    bolt: Image,
+    ground: Image,
+    ground_box: [f32; 4],
+    bolts_on: bool,
 }
 
 pub struct VolumePass {
@@ -37,15 +49,59 @@ pub struct VolumePass {
     compute: ComputePipeline,
     composite: Composite,
     image: Option<Image>,
-    textures: Option<Textures>,
+    medium: Option<Medium>,
+    lighting: Lighting,
     linear: Sampler,
     nearest: Sampler,
-    /// Frames drawn so far, for the jitter's seed.
-    frames: u32,
+    refiner: Refiner<VolumeUniforms>,
 }
 
-fn texels(values: &[f32]) -> &[u8] {
+fn texels<T: bytemuck::Pod>(values: &[T]) -> &[u8] {
     bytemuck::cast_slice(values)
+}
+
+fn upload_3d(
+    device: &Arc<Device>,
+    name: &str,
+    dims: [u32; 3],
+    format: vk::Format,
+    bytes: &[u8],
+) -> gpu::Result<Image> {
+    let [width, height, depth] = dims;
+    let extent = vk::Extent3D {
+        width,
+        height,
+        depth,
+    };
+    let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+    let image = Image::new(device, name, ImageDesc::new_3d(extent, format, usage))?;
+    image.upload(bytes, ImageUse::ShaderRead)?;
+    Ok(image)
+}
+
+fn upload_2d(device: &Arc<Device>, name: &str, side: u32, bytes: &[u8]) -> gpu::Result<Image> {
+    let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
+    let desc = ImageDesc::new_2d(side, side, vk::Format::R32G32B32A32_SFLOAT, usage);
+    let image = Image::new(device, name, desc)?;
+    image.upload(bytes, ImageUse::ShaderRead)?;
+    Ok(image)
+}
+
+/// No bolt light and an unshadowed ground: one texel each.
+fn unlit(device: &Arc<Device>) -> gpu::Result<Lighting> {
+    let format = vk::Format::R32G32B32A32_SFLOAT;
+    Ok(Lighting {
+        bolt: upload_3d(
+            device,
+            "no bolt light",
+            [1, 1, 1],
+            format,
+            texels(&[0.0f32; 4]),
+        )?,
+        ground: upload_2d(device, "no ground map", 1, texels(&[0.0f32, 0.0, 0.0, 1.0]))?,
+        ground_box: [-1.0, -1.0, 1.0, 1.0],
+        bolts_on: false,
+    })
 }
 
 impl VolumePass {
@@ -65,6 +121,11 @@ impl VolumePass {
             shaders::VOLUME_COMPOSITE_FRAG,
             Blend::Alpha,
         )?;
+        let refinement = if setup.interactive {
+            Refinement::Progressive
+        } else {
+            Refinement::Full
+        };
         Ok(Self {
             device: device.clone(),
             uniforms: FrameBuffer::new(
@@ -77,51 +138,89 @@ impl VolumePass {
             compute,
             composite,
             image: None,
-            textures: None,
+            medium: None,
+            lighting: unlit(device)?,
             linear: Sampler::new(device, SamplerDesc::LINEAR_CLAMP)?,
             nearest: Sampler::new(device, SamplerDesc::NEAREST_CLAMP)?,
-            frames: 0,
+            refiner: Refiner::new(refinement),
         })
     }
 
     /// Uploads `baked` in place of the last bake (`None`: no clouds to draw).
     pub fn upload(&mut self, baked: Option<&Baked>) -> gpu::Result<()> {
+        self.refiner.reset();
         let Some(baked) = baked else {
-            self.textures = None;
+            self.medium = None;
             return Ok(());
         };
-        let [width, height, depth] = baked.dims;
-        let extent = vk::Extent3D {
-            width,
-            height,
-            depth,
-        };
-        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
-        let desc = ImageDesc::new_3d(extent, vk::Format::R32_SFLOAT, usage);
-        let density = Image::new(&self.device, "cloud density", desc)?;
-        density.upload(texels(&baked.density), ImageUse::ShaderRead)?;
-        let sun_depth = Image::new(&self.device, "cloud depth to the sun", desc)?;
-        sun_depth.upload(texels(&baked.sun_depth), ImageUse::ShaderRead)?;
-        self.textures = Some(Textures {
-            density,
-            sun_depth,
-            lo: baked.lo,
-            hi: baked.hi,
+        let pairs: Vec<[f32; 2]> = baked
+            .density
+            .iter()
+            .zip(&baked.sun_depth)
+            .map(|(&d, &s)| [d, s])
+            .collect();
+        let image = upload_3d(
+            &self.device,
+            "cloud medium",
+            baked.grid.dims,
+            vk::Format::R32G32_SFLOAT,
+            texels(&pairs),
+        )?;
+        self.medium = Some(Medium {
+            image,
+            lo: baked.grid.lo,
+            hi: baked.grid.hi,
         });
         Ok(())
     }
 
+    /// Uploads the bolts' light and the ground's (`None`: no bolts, the ground lit
+    /// by the sun alone, unshadowed).
+    pub fn upload_lighting(
+        &mut self,
+        lighting: Option<(&BoltLight, &GroundMap)>,
+    ) -> gpu::Result<()> {
+        self.refiner.reset();
+        let Some((bolt, ground)) = lighting else {
+            self.lighting = unlit(&self.device)?;
+            return Ok(());
+        };
+        self.lighting = Lighting {
+            bolt: upload_3d(
+                &self.device,
+                "bolt light",
+                bolt.grid.dims,
+                vk::Format::R32G32B32A32_SFLOAT,
+                texels(&bolt.light),
+            )?,
+            ground: upload_2d(
+                &self.device,
+                "ground map",
+                ground.size,
+                texels(&ground.texels),
+            )?,
+            ground_box: [ground.lo.x, ground.lo.y, ground.hi.x, ground.hi.y],
+            bolts_on: bolt.light.iter().any(|l| l[..3].iter().any(|&c| c > 0.0)),
+        };
+        Ok(())
+    }
+
+    /// Whether the image shows the last frame's view at full quality.
+    pub fn refined(&self) -> bool {
+        self.refiner.finished()
+    }
+
     /// Records the clouds over the frame, after the raster pass (the output in
-    /// `ColorAttachment` use, the depth as the raster pass left it), as passes
-    /// "volume" and "volume composite"; nothing when nothing is uploaded.
+    /// `ColorAttachment` use, the depth as the raster pass left it): the march (the
+    /// pixels the refinement asks for) and the composite; nothing when nothing is
+    /// uploaded.
     pub fn record(
         &mut self,
         frame: &mut Frame<'_>,
         params: &VolumeParams,
-        lights: &[PointLight],
         exposure: f32,
     ) -> anyhow::Result<()> {
-        let Some(textures) = &self.textures else {
+        let Some(medium) = &self.medium else {
             return Ok(());
         };
         let extent = frame.extent();
@@ -139,27 +238,19 @@ impl VolumePass {
             self.image = Some(Image::new(&self.device, "clouds", desc)?);
         }
         let image = self.image.as_ref().expect("made above");
-        let v4 = |v: glam::Vec3, w: f32| v.extend(w).to_array();
-        let mut gpu_lights = [GpuLight {
-            position: [0.0; 4],
-            color: [0.0; 4],
-        }; MAX_SPARK_LIGHTS as usize];
-        let count = lights.len().min(gpu_lights.len());
-        for (slot, light) in gpu_lights.iter_mut().zip(lights) {
-            *slot = GpuLight {
-                position: v4(light.position, 1.0),
-                color: v4(light.intensity, 0.0),
-            };
+        if image.last_use() == ImageUse::Undefined {
+            self.refiner.reset();
         }
-        self.frames = self.frames.wrapping_add(1);
-        let uniforms = VolumeUniforms {
+        let v4 = |v: glam::Vec3, w: f32| v.extend(w).to_array();
+        let l = &self.lighting;
+        let key = VolumeUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
             eye: v4(frame.camera.eye, 1.0),
-            lo: v4(textures.lo, 0.0),
-            hi: v4(textures.hi, 0.0),
+            lo: v4(medium.lo, 0.0),
+            hi: v4(medium.hi, 0.0),
             medium: [
-                params.scattering,
-                params.absorption,
+                params.sigma_s(),
+                params.extinction(),
                 params.g_forward,
                 params.g_back,
             ],
@@ -170,21 +261,56 @@ impl VolumePass {
                 params.octave_phase,
             ],
             sun_direction: v4(params.sun_direction, params.octaves as f32),
-            sun: v4(params.sun, params.light_radius),
+            sun: v4(params.sun, if l.bolts_on { 1.0 } else { 0.0 }),
             sky: v4(params.sky, exposure),
+            ground: [
+                params.ground.unwrap_or(0.0),
+                if params.ground.is_some() { 1.0 } else { 0.0 },
+                clouds::volume::SKY_ON_GROUND,
+                0.0,
+            ],
+            ground_albedo: v4(params.ground_albedo, 0.0),
+            ground_box: l.ground_box,
             size: [
                 extent.width,
                 extent.height,
                 params.steps.clamp(1, clouds::volume::MAX_STEPS),
-                count as u32,
+                (params.seed as u32).wrapping_mul(0x9E37_79B9),
             ],
-            counts: [
-                params.shadow_steps.max(1),
-                self.frames.wrapping_mul(0x9E37_79B9),
-                0,
-                0,
+            pattern: [0; 4],
+        };
+        if let Some(pattern) = self.refiner.next(key) {
+            self.march(frame, key, pattern)?;
+        }
+        let image = self.image.as_ref().expect("made above");
+        self.composite.record(
+            frame,
+            "volume composite",
+            image.handle(),
+            &self.nearest,
+            None,
+        )?;
+        Ok(())
+    }
+
+    /// The march of `pattern`'s pixels into the image, as the pattern's pass.
+    fn march(
+        &mut self,
+        frame: &mut Frame<'_>,
+        key: VolumeUniforms,
+        pattern: Pattern,
+    ) -> anyhow::Result<()> {
+        let (Some(medium), Some(image)) = (&self.medium, &self.image) else {
+            return Ok(());
+        };
+        let uniforms = VolumeUniforms {
+            pattern: [
+                pattern.block,
+                pattern.offset.0,
+                pattern.offset.1,
+                u32::from(pattern.fill),
             ],
-            lights: gpu_lights,
+            ..key
         };
         let slot = frame.slot;
         let depth = frame.targets.depth();
@@ -201,17 +327,21 @@ impl VolumePass {
                     Resource::Buffer(self.uniforms.write(slot, &[uniforms])?),
                 ),
                 (
-                    binding::DENSITY,
+                    binding::MEDIUM,
+                    sampled(medium.image.handle(), &self.linear, ImageUse::ShaderRead),
+                ),
+                (
+                    binding::BOLT_LIGHT,
                     sampled(
-                        textures.density.handle(),
+                        self.lighting.bolt.handle(),
                         &self.linear,
                         ImageUse::ShaderRead,
                     ),
                 ),
                 (
-                    binding::SUN_DEPTH,
+                    binding::GROUND,
                     sampled(
-                        textures.sun_depth.handle(),
+                        self.lighting.ground.handle(),
                         &self.linear,
                         ImageUse::ShaderRead,
                     ),
@@ -224,26 +354,16 @@ impl VolumePass {
             ],
         )?;
         let r = frame.recorder;
-        frame.begin_pass("volume")?;
+        let extent = frame.extent();
+        frame.begin_pass(pattern.label())?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
         r.use_image(image, ImageUse::General);
-        let groups = [
-            extent.width.div_ceil(VOLUME_TILE),
-            extent.height.div_ceil(VOLUME_TILE),
-            1,
-        ];
+        let blocks = |side: u32| side.div_ceil(pattern.block).div_ceil(VOLUME_TILE);
+        let groups = [blocks(extent.width), blocks(extent.height), 1];
         self.pass.dispatch(r, &self.compute, slot, &[], groups)?;
         r.use_image(image, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
-
-        self.composite.record(
-            frame,
-            "volume composite",
-            image.handle(),
-            &self.nearest,
-            None,
-        )?;
         Ok(())
     }
 }

@@ -101,6 +101,8 @@ pub const DETAIL_ENV: &str = "FRANKENLAB_DETAIL";
 pub struct Settings {
     pub samples: vk::SampleCountFlags,
     pub detail: Detail,
+    /// `GpuSetup::interactive`.
+    pub interactive: bool,
 }
 
 impl Settings {
@@ -111,6 +113,7 @@ impl Settings {
         Ok(Self {
             samples: msaa_samples(device, wanted_samples)?,
             detail: detail_from_env()?.unwrap_or(Detail::for_device(cpu)),
+            interactive: false,
         })
     }
 

@@ -113,6 +113,7 @@ impl<P: Program> FrameLoop<P> {
             samples: settings.samples,
             detail: settings.detail,
             extent,
+            interactive: settings.interactive,
         };
         let gpu = program.build(&setup)?;
         Ok(Self {
@@ -248,6 +249,7 @@ impl<P: Program> FrameLoop<P> {
             samples: self.settings.samples,
             detail: self.settings.detail,
             extent,
+            interactive: self.settings.interactive,
         };
         program.resize(&mut self.gpu, &setup)?;
         Ok(done)

@@ -42,7 +42,10 @@ impl<P: Program> Headless<P> {
         let instance = context::create_instance(Vec::new(), validation)?;
         let log = instance.validation_log().clone();
         let device = context::create_device(&instance, None, P::NAME, &P::REQUIREMENTS)?;
-        let settings = Settings::choose(&device, samples)?;
+        let settings = Settings {
+            interactive: common.benchmark,
+            ..Settings::choose(&device, samples)?
+        };
         crate::shell::stdout::note(format_args!("{}: {}", P::NAME, settings.describe(&device)));
         let extent = vk::Extent2D {
             width: common.width(),

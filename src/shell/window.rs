@@ -394,7 +394,10 @@ impl<P: Program> WindowState<P> {
         let surface = Surface::new(&instance, window.as_ref())?;
         let device = context::create_device(&instance, Some(&surface), P::NAME, &P::REQUIREMENTS)?;
         let output = SwapchainOutput::new(&device, surface, window.clone())?;
-        let settings = context::Settings::choose(&device, None)?;
+        let settings = context::Settings {
+            interactive: true,
+            ..context::Settings::choose(&device, None)?
+        };
         stdout::note(format_args!("{}: {}", P::NAME, settings.describe(&device)));
         let extent = Output::extent(&output);
         let extent = vk::Extent2D {

@@ -145,7 +145,7 @@ fn the_gpu_march_agrees_with_the_cpu_reference() {
     let clouds = [cloud];
     let params = VolumeParams {
         steps: 64,
-        shadow_steps: 4,
+        shadow_steps: 8,
         ..VolumeParams::default()
     };
     let reference = Volume::new(&clouds, params);

@@ -3,7 +3,7 @@
 //! target/test-output; the night image is brightest about the bolt and falls with the
 //! distance from it.
 
-use clouds::volume::{PointLight, Volume, VolumeParams};
+use clouds::volume::{Emitter, Volume, VolumeParams};
 use frankenlab::logic::camera::{CameraRig, CameraView, Projection, SphericalCamera};
 use frankenlab::programs::storm::default_cloud;
 use glam::Vec3;
@@ -14,7 +14,7 @@ use crate::support;
 const SIZE: (u32, u32) = (192, 108);
 
 /// The image of `volume` over `background`, tone mapped, and each pixel's light.
-fn render(volume: &Volume<'_>, lights: &[PointLight], background: Vec3) -> image::RgbaImage {
+fn render(volume: &Volume<'_>, lights: &[Emitter], background: Vec3) -> image::RgbaImage {
     let camera = SphericalCamera::framing(0.3, 0.25, Vec3::new(0.2, 0.5, 0.0), 3.2, {
         Projection::default().vertical_fov
     });
@@ -59,10 +59,8 @@ fn the_cumulus_in_sunlight_and_at_night_lit_by_a_bolt_inside() {
         sky: Vec3::splat(0.02),
         ..params
     };
-    let bolt = [-0.6f32, -0.3, 0.0].map(|y| PointLight {
-        position: Vec3::new(-1.0, y, 0.2),
-        intensity: Vec3::new(6.0, 6.0, 9.0),
-    });
+    let bolt = [-0.6f32, -0.3, 0.0]
+        .map(|y| Emitter::point(Vec3::new(-1.0, y, 0.2), Vec3::new(6.0, 6.0, 9.0)));
     let night = Volume::new(&clouds, night_params);
     let lit = render(&night, &bolt, Vec3::splat(0.01));
     lit.save(support::output_dir().join("volume-night-bolt.png"))
@@ -77,7 +75,7 @@ fn the_cumulus_in_sunlight_and_at_night_lit_by_a_bolt_inside() {
         Projection::default().vertical_fov
     });
     let view = CameraView::of(&CameraRig::new(camera), SIZE.0, SIZE.1);
-    let ndc = view.view_proj().project_point3(bolt[1].position);
+    let ndc = view.view_proj().project_point3(bolt[1].start);
     let at = (
         ((ndc.x + 1.0) * 0.5 * SIZE.0 as f32) as u32,
         ((ndc.y + 1.0) * 0.5 * SIZE.1 as f32) as u32,

@@ -272,6 +272,14 @@ impl Mesher {
         self.parts.len()
     }
 
+    /// The box chunk `c` covers (its cells' corners).
+    pub fn chunk_bounds(&self, c: usize) -> (Vec3, Vec3) {
+        let at = self.chunk_coordinates(c);
+        let lo = at.map(|a| a * CHUNK);
+        let hi = [0, 1, 2].map(|k| ((at[k] + 1) * CHUNK).min(self.dims[k] - 1));
+        (self.position(lo), self.position(hi))
+    }
+
     /// What was re-meshed since the last call (or since `new`: everything).
     pub fn take_changes(&mut self) -> Changes {
         std::mem::replace(&mut self.changes, Changes::Chunks(Vec::new()))

@@ -232,7 +232,7 @@ pub(crate) fn texel_bytes(format: vk::Format) -> Result<u64> {
         | vk::Format::B8G8R8A8_SRGB
         | vk::Format::R32_SFLOAT
         | vk::Format::R32_UINT => 4,
-        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R16G16B16A16_SFLOAT | vk::Format::R32G32_SFLOAT => 8,
         vk::Format::R32G32B32A32_SFLOAT => 16,
         other => {
             return Err(GpuError::Invalid(format!(

@@ -401,8 +401,8 @@ pub struct Storm {
     last_context: Option<InputContext>,
     /// Frames drawn without the glow because its lists did not fit (said once).
     glow_left_out: u64,
-    /// A new bake waits to be uploaded (the render mode).
-    upload_bake: bool,
+    /// New bakes wait to be uploaded (the render mode).
+    uploads: world::Rebaked,
 }
 
 impl Storm {
@@ -673,7 +673,7 @@ impl Program for Storm {
             start_camera,
             last_context: None,
             glow_left_out: 0,
-            upload_bake: false,
+            uploads: world::Rebaked::default(),
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
@@ -757,7 +757,9 @@ impl Program for Storm {
             self.land(outcome);
             self.run_queue();
         }
-        self.upload_bake |= self.world.bake_if_stale();
+        let baked = self.world.bake_if_stale();
+        self.uploads.medium |= baked.medium;
+        self.uploads.lighting |= baked.lighting;
     }
 
     fn ui(&mut self, ctx: &egui::Context) {
@@ -789,16 +791,15 @@ impl Program for Storm {
         gpu.raster.record(frame, &self.world.scene)?;
         self.record_glow(gpu, frame)?;
         if self.world.shows == Mode::Render {
-            if std::mem::take(&mut self.upload_bake) {
+            let uploads = std::mem::take(&mut self.uploads);
+            if uploads.medium {
                 gpu.volume.upload(self.world.baked())?;
             }
-            let lights = self.world.volume_lights();
-            gpu.volume.record(
-                frame,
-                &self.world.look.volume,
-                &lights,
-                self.world.look.exposure,
-            )?;
+            if uploads.lighting {
+                gpu.volume.upload_lighting(self.world.lighting())?;
+            }
+            gpu.volume
+                .record(frame, &self.world.look.volume, self.world.look.exposure)?;
         }
         Ok(())
     }

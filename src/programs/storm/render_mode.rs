@@ -23,7 +23,8 @@ impl Default for RenderLook {
         Self {
             volume: VolumeParams {
                 steps: 64,
-                shadow_steps: 4,
+                shadow_steps: 8,
+                ground: Some(super::strike::GROUND_Y),
                 ..VolumeParams::default()
             },
             exposure: 1.0,
@@ -140,6 +141,7 @@ mod tests {
     use super::*;
     use crate::logic::camera::SphericalCamera;
     use crate::logic::scene::Scene;
+    use crate::programs::storm::world::Rebaked;
     use crate::programs::storm::{Editor, Mode, default_cloud};
 
     #[test]
@@ -153,18 +155,22 @@ mod tests {
             "unused.json".into(),
             Mode::Render,
         );
-        assert!(world.bake_if_stale(), "the first bake");
-        assert!(!world.bake_if_stale(), "nothing changed");
+        assert!(world.bake_if_stale().medium, "the first bake");
+        assert_eq!(world.bake_if_stale(), Rebaked::default(), "nothing changed");
         let first = world.baked().unwrap().sun_depth.clone();
         world.set_look(RenderLook {
             exposure: 3.0,
             ..world.look
         });
-        assert!(!world.bake_if_stale(), "the exposure is the march's only");
+        assert_eq!(
+            world.bake_if_stale(),
+            Rebaked::default(),
+            "the exposure is the march's only"
+        );
         let mut look = world.look;
         look.volume.sun_direction = direction(90.0, 30.0);
         world.set_look(look);
-        assert!(world.bake_if_stale(), "a new sun");
+        assert!(world.bake_if_stale().medium, "a new sun");
         assert_ne!(world.baked().unwrap().sun_depth, first);
     }
 

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use clouds::volume::{Baked, Volume};
+use clouds::volume::{Baked, BoltLight, Emitter, GroundMap, LIGHT_VOXELS, MAX_EMITTERS, Volume};
 use clouds::{Changes, Cloud, CloudMesh};
 use glam::{Mat4, Vec3};
 
@@ -63,15 +63,42 @@ pub struct World {
     /// the clouds after an edit or a change of look).
     pub look: RenderLook,
     baked: Option<Baked>,
-    bake_stale: bool,
+    bake_stale: Stale,
+    /// The bolts' light and the ground's, baked after the medium or the bolts change.
+    lighting: Option<(BoltLight, GroundMap)>,
+    lighting_stale: bool,
     /// The bolts as the glow pass takes them.
     glow: Vec<GlowBolt>,
 }
 
 /// Voxels along the baked box's longest side.
-const BAKE_VOXELS: u32 = 96;
-/// The bolt's points the volumetric march samples (each costs a shadow march a step).
-const VOLUME_LIGHTS: usize = 4;
+pub const BAKE_VOXELS: u32 = 96;
+
+/// What of the medium's bake an edit left out of date.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Stale {
+    No,
+    /// The field changed only within this box.
+    Within(Vec3, Vec3),
+    All,
+}
+
+impl Stale {
+    fn and(self, other: Stale) -> Stale {
+        match (self, other) {
+            (Stale::All, _) | (_, Stale::All) => Stale::All,
+            (Stale::No, s) | (s, Stale::No) => s,
+            (Stale::Within(a, b), Stale::Within(c, d)) => Stale::Within(a.min(c), b.max(d)),
+        }
+    }
+}
+
+/// What `World::bake_if_stale` baked again.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rebaked {
+    pub medium: bool,
+    pub lighting: bool,
+}
 
 /// How many points of the splines' bolts light the scene, and how brightly.
 const BOLT_LIGHTS: usize = crate::programs::sparks::SPARK_LIGHTS;
@@ -96,7 +123,9 @@ impl World {
             save_path,
             look: RenderLook::default(),
             baked: None,
-            bake_stale: true,
+            bake_stale: Stale::All,
+            lighting: None,
+            lighting_stale: true,
             glow: Vec::new(),
         };
         world.refresh();
@@ -228,9 +257,20 @@ impl World {
     /// re-meshed, and the selected ball outlined by three circles.
     pub fn refresh(&mut self) {
         let changes = self.editor.take_changes();
-        self.bake_stale |= changes
-            .iter()
-            .any(|c| !matches!(c, Changes::Chunks(v) if v.is_empty()));
+        if changes.len() != self.parts.len() {
+            self.bake_stale = Stale::All;
+        }
+        for (change, mesher) in changes.iter().zip(self.editor.meshers()) {
+            self.bake_stale = self.bake_stale.and(match change {
+                Changes::All => Stale::All,
+                Changes::Chunks(list) => list.iter().fold(Stale::No, |s, &c| {
+                    let (lo, hi) = mesher.chunk_bounds(c);
+                    s.and(Stale::Within(lo, hi))
+                }),
+            });
+        }
+        // The bolts may have changed with any edit; their light is cheap to bake.
+        self.lighting_stale = true;
         while self.parts.len() > changes.len() {
             for id in self.parts.pop().into_iter().flatten().flatten() {
                 self.scene.remove_mesh(id);
@@ -278,7 +318,9 @@ impl World {
                 .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
                 .map(|ball| selection_rings(ball.center, ball.radius))
                 .unwrap_or_default(),
-            Mode::Spline | Mode::Render => super::spline_lines::ground(self.centre()),
+            // The render mode's march draws the ground itself.
+            Mode::Spline => super::spline_lines::ground(self.centre()),
+            Mode::Render => Vec::new(),
         };
         self.scene.overlay_lines = match self.shows {
             Mode::Cloud | Mode::Render => Vec::new(),
@@ -295,20 +337,48 @@ impl World {
     }
 
     /// Bakes the medium when the render mode shows it and the clouds changed since the
-    /// last bake, from the meshers' sampled fields (no sum over every ball); whether
-    /// it did.
-    pub fn bake_if_stale(&mut self) -> bool {
-        if self.shows != Mode::Render || !self.bake_stale {
-            return false;
+    /// last bake, from the meshers' sampled fields (no sum over every ball), only the
+    /// voxels an edit reached when it can; then the bolts' and the ground's light when
+    /// the medium or the bolts changed. Says what it baked.
+    pub fn bake_if_stale(&mut self) -> Rebaked {
+        let mut done = Rebaked::default();
+        if self.shows != Mode::Render {
+            return done;
         }
-        self.baked = Volume::sampled(self.editor.meshers(), self.look.volume).bake(BAKE_VOXELS);
-        self.bake_stale = false;
-        true
+        if self.bake_stale != Stale::No {
+            let volume = Volume::sampled(self.editor.meshers(), self.look.volume);
+            self.baked = match (self.bake_stale, &self.baked) {
+                (Stale::Within(lo, hi), Some(previous)) => {
+                    volume.rebake(previous, (lo, hi), BAKE_VOXELS)
+                }
+                _ => volume.bake(BAKE_VOXELS),
+            };
+            self.bake_stale = Stale::No;
+            self.lighting_stale = true;
+            done.medium = true;
+        }
+        if self.lighting_stale {
+            let emitters = self.emitters();
+            let q = &self.look.volume;
+            self.lighting = self.baked.as_ref().map(|b| {
+                (
+                    b.bolt_light(q, &emitters, LIGHT_VOXELS),
+                    b.ground(q, &emitters, q.ground.unwrap_or(super::strike::GROUND_Y)),
+                )
+            });
+            self.lighting_stale = false;
+            done.lighting = true;
+        }
+        done
     }
 
-    /// Takes `look` for the render mode; a change of the medium re-bakes it.
+    /// Takes `look` for the render mode; a change of the medium re-bakes it, a change
+    /// of the bolts' brightness their light.
     pub fn set_look(&mut self, look: RenderLook) {
-        self.bake_stale |= look.volume != self.look.volume;
+        if look.volume != self.look.volume {
+            self.bake_stale = Stale::All;
+        }
+        self.lighting_stale |= look.bolt_power != self.look.bolt_power;
         self.look = look;
     }
 
@@ -317,20 +387,30 @@ impl World {
         self.baked.as_ref()
     }
 
-    /// The bolts' points that light the volumetric clouds: `VOLUME_LIGHTS` of the
-    /// scene's bolt lights, spread over them, brighter.
-    pub fn volume_lights(&self) -> Vec<clouds::volume::PointLight> {
-        let lights = &self.scene.spark_lights;
-        let count = lights.len().min(VOLUME_LIGHTS);
-        (0..count)
-            .map(|k| {
-                let l = lights[(2 * k + 1) * lights.len() / (2 * count)];
-                clouds::volume::PointLight {
-                    position: l.position,
-                    intensity: l.color / BOLT_LIGHT_POWER * self.look.bolt_power,
-                }
+    /// The bolts' light and the ground's, if there are clouds.
+    pub fn lighting(&self) -> Option<(&BoltLight, &GroundMap)> {
+        self.lighting.as_ref().map(|(b, g)| (b, g))
+    }
+
+    /// Every bolt as the volume's light: its segments in its glow colour, the
+    /// branches dimmer, as at most `MAX_EMITTERS` chords.
+    pub fn emitters(&self) -> Vec<Emitter> {
+        let power = self.look.bolt_power;
+        let colored = self
+            .editor
+            .splines()
+            .colored_bolts()
+            .map(|(bolt, colors)| (bolt, colors.glow))
+            .chain(self.bolts.iter().map(|b| (b, BOLT_LINE_COLOR)));
+        let segments: Vec<(Vec3, Vec3, Vec3)> = colored
+            .flat_map(|(bolt, glow)| {
+                bolt.segments.iter().map(move |s| {
+                    let share = 1.0 / (1.0 + 2.0 * s.depth as f32);
+                    (s.start, s.end, glow * (power * share))
+                })
             })
-            .collect()
+            .collect();
+        clouds::volume::chords(&segments, MAX_EMITTERS)
     }
 
     /// Whether cloud `k`'s mesh has any triangle (a chunk part in the scene).

@@ -1,6 +1,8 @@
 //! Clouds as a participating medium, the CPU reference (no Vulkan): the density a
 //! metaball field makes, and the light that reaches the eye through it from the sun,
-//! the sky and point lights (a bolt's sampled points), by a ray march.
+//! the sky and a bolt's segments, by a ray march; the ground under it, lit and
+//! shadowed. The GPU march (`shaders/volume_march.glsl`) takes the same medium from
+//! grids baked here (`bake`).
 //!
 //! - **Density** is 0 wherever the field is at most the threshold (outside the
 //!   surface, so none of the seed's "positive lip" outside it) and rises smoothly and
@@ -8,21 +10,31 @@
 //!   over `VolumeParams::edge` times the threshold. Seeded Perlin-Worley noise
 //!   (`noise`) erodes the edges: the density is remapped from [erosion x noise, 1] to
 //!   [0, 1], which leaves it 0 where it was and keeps it monotone in the field.
-//! - **Extinction** is Beer-Lambert, sigma_t = (scattering + absorption) x density.
+//! - **Extinction** is Beer-Lambert, sigma_t = (scattering + absorption) x density x
+//!   the density scale.
 //! - **Phase**: two Henyey-Greenstein lobes, forward and back, mixed.
 //! - **Light from the sun** is marched towards it (`shadow_steps`); **multiple
 //!   scattering** is Wrenninge's octaves: octave i scatters b^i as much, with an
 //!   extinction a^i as strong and a phase c^i as eccentric. The **sky** adds an
 //!   ambient term, dimmed by the same transmittance towards the sun.
-//! - **Point lights** (the bolt's sampled points, each an intensity at a position)
-//!   add I / (d^2 + r0^2) times the transmittance between the point and the light,
-//!   with an isotropic phase: a light inside a cloud lights it from inside.
+//! - **The bolt** is a set of emitters (`emitter`: segments, their power spread along
+//!   them), each adding its power times the mean of 1 / (d^2 + r0^2) over it, times
+//!   the transmittance between the point and the emitter's nearest point, with an
+//!   isotropic phase: a strike inside a cloud lights it from inside.
 //! - Each step is integrated as Hillaire does (energy conserving: the in-scattered
 //!   light of a step times (1 - exp(-sigma_t dt)) / sigma_t), from a start jittered
 //!   within the first step.
+//! - **The ground** (a plane at `VolumeParams::ground`) is diffuse: the sun through
+//!   the clouds' transmittance (their shadows), the sky, and the bolt's emitters
+//!   facing it through the clouds.
+
+mod bake;
+mod emitter;
 
 use glam::Vec3;
-use rayon::prelude::*;
+
+pub use bake::{Baked, BoltLight, GROUND_TEXELS, Grid, GroundMap, LIGHT_VOXELS, MAX_BAKE};
+pub use emitter::{Emitter, MAX_EMITTERS, chords};
 
 use crate::noise::{DetailNoise, remap};
 use crate::{Cloud, Mesher};
@@ -30,15 +42,26 @@ use crate::{Cloud, Mesher};
 /// The most steps a view ray may take.
 pub const MAX_STEPS: u32 = 1024;
 
+/// The most of Wrenninge's octaves.
+pub const MAX_OCTAVES: u32 = 8;
+
+/// An isotropic phase function's value, 1 / (4 pi).
+pub const ISOTROPIC: f32 = 1.0 / (4.0 * std::f32::consts::PI);
+
+/// The share of the sky's light the ground takes.
+pub const SKY_ON_GROUND: f32 = 0.15;
+
 /// How the clouds' medium looks.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VolumeParams {
     /// The field past the threshold, as a share of it, over which density rises from
     /// 0 to 1.
     pub edge: f32,
-    /// Scattering and absorption per unit length at density 1.
+    /// Scattering and absorption per unit length at density 1, both times the
+    /// density scale.
     pub scattering: f32,
     pub absorption: f32,
+    pub density_scale: f32,
     /// The two lobes' eccentricities and the forward lobe's weight.
     pub g_forward: f32,
     pub g_back: f32,
@@ -59,8 +82,29 @@ pub struct VolumeParams {
     /// Steps along a view ray and towards the sun.
     pub steps: u32,
     pub shadow_steps: u32,
-    /// Point lights' softening radius (no infinity at the light).
+    /// The emitters' softening radius (no infinity on the channel).
     pub light_radius: f32,
+    /// The ground plane's height, if there is one, and its colour.
+    pub ground: Option<f32>,
+    pub ground_albedo: Vec3,
+}
+
+impl VolumeParams {
+    /// Scattering per unit length at density 1.
+    pub fn sigma_s(&self) -> f32 {
+        self.scattering * self.density_scale
+    }
+
+    /// Extinction (scattering and absorption) per unit length at density 1.
+    pub fn extinction(&self) -> f32 {
+        (self.scattering + self.absorption) * self.density_scale
+    }
+
+    /// Where the ray from `origin` along `direction` meets the ground from above.
+    pub fn ground_hit(&self, origin: Vec3, direction: Vec3) -> Option<f32> {
+        let y = self.ground?;
+        (origin.y > y && direction.y < 0.0).then(|| (y - origin.y) / direction.y)
+    }
 }
 
 impl Default for VolumeParams {
@@ -69,6 +113,7 @@ impl Default for VolumeParams {
             edge: 0.8,
             scattering: 2.5,
             absorption: 0.05,
+            density_scale: 1.0,
             g_forward: 0.6,
             g_back: -0.3,
             forward_share: 0.7,
@@ -85,15 +130,10 @@ impl Default for VolumeParams {
             steps: 96,
             shadow_steps: 12,
             light_radius: 0.15,
+            ground: None,
+            ground_albedo: Vec3::new(0.3, 0.28, 0.25),
         }
     }
-}
-
-/// A point light inside or near the clouds: a sampled point of a bolt.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PointLight {
-    pub position: Vec3,
-    pub intensity: Vec3,
 }
 
 /// What a view ray brings back: the light scattered towards the eye and the
@@ -102,33 +142,6 @@ pub struct PointLight {
 pub struct Radiance {
     pub light: Vec3,
     pub transmittance: f32,
-}
-
-/// The most voxels along a baked volume's longest side.
-pub const MAX_BAKE: u32 = 256;
-
-/// The medium sampled on a grid for a GPU march: the density at each voxel's centre
-/// and the optical depth from there to the sun, x fastest, then y, then z.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Baked {
-    pub lo: Vec3,
-    pub hi: Vec3,
-    pub dims: [u32; 3],
-    pub density: Vec<f32>,
-    pub sun_depth: Vec<f32>,
-}
-
-impl Baked {
-    /// The voxel `[x, y, z]`'s centre.
-    pub fn centre(&self, v: [u32; 3]) -> Vec3 {
-        let size = (self.hi - self.lo)
-            / Vec3::new(
-                self.dims[0] as f32,
-                self.dims[1] as f32,
-                self.dims[2] as f32,
-            );
-        self.lo + (Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) + 0.5) * size
-    }
 }
 
 /// Where a cloud's field comes from: summed over every ball at each point (the
@@ -203,7 +216,7 @@ pub fn integrate_step(
 }
 
 /// Where the ray meets the box, as distances along it, if it does.
-fn ray_box(origin: Vec3, direction: Vec3, lo: Vec3, hi: Vec3) -> Option<(f32, f32)> {
+pub(crate) fn ray_box(origin: Vec3, direction: Vec3, lo: Vec3, hi: Vec3) -> Option<(f32, f32)> {
     let inverse = direction.recip();
     let (a, b) = ((lo - origin) * inverse, (hi - origin) * inverse);
     let near = a.min(b).max_element().max(0.0);
@@ -242,65 +255,52 @@ impl<'a> Volume<'a> {
         (self.lo, self.hi)
     }
 
+    /// The grid a bake of `longest` voxels along the longest side uses, `None` with no
+    /// balls.
+    pub fn grid(&self, longest: u32) -> Option<Grid> {
+        self.lo
+            .cmple(self.hi)
+            .all()
+            .then(|| Grid::cubic(self.lo, self.hi - self.lo, longest))
+    }
+
     /// The medium baked on a grid of `longest` voxels along the box's longest side
     /// (at most `MAX_BAKE`), the others in proportion: the density, then the optical
-    /// depth towards the sun marched through the baked density. Planes of voxels are
-    /// baked in parallel. `None` when there are no balls.
+    /// depth towards the sun marched through the baked density. Voxels are baked in
+    /// parallel. `None` when there are no balls.
     pub fn bake(&self, longest: u32) -> Option<Baked> {
-        if !(self.lo.cmple(self.hi).all()) {
-            return None;
-        }
-        let span = (self.hi - self.lo).max(Vec3::splat(1e-3));
-        let longest = longest.clamp(2, MAX_BAKE);
-        let voxel = span.max_element() / longest as f32;
-        let dims = (span / voxel)
-            .ceil()
-            .as_uvec3()
-            .max(glam::UVec3::ONE)
-            .to_array();
-        let hi = self.lo + Vec3::new(dims[0] as f32, dims[1] as f32, dims[2] as f32) * voxel;
+        let grid = self.grid(longest)?;
         let mut baked = Baked {
-            lo: self.lo,
-            hi,
-            dims,
-            density: Vec::new(),
+            grid,
+            density: grid.fill(|_, p| self.density(p)),
             sun_depth: Vec::new(),
         };
-        let shape = baked.clone();
-        let plane = dims[0] * dims[1];
-        let voxels = |f: &(dyn Fn(Vec3) -> f32 + Sync)| -> Vec<f32> {
-            (0..dims[2])
-                .into_par_iter()
-                .flat_map_iter(|z| {
-                    let shape = &shape;
-                    (0..plane).map(move |i| f(shape.centre([i % dims[0], i / dims[0], z])))
-                })
-                .collect()
+        baked.march_sun(&self.params);
+        Some(baked)
+    }
+
+    /// `previous` baked again after an edit that changed the field only within the box
+    /// `changed` (low, high): the density of the voxels there, the rest kept, then
+    /// the depth towards the sun. The same as `bake` when the grid is the same; a
+    /// whole bake when the clouds' box (so the grid) changed.
+    pub fn rebake(&self, previous: &Baked, changed: (Vec3, Vec3), longest: u32) -> Option<Baked> {
+        let grid = self.grid(longest)?;
+        if grid != previous.grid {
+            return self.bake(longest);
+        }
+        let (lo, hi) = changed;
+        let mut baked = Baked {
+            grid,
+            density: grid.fill(|i, p| {
+                if p.cmpge(lo).all() && p.cmple(hi).all() {
+                    self.density(p)
+                } else {
+                    previous.density[i]
+                }
+            }),
+            sun_depth: Vec::new(),
         };
-        baked.density = voxels(&|p| self.density(p));
-        let density = &baked.density;
-        let sample = |p: Vec3| -> f32 {
-            let c = ((p - self.lo) / voxel - 0.5).round().as_ivec3();
-            if c.cmplt(glam::IVec3::ZERO).any() || c.cmpge(glam::UVec3::from(dims).as_ivec3()).any()
-            {
-                return 0.0;
-            }
-            let (x, y, z) = (c.x as usize, c.y as usize, c.z as usize);
-            density[x + dims[0] as usize * (y + dims[1] as usize * z)]
-        };
-        let sun = self.params.sun_direction;
-        let steps = self.params.shadow_steps.max(1);
-        let sun_depth = voxels(&|p| {
-            let Some((_, far)) = ray_box(p, sun, self.lo, hi) else {
-                return 0.0;
-            };
-            let dt = far / steps as f32;
-            (0..steps)
-                .map(|k| sample(p + sun * ((k as f32 + 0.5) * dt)))
-                .sum::<f32>()
-                * dt
-        });
-        baked.sun_depth = sun_depth;
+        baked.march_sun(&self.params);
         Some(baked)
     }
 
@@ -318,20 +318,35 @@ impl<'a> Volume<'a> {
         remap(d, self.params.erosion * n, 1.0, 0.0, 1.0).clamp(0.0, 1.0)
     }
 
-    fn extinction(&self) -> f32 {
-        self.params.scattering + self.params.absorption
+    /// The optical depth (density x length) from `from` to `to` in `steps` midpoint
+    /// steps.
+    fn optical_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
+        let steps = steps.max(1);
+        let dt = from.distance(to) / steps as f32;
+        (0..steps)
+            .map(|k| self.density(from.lerp(to, (k as f32 + 0.5) / steps as f32)))
+            .sum::<f32>()
+            * dt
     }
 
     /// The transmittance from `from` to `to` with an extinction `scale` times the
     /// medium's, in `steps` midpoint steps.
     pub fn transmittance(&self, from: Vec3, to: Vec3, steps: u32, scale: f32) -> f32 {
-        let steps = steps.max(1);
-        let dt = from.distance(to) / steps as f32;
-        let depth: f32 = (0..steps)
-            .map(|k| self.density(from.lerp(to, (k as f32 + 0.5) / steps as f32)))
-            .sum::<f32>()
-            * dt;
-        (-self.extinction() * scale * depth).exp()
+        (-self.params.extinction() * scale * self.optical_depth(from, to, steps)).exp()
+    }
+
+    /// `optical_depth` over the part of the segment inside the clouds' box.
+    fn clipped_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
+        let length = from.distance(to);
+        let direction = (to - from) / length.max(1e-12);
+        match ray_box(from, direction, self.lo, self.hi) {
+            Some((near, far)) if near < far.min(length) => self.optical_depth(
+                from + direction * near,
+                from + direction * far.min(length),
+                steps,
+            ),
+            _ => 0.0,
+        }
     }
 
     /// The optical depth (density times length) from `p` towards the sun, to the
@@ -341,78 +356,97 @@ impl<'a> Volume<'a> {
         let Some((_, far)) = ray_box(p, sun, self.lo, self.hi) else {
             return 0.0;
         };
-        let steps = self.params.shadow_steps.max(1);
-        let dt = far / steps as f32;
-        (0..steps)
-            .map(|k| self.density(p + sun * ((k as f32 + 0.5) * dt)))
-            .sum::<f32>()
-            * dt
+        self.optical_depth(p, p + sun * far, self.params.shadow_steps)
     }
 
     /// The light scattered towards the eye at `p`, per unit scattering, from the sun
-    /// (with Wrenninge's octaves), the sky and `lights`; `view` is the ray's direction.
-    fn in_scattered(&self, p: Vec3, view: Vec3, lights: &[PointLight]) -> Vec3 {
+    /// (with Wrenninge's octaves), the sky and `emitters`; `view` is the ray's
+    /// direction.
+    pub fn in_scattered(&self, p: Vec3, view: Vec3, emitters: &[Emitter]) -> Vec3 {
         let q = &self.params;
-        let cos = q.sun_direction.dot(view);
         let depth = self.depth_to_sun(p);
-        let mut light = Vec3::ZERO;
-        let (mut a, mut b, mut c) = (1.0, 1.0, 1.0);
-        for _ in 0..q.octaves.max(1) {
-            let phase = q.forward_share * henyey_greenstein(c * q.g_forward, cos)
-                + (1.0 - q.forward_share) * henyey_greenstein(c * q.g_back, cos);
-            light += q.sun * (b * phase * (-self.extinction() * a * depth).exp());
-            a *= q.octave_extinction;
-            b *= q.octave_scattering;
-            c *= q.octave_phase;
-        }
-        let isotropic = 1.0 / (4.0 * std::f32::consts::PI);
-        light += q.sky * (isotropic * (-self.extinction() * 0.25 * depth).exp());
-        for l in lights {
-            let d2 = p.distance_squared(l.position) + q.light_radius * q.light_radius;
-            let t = self.transmittance(p, l.position, q.shadow_steps, 1.0);
-            light += l.intensity * (isotropic * t / d2);
-        }
+        let mut light = sun_and_sky(q, q.sun_direction.dot(view), depth);
+        light += bake::emitted(q, emitters, p, |to| {
+            self.optical_depth(p, to, q.shadow_steps)
+        });
         light
     }
 
+    /// The ground's radiance at `q` (on the ground plane), lit by the sun through the
+    /// clouds, the sky and `emitters`.
+    pub fn ground_radiance(&self, q: Vec3, emitters: &[Emitter]) -> Vec3 {
+        let (bolt, sun) = bake::ground_light(&self.params, emitters, q, |a, b| {
+            self.clipped_depth(a, b, self.params.shadow_steps)
+        });
+        ground_radiance(&self.params, bolt, sun)
+    }
+
     /// The ray from `origin` along the unit `direction` through the clouds, with its
-    /// start jittered by `jitter` in [0, 1) of a step.
+    /// start jittered by `jitter` in [0, 1) of a step, ending on the ground if it
+    /// meets it (then nothing shows through).
     pub fn march(
         &self,
         origin: Vec3,
         direction: Vec3,
-        lights: &[PointLight],
+        emitters: &[Emitter],
         jitter: f32,
     ) -> Radiance {
-        let Some((near, far)) = ray_box(origin, direction, self.lo, self.hi) else {
-            return Radiance {
-                light: Vec3::ZERO,
-                transmittance: 1.0,
-            };
-        };
-        let steps = self.params.steps.clamp(1, MAX_STEPS);
-        let dt = (far - near) / steps as f32;
+        let q = &self.params;
+        let ground = q.ground_hit(origin, direction);
         let (mut light, mut transmittance) = (Vec3::ZERO, 1.0f32);
-        for k in 0..steps {
-            let t = near + (k as f32 + jitter) * dt;
-            let p = origin + direction * t;
-            let density = self.density(p);
-            if density <= 0.0 {
-                continue;
+        if let Some((near, far)) = ray_box(origin, direction, self.lo, self.hi) {
+            let far = ground.map_or(far, |g| far.min(g));
+            let steps = q.steps.clamp(1, MAX_STEPS);
+            let dt = (far - near).max(0.0) / steps as f32;
+            for k in 0..steps {
+                let t = near + (k as f32 + jitter) * dt;
+                let p = origin + direction * t;
+                let density = self.density(p);
+                if density <= 0.0 {
+                    continue;
+                }
+                let sigma_t = q.extinction() * density;
+                let source = self.in_scattered(p, direction, emitters) * (q.sigma_s() * density);
+                (light, transmittance) =
+                    integrate_step((light, transmittance), source, sigma_t, dt);
+                if transmittance < 1e-4 {
+                    break;
+                }
             }
-            let sigma_t = self.extinction() * density;
-            let source =
-                self.in_scattered(p, direction, lights) * (self.params.scattering * density);
-            (light, transmittance) = integrate_step((light, transmittance), source, sigma_t, dt);
-            if transmittance < 1e-4 {
-                break;
-            }
+        }
+        if let Some(t) = ground {
+            light += transmittance * self.ground_radiance(origin + direction * t, emitters);
+            transmittance = 0.0;
         }
         Radiance {
             light,
             transmittance,
         }
     }
+}
+
+/// The sun's light (Wrenninge's octaves, for the cosine `cos` between the sun's
+/// direction and the view's) and the sky's, at an optical depth `depth` towards the
+/// sun, per unit scattering.
+pub fn sun_and_sky(q: &VolumeParams, cos: f32, depth: f32) -> Vec3 {
+    let mut light = Vec3::ZERO;
+    let (mut a, mut b, mut c) = (1.0, 1.0, 1.0);
+    for _ in 0..q.octaves.clamp(1, MAX_OCTAVES) {
+        let phase = q.forward_share * henyey_greenstein(c * q.g_forward, cos)
+            + (1.0 - q.forward_share) * henyey_greenstein(c * q.g_back, cos);
+        light += q.sun * (b * phase * (-q.extinction() * a * depth).exp());
+        a *= q.octave_extinction;
+        b *= q.octave_scattering;
+        c *= q.octave_phase;
+    }
+    light + q.sky * (ISOTROPIC * (-q.extinction() * 0.25 * depth).exp())
+}
+
+/// The ground's radiance for the bolts' irradiance `bolt` and the sun's transmittance
+/// `sun` there: diffuse, the sun's cosine, and a sky term.
+pub fn ground_radiance(q: &VolumeParams, bolt: Vec3, sun: f32) -> Vec3 {
+    let cos = q.sun_direction.y.max(0.0);
+    q.ground_albedo * ((q.sun * (sun * cos) + bolt) / std::f32::consts::PI + q.sky * SKY_ON_GROUND)
 }
 
 #[cfg(test)]
@@ -521,11 +555,10 @@ mod tests {
         let clouds = [ball(FieldFunction::Wyvill, 1.0)];
         let volume = Volume::new(&clouds, VolumeParams::default());
         let baked = volume.bake(24).unwrap();
-        let [w, h, d] = baked.dims;
+        let [w, h, d] = baked.grid.dims;
         assert_eq!(baked.density.len(), (w * h * d) as usize);
         for (i, &density) in baked.density.iter().enumerate() {
-            let i = i as u32;
-            let p = baked.centre([i % w, (i / w) % h, i / (w * h)]);
+            let p = baked.grid.centre(baked.grid.at(i));
             assert_eq!(density, volume.density(p), "{p}");
         }
         let middle = (w / 2 + w * (h / 2 + h * (d / 2))) as usize;
@@ -577,15 +610,12 @@ mod tests {
             ..VolumeParams::default()
         };
         let volume = Volume::new(&clouds, params);
-        let bolt = [PointLight {
-            position: Vec3::new(0.0, -0.6, 0.0),
-            intensity: Vec3::splat(40.0),
-        }];
-        let dark = [PointLight {
+        let bolt = [Emitter::point(Vec3::new(0.0, -0.6, 0.0), Vec3::splat(40.0))];
+        let dark = [Emitter {
             intensity: Vec3::ZERO,
             ..bolt[0]
         }];
-        let at = |x: f32, lights: &[PointLight]| {
+        let at = |x: f32, lights: &[Emitter]| {
             volume
                 .march(Vec3::new(x, -0.6, -5.0), Vec3::Z, lights, 0.5)
                 .light
@@ -598,5 +628,129 @@ mod tests {
             0.0,
             "no light at intensity 0, sun and sky off"
         );
+    }
+
+    fn strike() -> Vec<Emitter> {
+        chords(
+            &(0..12)
+                .map(|k| {
+                    let y = 0.5 - 0.15 * k as f32;
+                    let x = 0.1 * (k as f32 * 1.7).sin();
+                    (
+                        Vec3::new(x, y, 0.1),
+                        Vec3::new(0.1 * ((k + 1) as f32 * 1.7).sin(), y - 0.15, 0.1),
+                        Vec3::splat(30.0),
+                    )
+                })
+                .collect::<Vec<_>>(),
+            6,
+        )
+    }
+
+    #[test]
+    fn the_bolt_light_bake_is_the_reference_at_its_voxels() {
+        let clouds = [ball(FieldFunction::Wyvill, 1.5)];
+        let params = VolumeParams {
+            erosion: 0.0,
+            shadow_steps: 16,
+            ..VolumeParams::default()
+        };
+        let volume = Volume::new(&clouds, params);
+        let baked = volume.bake(64).unwrap();
+        let emitters = strike();
+        let light = baked.bolt_light(&params, &emitters, 16);
+        let mut worst = 0.0f32;
+        for (i, l) in light.light.iter().enumerate() {
+            let p = light.grid.centre(light.grid.at(i));
+            let exact = bake::emitted(&params, &emitters, p, |to| {
+                volume.optical_depth(p, to, params.shadow_steps)
+            });
+            let got = Vec3::new(l[0], l[1], l[2]);
+            worst = worst.max(((got - exact).abs() / exact.max(Vec3::splat(1e-3))).max_element());
+        }
+        // The bake marches through the nearest voxels of the density, the
+        // reference through the field itself.
+        assert!(worst < 0.08, "relative difference {worst}");
+        let none = baked.bolt_light(&params, &[], 16);
+        assert!(none.light.iter().all(|l| *l == [0.0; 4]));
+    }
+
+    #[test]
+    fn a_rebake_after_an_edit_is_the_whole_bake() {
+        let centre = Vec3::new(0.3, 0.1, 0.0);
+        let mut cloud = ball(FieldFunction::Wyvill, 1.2);
+        cloud.balls.push(Metaball {
+            center: centre,
+            radius: 0.6,
+        });
+        let before = [cloud.clone()];
+        let params = VolumeParams::default();
+        let baked = Volume::new(&before, params).bake(40).unwrap();
+        // The second ball grows inside the first one's box: the grid stays.
+        cloud.balls[1].radius = 0.7;
+        let reach = Vec3::splat(cloud.function.support(0.7));
+        let after = [cloud];
+        let volume = Volume::new(&after, params);
+        let whole = volume.bake(40).unwrap();
+        assert_eq!(whole.grid, baked.grid);
+        let partial = volume
+            .rebake(&baked, (centre - reach, centre + reach), 40)
+            .unwrap();
+        assert_eq!(partial, whole);
+        assert_ne!(partial.density, baked.density, "the edit changed voxels");
+        // A ball that grows the box: a whole bake.
+        let mut grown = after[0].clone();
+        grown.balls[1].center.x = 3.0;
+        let moved = [grown];
+        let volume = Volume::new(&moved, params);
+        let changed = (Vec3::splat(2.0), Vec3::splat(4.0));
+        assert_eq!(volume.rebake(&baked, changed, 40), volume.bake(40));
+    }
+
+    #[test]
+    fn the_ground_is_shadowed_under_the_cloud_and_lit_by_the_bolt() {
+        let clouds = [ball(FieldFunction::Wyvill, 1.5)];
+        let day = VolumeParams {
+            erosion: 0.0,
+            ground: Some(-3.0),
+            sun_direction: Vec3::Y,
+            ..VolumeParams::default()
+        };
+        let volume = Volume::new(&clouds, day);
+        let under = volume.ground_radiance(Vec3::new(0.0, -3.0, 0.0), &[]);
+        let open = volume.ground_radiance(Vec3::new(6.0, -3.0, 0.0), &[]);
+        assert!(under.x < 0.5 * open.x, "a shadow: {under} against {open}");
+        let baked = volume.bake(48).unwrap();
+        let map = baked.ground(&day, &[], -3.0);
+        let texel = |x: f32, z: f32| {
+            let uv = (glam::Vec2::new(x, z) - map.lo) / (map.hi - map.lo);
+            let n = map.size as f32;
+            map.texels[(uv.x * n) as usize + map.size as usize * (uv.y * n) as usize]
+        };
+        assert!(
+            texel(0.0, 0.0)[3] < 0.5 * texel(6.0, 0.0)[3],
+            "the map's shadow"
+        );
+        let night = VolumeParams {
+            sun: Vec3::ZERO,
+            sky: Vec3::ZERO,
+            ..day
+        };
+        let dark = Volume::new(&clouds, night);
+        let below = [Emitter {
+            start: Vec3::new(0.0, -1.5, 0.0),
+            end: Vec3::new(0.2, -2.9, 0.0),
+            intensity: Vec3::splat(20.0),
+        }];
+        let near = dark.ground_radiance(Vec3::new(0.3, -3.0, 0.0), &below);
+        let far = dark.ground_radiance(Vec3::new(4.0, -3.0, 0.0), &below);
+        assert!(near.x > 4.0 * far.x && far.x > 0.0, "{near} {far}");
+        assert_eq!(
+            dark.ground_radiance(Vec3::new(0.3, -3.0, 0.0), &[]),
+            Vec3::ZERO
+        );
+        // A ray down to the ground brings the ground back, and nothing shows through.
+        let r = dark.march(Vec3::new(0.3, 5.0, 0.0), -Vec3::Y, &below, 0.5);
+        assert_eq!(r.transmittance, 0.0);
     }
 }

@@ -1,0 +1,265 @@
+//! The medium sampled on grids for the GPU march, each baked when what it depends on
+//! changes:
+//! - `Baked`: the density at each voxel and the optical depth from there to the sun
+//!   (after an edit of the clouds or of the medium; an edit re-bakes only the voxels
+//!   its balls reach, `Volume::rebake`);
+//! - `BoltLight`: the bolts' in-scattered light at each voxel of a coarser grid over
+//!   the same box, through the clouds' own transmittance (after an edit of a bolt);
+//! - `GroundMap`: on the ground under the clouds, the bolts' light reaching it and the
+//!   sun's transmittance through the clouds (their shadows).
+//!
+//! The transmittances are marched through the baked density (nearest voxel), so a
+//! light bake costs voxels x emitters x shadow steps lookups and no field sums.
+
+use glam::{UVec3, Vec2, Vec3};
+use rayon::prelude::*;
+
+use super::emitter::Emitter;
+use super::{ISOTROPIC, VolumeParams, ray_box};
+
+/// The most voxels along a baked volume's longest side.
+pub const MAX_BAKE: u32 = 256;
+
+/// Voxels along the bolt light's longest side (it is smoother than the density).
+pub const LIGHT_VOXELS: u32 = 48;
+
+/// Texels along the ground map's side.
+pub const GROUND_TEXELS: u32 = 128;
+
+/// A box cut into `dims` voxels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    pub lo: Vec3,
+    pub hi: Vec3,
+    pub dims: [u32; 3],
+}
+
+impl Grid {
+    /// The grid of `longest` voxels (2 to `MAX_BAKE`) along the longest side of the
+    /// box from `lo` spanning `span`, cubic voxels, the box grown to whole voxels.
+    pub fn cubic(lo: Vec3, span: Vec3, longest: u32) -> Self {
+        let span = span.max(Vec3::splat(1e-3));
+        let voxel = span.max_element() / longest.clamp(2, MAX_BAKE) as f32;
+        let dims = (span / voxel).ceil().as_uvec3().max(UVec3::ONE);
+        Self {
+            lo,
+            hi: lo + dims.as_vec3() * voxel,
+            dims: dims.to_array(),
+        }
+    }
+
+    /// `longest` voxels along this grid's box's longest side, the same box (voxels
+    /// need not be cubic).
+    pub fn coarser(&self, longest: u32) -> Self {
+        let span = self.hi - self.lo;
+        let per = span.max_element() / longest.max(1) as f32;
+        let dims = (span / per).round().as_uvec3().max(UVec3::ONE);
+        Self {
+            dims: dims.to_array(),
+            ..*self
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.dims.iter().map(|&d| d as usize).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn voxel(&self) -> Vec3 {
+        (self.hi - self.lo) / UVec3::from(self.dims).as_vec3()
+    }
+
+    /// The voxel `[x, y, z]`'s centre.
+    pub fn centre(&self, v: [u32; 3]) -> Vec3 {
+        self.lo + (UVec3::from(v).as_vec3() + 0.5) * self.voxel()
+    }
+
+    /// The voxel of linear index `i` (x fastest, then y, then z).
+    pub fn at(&self, i: usize) -> [u32; 3] {
+        let [w, h, _] = self.dims.map(|d| d as usize);
+        [(i % w) as u32, ((i / w) % h) as u32, (i / (w * h)) as u32]
+    }
+
+    /// `f` at every voxel's centre, in order, planes in parallel.
+    pub fn fill<T: Send>(&self, f: impl Fn(usize, Vec3) -> T + Sync) -> Vec<T> {
+        (0..self.len())
+            .into_par_iter()
+            .with_min_len(self.dims[0] as usize * self.dims[1] as usize)
+            .map(|i| f(i, self.centre(self.at(i))))
+            .collect()
+    }
+
+    /// The linear index of the voxel holding `p`, if it is in the box.
+    pub fn index_of(&self, p: Vec3) -> Option<usize> {
+        let c = ((p - self.lo) / self.voxel()).floor();
+        let dims = UVec3::from(self.dims).as_vec3();
+        if c.cmplt(Vec3::ZERO).any() || c.cmpge(dims).any() {
+            return None;
+        }
+        let c = c.as_uvec3();
+        Some(
+            c.x as usize
+                + self.dims[0] as usize * (c.y as usize + self.dims[1] as usize * c.z as usize),
+        )
+    }
+}
+
+/// The medium sampled on a grid for a GPU march: the density at each voxel's centre
+/// and the optical depth from there to the sun, x fastest, then y, then z.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Baked {
+    pub grid: Grid,
+    pub density: Vec<f32>,
+    pub sun_depth: Vec<f32>,
+}
+
+impl Baked {
+    /// The density of the voxel holding `p`; 0 outside the box.
+    pub fn density_near(&self, p: Vec3) -> f32 {
+        self.grid.index_of(p).map_or(0.0, |i| self.density[i])
+    }
+
+    /// The optical depth (density x length) from `from` to `to`, in `steps` midpoint
+    /// steps of the part inside the box.
+    pub fn optical_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
+        let length = from.distance(to);
+        if length < 1e-6 {
+            return 0.0;
+        }
+        let direction = (to - from) / length;
+        let Some((near, far)) = ray_box(from, direction, self.grid.lo, self.grid.hi) else {
+            return 0.0;
+        };
+        let far = far.min(length);
+        if far <= near {
+            return 0.0;
+        }
+        let steps = steps.max(1);
+        let dt = (far - near) / steps as f32;
+        (0..steps)
+            .map(|k| self.density_near(from + direction * (near + (k as f32 + 0.5) * dt)))
+            .sum::<f32>()
+            * dt
+    }
+
+    /// The depth towards the sun of every voxel, marched through the density.
+    pub(super) fn march_sun(&mut self, params: &VolumeParams) {
+        let sun = params.sun_direction;
+        let steps = params.shadow_steps;
+        let far = (self.grid.hi - self.grid.lo).length();
+        let depth = self
+            .grid
+            .fill(|_, p| self.optical_depth(p, p + sun * far, steps));
+        self.sun_depth = depth;
+    }
+
+    /// The bolts' light on a grid of `longest` voxels over the same box.
+    pub fn bolt_light(
+        &self,
+        params: &VolumeParams,
+        emitters: &[Emitter],
+        longest: u32,
+    ) -> BoltLight {
+        let grid = self.grid.coarser(longest);
+        let light = if emitters.is_empty() {
+            vec![[0.0; 4]; grid.len()]
+        } else {
+            grid.fill(|_, p| {
+                let l = emitted(params, emitters, p, |to| {
+                    self.optical_depth(p, to, params.shadow_steps)
+                });
+                [l.x, l.y, l.z, 0.0]
+            })
+        };
+        BoltLight { grid, light }
+    }
+
+    /// The ground at height `y` under the clouds: the bolts' light reaching it and
+    /// the sun's transmittance, over a square about the box wide enough for the
+    /// clouds' shadows and the bolts' light.
+    pub fn ground(&self, params: &VolumeParams, emitters: &[Emitter], y: f32) -> GroundMap {
+        let (lo, hi) = (self.grid.lo, self.grid.hi);
+        let reach = (hi - lo).max_element() + (lo.y - y).max(0.0) * 2.0;
+        let centre = Vec2::new(lo.x + hi.x, lo.z + hi.z) * 0.5;
+        let half = (Vec2::new(hi.x - lo.x, hi.z - lo.z) * 0.5).max_element() + reach;
+        let (from, to) = (centre - Vec2::splat(half), centre + Vec2::splat(half));
+        let n = GROUND_TEXELS;
+        let texels = (0..n * n)
+            .into_par_iter()
+            .map(|i| {
+                let uv = (Vec2::new((i % n) as f32, (i / n) as f32) + 0.5) / n as f32;
+                let xz = from + (to - from) * uv;
+                let q = Vec3::new(xz.x, y, xz.y);
+                let (bolt, sun) = ground_light(params, emitters, q, |a, b| {
+                    self.optical_depth(a, b, params.shadow_steps)
+                });
+                [bolt.x, bolt.y, bolt.z, sun]
+            })
+            .collect();
+        GroundMap {
+            lo: from,
+            hi: to,
+            size: n,
+            texels,
+        }
+    }
+}
+
+/// The bolts' light scattered at each voxel (per unit scattering, isotropic), rgb and
+/// an unused a.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoltLight {
+    pub grid: Grid,
+    pub light: Vec<[f32; 4]>,
+}
+
+/// The ground under the clouds, `size` x `size` texels over x in [lo.x, hi.x] and z in
+/// [lo.y, hi.y]: rgb the bolts' irradiance, a the sun's transmittance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundMap {
+    pub lo: Vec2,
+    pub hi: Vec2,
+    pub size: u32,
+    pub texels: Vec<[f32; 4]>,
+}
+
+/// The emitters' light scattered at `p` per unit scattering (isotropic phase), with
+/// `depth(to)` the optical depth from `p` to the emitter's nearest point `to`.
+pub(super) fn emitted(
+    params: &VolumeParams,
+    emitters: &[Emitter],
+    p: Vec3,
+    depth: impl Fn(Vec3) -> f32,
+) -> Vec3 {
+    let mut light = Vec3::ZERO;
+    for e in emitters {
+        let t = (-params.extinction() * depth(e.nearest(p))).exp();
+        light += e.intensity * (ISOTROPIC * t * e.falloff(p, params.light_radius));
+    }
+    light
+}
+
+/// At the ground point `q` (facing up): the emitters' irradiance and the sun's
+/// transmittance, with `depth(a, b)` the optical depth between two points.
+pub(super) fn ground_light(
+    params: &VolumeParams,
+    emitters: &[Emitter],
+    q: Vec3,
+    depth: impl Fn(Vec3, Vec3) -> f32,
+) -> (Vec3, f32) {
+    let mut bolt = Vec3::ZERO;
+    for e in emitters {
+        let to = e.nearest(q);
+        let cos = (to - q).normalize_or_zero().y.max(0.0);
+        if cos > 0.0 {
+            let t = (-params.extinction() * depth(q, to)).exp();
+            bolt += e.intensity * (cos * t * e.falloff(q, params.light_radius));
+        }
+    }
+    let far = q + params.sun_direction * 1e4;
+    let sun = (-params.extinction() * depth(q, far)).exp();
+    (bolt, sun)
+}
