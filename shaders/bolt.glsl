@@ -28,12 +28,18 @@ vec2 ray_segment(vec3 o, vec3 d, vec3 a, vec3 b) {
 }
 
 // Channel exp(-(d/w)^6) and glow 0.08 exp(-(d/W)^2), W = max(3w, 0.08), of segment s
-// for the ray o + t d, or zero when it is past its reach or beyond t = limit.
-vec2 channel_glow(Segment s, vec3 o, vec3 d, float limit) {
+// for the ray o + t d, or zero when it is past its reach or beyond t = limit; .z is
+// the distance along the ray of the segment's closest approach.
+vec3 channel_glow_depth(Segment s, vec3 o, vec3 d, float limit) {
     vec2 dt = ray_segment(o, d, s.a.xyz, s.b.xyz);
     float cx = dt.x / s.a.w;
     float cx2 = cx * cx;
     float gx = dt.x / max(3.0 * s.a.w, MIN_GLOW_WIDTH);
     vec2 terms = vec2(exp(-(cx2 * cx2 * cx2)), GLOW_PEAK * exp(-(gx * gx)));
-    return mix(terms, vec2(0.0), bvec2(dt.x > s.b.w || dt.y > limit));
+    return vec3(mix(terms, vec2(0.0), bvec2(dt.x > s.b.w || dt.y > limit)), dt.y);
+}
+
+// `channel_glow_depth` without the depth.
+vec2 channel_glow(Segment s, vec3 o, vec3 d, float limit) {
+    return channel_glow_depth(s, o, d, limit).xy;
 }

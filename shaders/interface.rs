@@ -261,8 +261,14 @@ interface! {
             GROUND = 3: sampled;
             /// The raster frame's depth: the march stops at what is drawn.
             DEPTH = 4: sampled;
-            /// rgb the light scattered to the eye over a = 1 - transmittance; a.
-            IMAGE = 5: storage_image;
+            /// The bolts' glow (`spark_glow`): a the distance along the ray of what it
+            /// shows.
+            GLOW = 5: sampled;
+            /// rgb the light scattered to the eye (premultiplied), a = 1 -
+            /// transmittance.
+            IMAGE = 6: storage_image;
+            /// The transmittance from the eye to the glow's depth.
+            FRONT = 7: storage_image;
         }
     }
     /// The full-screen pass that lays the clouds over the frame (volume_composite.frag).
@@ -272,6 +278,10 @@ interface! {
         bindings {
             /// The march's image.
             IMAGE = 0: sampled;
+            /// The transmittance in front of the glow.
+            FRONT = 1: sampled;
+            /// The bolts' glow.
+            GLOW = 2: sampled;
         }
     }
     /// The gpu crate's checks (tests/gpu_features.rs): check_fill.comp.

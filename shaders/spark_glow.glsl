@@ -2,7 +2,10 @@
 // frame's camera, summed over the segments binned into the workgroup's 16 x 16 tile,
 // each in its bolt's colours,
 // stopped at the raster depth (a segment behind a surface adds nothing), written as
-// linear colour into a storage image that a full-screen pass adds to the frame. Only
+// linear colour into a storage image that a full-screen pass adds to the frame, with
+// the distance along the ray of what it shows in alpha (the mean of the segments'
+// closest approaches, weighted by what each adds: storm's render mode lays the glow
+// behind the clouds in front of it by that depth). Only
 // the tiles of the bolt's span are dispatched, and those no segment reaches store black.
 // Included by spark_glow.comp and, with MULTISAMPLED defined, spark_glow_ms.comp.
 #extension GL_GOOGLE_include_directive : require
@@ -63,6 +66,7 @@ void main() {
         }
     }
     vec3 colour = vec3(0.0);
+    float weight = 0.0, weighted_depth = 0.0;
     for (uint base = begin; base < end; base += STAGED) {
         uint k = base + gl_LocalInvocationIndex;
         if (k < end) {
@@ -74,14 +78,16 @@ void main() {
         uint n = min(STAGED, end - base);
         if (inside) {
             for (uint m = 0u; m < n; m++) {
-                vec2 cg = channel_glow(staged[m], o, d, limit);
+                vec3 cg = channel_glow_depth(staged[m], o, d, limit);
                 BoltColors c = palette[staged_bolt[m]];
                 colour += c.channel.rgb * cg.x + c.glow.rgb * cg.y;
+                weight += cg.x + cg.y;
+                weighted_depth += (cg.x + cg.y) * cg.z;
             }
         }
         barrier();
     }
     if (inside) {
-        imageStore(glow_image, ivec2(pixel), vec4(colour, 1.0));
+        imageStore(glow_image, ivec2(pixel), vec4(colour, weight > 0.0 ? weighted_depth / weight : 0.0));
     }
 }

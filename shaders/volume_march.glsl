@@ -7,7 +7,9 @@
 // own transmittance; each step integrated as Hillaire does. A ray that meets the
 // ground brings back its light (the sun through the clouds' shadow, the sky, the
 // bolts) and nothing of the frame behind. Writes the light over a = 1 -
-// transmittance, and a, for an alpha-blended composite.
+// transmittance, and a, for a premultiplied composite, and the transmittance from the
+// eye to the bolts' glow (its depth in the glow image's alpha), so that the composite
+// lays the glow behind the clouds in front of it.
 //
 // Each invocation takes a block of `pattern.x` pixels a side and marches the one at
 // offset `pattern.yz`: a full image is one dispatch of 1-pixel blocks; a moving view
@@ -30,7 +32,16 @@ layout(set = 0, binding = DEPTH_BINDING) uniform sampler2DMS depth_image;
 #else
 layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 #endif
+layout(set = 0, binding = GLOW_BINDING) uniform sampler2D glow_image;
 layout(set = 0, binding = IMAGE_BINDING, rgba16f) uniform writeonly image2D out_image;
+layout(set = 0, binding = FRONT_BINDING, r32f) uniform writeonly image2D front_image;
+
+// What a ray brings back: the light (premultiplied, tone mapped) and alpha, and the
+// transmittance in front of the glow.
+struct Marched {
+    vec4 light;
+    float front;
+};
 
 const float PI = 3.14159265;
 const float ISOTROPIC = 1.0 / (4.0 * PI);
@@ -76,7 +87,7 @@ vec3 ground_light(vec3 q) {
     return u.ground_albedo.rgb * ((u.sun.rgb * (g.a * cos_sun) + g.rgb) / PI + u.sky.rgb * u.ground.z);
 }
 
-vec4 march(uvec2 pixel) {
+Marched march(uvec2 pixel) {
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(u.size.xy) * 2.0 - 1.0;
     vec3 o = u.eye.xyz;
     vec3 d = normalize(world(ndc, 1.0) - o);
@@ -90,10 +101,12 @@ vec4 march(uvec2 pixel) {
     if (u.ground.y > 0.0 && o.y > u.ground.x && d.y < 0.0) {
         ground = (u.ground.x - o.y) / d.y;
     }
+    float glow_depth = texelFetch(glow_image, ivec2(pixel), 0).a;
     vec2 span = ray_box(o, d);
     span.y = min(span.y, min(limit, ground));
     vec3 light = vec3(0.0);
     float transmittance = 1.0;
+    float front = -1.0;
     if (span.x < span.y) {
         uint octaves = clamp(uint(u.sun_direction.w), 1u, MAX_OCTAVES);
         float phases[MAX_OCTAVES];
@@ -109,7 +122,11 @@ vec4 march(uvec2 pixel) {
         vec3 inverse_span = 1.0 / (u.hi.xyz - u.lo.xyz);
         bool bolts = u.sun.w > 0.0;
         for (uint k = 0u; k < steps; k++) {
-            vec3 p = o + d * (span.x + (float(k) + jitter) * dt);
+            float t = span.x + (float(k) + jitter) * dt;
+            if (front < 0.0 && t > glow_depth) {
+                front = transmittance;
+            }
+            vec3 p = o + d * t;
             vec3 uvw = (p - u.lo.xyz) * inverse_span;
             vec2 m = texture(medium_volume, uvw).rg;
             if (m.r <= 0.0) {
@@ -129,14 +146,20 @@ vec4 march(uvec2 pixel) {
             }
         }
     }
+    if (front < 0.0) {
+        front = transmittance;
+    }
     if (ground < limit) {
         light += transmittance * ground_light(o + d * ground);
         transmittance = 0.0;
+        if (glow_depth > ground) {
+            front = 0.0;
+        }
     }
     float alpha = 1.0 - transmittance;
     // Tone mapped by exposure (the frame's own colours are in [0, 1] already).
     vec3 colour = alpha > 1e-5 ? 1.0 - exp(-light / alpha * u.sky.w) : vec3(0.0);
-    return vec4(colour, alpha);
+    return Marched(vec4(colour * alpha, alpha), front);
 }
 
 void main() {
@@ -145,17 +168,19 @@ void main() {
     if (block.x >= u.size.x || block.y >= u.size.y) {
         return;
     }
-    vec4 result = march(pixel);
+    Marched result = march(pixel);
     if (u.pattern.w == 0u) {
         if (pixel == block + u.pattern.yz) {
-            imageStore(out_image, ivec2(pixel), result);
+            imageStore(out_image, ivec2(pixel), result.light);
+            imageStore(front_image, ivec2(pixel), vec4(result.front));
         }
         return;
     }
     uvec2 end = min(block + u.pattern.x, u.size.xy);
     for (uint y = block.y; y < end.y; y++) {
         for (uint x = block.x; x < end.x; x++) {
-            imageStore(out_image, ivec2(x, y), result);
+            imageStore(out_image, ivec2(x, y), result.light);
+            imageStore(front_image, ivec2(x, y), vec4(result.front));
         }
     }
 }

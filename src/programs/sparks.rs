@@ -18,7 +18,7 @@ use crate::logic::light::PointLight;
 use crate::logic::material::palette;
 use crate::logic::random::SplitMix64;
 use crate::logic::scene::{ObjectId, Scene};
-use crate::render::spark_glow::{GlowBolt, Glowed, SPARK_CHANNEL, SPARK_GLOW, SparkGlow};
+use crate::render::spark_glow::{GlowBolt, GlowTo, Glowed, SPARK_CHANNEL, SPARK_GLOW, SparkGlow};
 use crate::render::{Frame, GpuSetup, RasterPass};
 use crate::shell::{InputContext, Program, Stage};
 
@@ -428,6 +428,7 @@ impl<V: SparkVariant> Program for SparkProgram<V> {
                     channel: SPARK_CHANNEL,
                     glow: SPARK_GLOW,
                 }],
+                GlowTo::Frame,
             )?
         {
             self.glow_left_out += 1;

@@ -1,6 +1,7 @@
-//! A full-screen pass that lays an image a compute pass wrote over the frame, blended
+//! A full-screen pass that lays images compute passes wrote over the frame, blended
 //! as its fragment shader and `Blend` say, within an optional scissor: the live glow's
-//! (additive) and the volumetric clouds' (alpha).
+//! (additive) and the volumetric clouds' with the glow between them (premultiplied
+//! alpha).
 
 use gpu::{
     Binding, BindingSets, Blend, FRAMES_IN_FLIGHT, GraphicsPipeline, GraphicsPipelineDesc,
@@ -14,17 +15,14 @@ pub struct Composite {
     sets: BindingSets,
     layout: PipelineLayout,
     pipeline: GraphicsPipeline,
-    /// The binding the fragment shader samples the image at.
-    binding: u32,
 }
 
 impl Composite {
-    /// The pass of `fragment` (SPIR-V), whose one set is `bindings` with the image at
-    /// `binding`, blended by `blend`.
+    /// The pass of `fragment` (SPIR-V), whose one set is `bindings` (sampled
+    /// images), blended by `blend`.
     pub fn new(
         setup: &GpuSetup<'_>,
         bindings: &'static [Binding],
-        binding: u32,
         fragment: &[u8],
         blend: Blend,
     ) -> gpu::Result<Self> {
@@ -44,30 +42,34 @@ impl Composite {
             sets,
             layout,
             pipeline,
-            binding,
         })
     }
 
-    /// Records pass `name`: `image` (in `ShaderRead` use) over the frame's output (in
-    /// `ColorAttachment` use), only within `scissor` when given.
+    /// Records pass `name`: `images` (each at its binding, in `ShaderRead` use) over
+    /// the frame's output (in `ColorAttachment` use), only within `scissor` when given.
     pub fn record(
         &self,
         frame: &mut Frame<'_>,
         name: &'static str,
-        image: ImageHandle,
+        images: &[(u32, ImageHandle)],
         sampler: &Sampler,
         scissor: Option<vk::Rect2D>,
     ) -> anyhow::Result<()> {
         let slot = frame.slot;
-        self.sets.write(
-            slot,
-            self.binding,
-            Resource::Sampled {
-                image,
-                sampler,
-                layout_use: ImageUse::ShaderRead,
-            },
-        )?;
+        let resources: Vec<(u32, Resource<'_>)> = images
+            .iter()
+            .map(|&(binding, image)| {
+                (
+                    binding,
+                    Resource::Sampled {
+                        image,
+                        sampler,
+                        layout_use: ImageUse::ShaderRead,
+                    },
+                )
+            })
+            .collect();
+        self.sets.write_all(slot, &resources)?;
         let r = frame.recorder;
         frame.begin_pass(name)?;
         r.begin_rendering(

@@ -2,8 +2,9 @@
 //! storm's bolts): after the raster pass, a compute pass reads the frame's depth and
 //! writes each pixel's channel and glow, each bolt in its own colours (only the
 //! segments binned into its tile, stopped at the depth)
-//! into a storage image, cleared first and computed only in the tiles a segment
-//! reaches; a full-screen pass then adds that image to the output. A frame whose
+//! into a storage image, computed only in the tiles of the bolts' span; a full-screen
+//! pass then adds that image to the output, or the image is kept, cleared outside
+//! the span, for a later pass to lay by depth (storm's render mode). A frame whose
 //! lists one storage buffer of the device cannot hold is drawn without the glow.
 
 use std::sync::Arc;
@@ -33,6 +34,16 @@ pub struct GlowBolt {
     pub segments: Vec<TraceSegment>,
     pub channel: Vec3,
     pub glow: Vec3,
+}
+
+/// Where `SparkGlow::record` puts the glow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GlowTo {
+    /// Added to the frame.
+    Frame,
+    /// Kept in the glow image (`SparkGlow::kept`): rgb the glow, a the distance along
+    /// the ray of what it shows.
+    Kept,
 }
 
 /// What `SparkGlow::record` did with a frame.
@@ -75,7 +86,6 @@ impl SparkGlow {
         let composite = Composite::new(
             setup,
             glow_composite::BINDINGS,
-            glow_composite::binding::GLOW,
             shaders::GLOW_COMPOSITE_FRAG,
             Blend::Additive,
         )?;
@@ -102,10 +112,21 @@ impl SparkGlow {
         })
     }
 
-    /// Records the glow of `bolts` over the frame, after the raster pass (the output
-    /// in `ColorAttachment` use, the depth as the raster pass left it), as passes
-    /// "glow" and "composite"; or nothing, if its lists do not fit.
-    pub fn record(&mut self, frame: &mut Frame<'_>, bolts: &[GlowBolt]) -> anyhow::Result<Glowed> {
+    /// The glow image of the last `GlowTo::Kept` frame (in `ShaderRead` use).
+    pub fn kept(&self) -> Option<gpu::ImageHandle> {
+        self.image.as_ref().map(Image::handle)
+    }
+
+    /// Records the glow of `bolts` after the raster pass (the output in
+    /// `ColorAttachment` use, the depth as the raster pass left it), as pass "glow",
+    /// then "composite" over the frame for `GlowTo::Frame`; or nothing, if its lists
+    /// do not fit.
+    pub fn record(
+        &mut self,
+        frame: &mut Frame<'_>,
+        bolts: &[GlowBolt],
+        to: GlowTo,
+    ) -> anyhow::Result<Glowed> {
         let segments: Vec<TraceSegment> = bolts
             .iter()
             .flat_map(|b| b.segments.iter().copied())
@@ -228,6 +249,11 @@ impl SparkGlow {
         let r = frame.recorder;
         frame.begin_pass("glow")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
+        if to == GlowTo::Kept {
+            // The whole image is read later, not just the span.
+            r.use_image(image, ImageUse::CopyDestination);
+            r.clear_color_image(glow, [0.0; 4])?;
+        }
         r.use_image(image, ImageUse::General);
         if !active.is_empty() {
             let groups = [active.len() as u32, 1, 1];
@@ -237,6 +263,9 @@ impl SparkGlow {
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
 
+        if to == GlowTo::Kept {
+            return Ok(Glowed::Drawn);
+        }
         // Only the span is composited (on lavapipe a full-screen pass costs several
         // milliseconds).
         if let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) {
@@ -247,8 +276,13 @@ impl SparkGlow {
                 },
                 extent: vk::Extent2D { width, height },
             };
-            self.composite
-                .record(frame, "composite", glow, &self.sampler, Some(span))?;
+            self.composite.record(
+                frame,
+                "composite",
+                &[(glow_composite::binding::GLOW, glow)],
+                &self.sampler,
+                Some(span),
+            )?;
         }
         Ok(Glowed::Drawn)
     }

@@ -3,7 +3,9 @@
 //! ground's light and shadow) is uploaded as textures when it is baked; each frame a
 //! compute pass marches rays through them, stopped at the raster depth, into a
 //! storage image that a full-screen pass lays over the frame, alpha-blended so that
-//! the frame shows through by the clouds' transmittance.
+//! the frame shows through by the clouds' transmittance. The bolts' glow, kept by the
+//! glow pass with its depth, is laid between them: dimmed by the clouds in front of
+//! it, over those behind it.
 //!
 //! Headless, every frame marches every pixel. In a window (`refine::Refinement`) a
 //! changing view marches a sixteenth of the pixels as a preview, and a still one
@@ -48,7 +50,11 @@ pub struct VolumePass {
     pass: ComputePass,
     compute: ComputePipeline,
     composite: Composite,
-    image: Option<Image>,
+    /// The march's light and alpha, and the transmittance in front of the glow, at
+    /// the frame's size.
+    image: Option<(Image, Image)>,
+    /// A black glow, for frames with none.
+    no_glow: Image,
     medium: Option<Medium>,
     lighting: Lighting,
     linear: Sampler,
@@ -117,9 +123,8 @@ impl VolumePass {
         let composite = Composite::new(
             setup,
             volume_composite::BINDINGS,
-            volume_composite::binding::IMAGE,
             shaders::VOLUME_COMPOSITE_FRAG,
-            Blend::Alpha,
+            Blend::Premultiplied,
         )?;
         let refinement = if setup.interactive {
             Refinement::Progressive
@@ -138,6 +143,7 @@ impl VolumePass {
             compute,
             composite,
             image: None,
+            no_glow: upload_2d(device, "no glow", 1, texels(&[0.0f32; 4]))?,
             medium: None,
             lighting: unlit(device)?,
             linear: Sampler::new(device, SamplerDesc::LINEAR_CLAMP)?,
@@ -211,7 +217,8 @@ impl VolumePass {
     }
 
     /// Records the clouds over the frame, after the raster pass (the output in
-    /// `ColorAttachment` use, the depth as the raster pass left it): the march (the
+    /// `ColorAttachment` use, the depth as the raster pass left it), with `glow` (the
+    /// glow pass's kept image, in `ShaderRead` use) between them: the march (the
     /// pixels the refinement asks for) and the composite; nothing when nothing is
     /// uploaded.
     pub fn record(
@@ -219,6 +226,7 @@ impl VolumePass {
         frame: &mut Frame<'_>,
         params: &VolumeParams,
         exposure: f32,
+        glow: Option<gpu::ImageHandle>,
     ) -> anyhow::Result<()> {
         let Some(medium) = &self.medium else {
             return Ok(());
@@ -227,20 +235,24 @@ impl VolumePass {
         if self
             .image
             .as_ref()
-            .is_none_or(|image| image.handle().extent() != extent)
+            .is_none_or(|(image, _)| image.handle().extent() != extent)
         {
-            let desc = ImageDesc::new_2d(
-                extent.width,
-                extent.height,
-                IMAGE_FORMAT,
-                vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED,
-            );
-            self.image = Some(Image::new(&self.device, "clouds", desc)?);
+            let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+            let desc = |format| ImageDesc::new_2d(extent.width, extent.height, format, usage);
+            self.image = Some((
+                Image::new(&self.device, "clouds", desc(IMAGE_FORMAT))?,
+                Image::new(
+                    &self.device,
+                    "clouds in front of the glow",
+                    desc(vk::Format::R32_SFLOAT),
+                )?,
+            ));
         }
-        let image = self.image.as_ref().expect("made above");
-        if image.last_use() == ImageUse::Undefined {
+        let (image, front) = self.image.as_ref().expect("made above");
+        if image.last_use() == ImageUse::Undefined || front.last_use() == ImageUse::Undefined {
             self.refiner.reset();
         }
+        let glow = glow.unwrap_or_else(|| self.no_glow.handle());
         let v4 = |v: glam::Vec3, w: f32| v.extend(w).to_array();
         let l = &self.lighting;
         let key = VolumeUniforms {
@@ -280,13 +292,17 @@ impl VolumePass {
             pattern: [0; 4],
         };
         if let Some(pattern) = self.refiner.next(key) {
-            self.march(frame, key, pattern)?;
+            self.march(frame, key, pattern, glow)?;
         }
-        let image = self.image.as_ref().expect("made above");
+        let (image, front) = self.image.as_ref().expect("made above");
         self.composite.record(
             frame,
             "volume composite",
-            image.handle(),
+            &[
+                (volume_composite::binding::IMAGE, image.handle()),
+                (volume_composite::binding::FRONT, front.handle()),
+                (volume_composite::binding::GLOW, glow),
+            ],
             &self.nearest,
             None,
         )?;
@@ -299,8 +315,9 @@ impl VolumePass {
         frame: &mut Frame<'_>,
         key: VolumeUniforms,
         pattern: Pattern,
+        glow: gpu::ImageHandle,
     ) -> anyhow::Result<()> {
-        let (Some(medium), Some(image)) = (&self.medium, &self.image) else {
+        let (Some(medium), Some((image, front))) = (&self.medium, &self.image) else {
             return Ok(());
         };
         let uniforms = VolumeUniforms {
@@ -350,7 +367,12 @@ impl VolumePass {
                     binding::DEPTH,
                     sampled(depth, &self.nearest, ImageUse::DepthShaderRead),
                 ),
+                (
+                    binding::GLOW,
+                    sampled(glow, &self.nearest, ImageUse::ShaderRead),
+                ),
                 (binding::IMAGE, Resource::StorageImage(image.handle())),
+                (binding::FRONT, Resource::StorageImage(front.handle())),
             ],
         )?;
         let r = frame.recorder;
@@ -358,10 +380,12 @@ impl VolumePass {
         frame.begin_pass(pattern.label())?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
         r.use_image(image, ImageUse::General);
+        r.use_image(front, ImageUse::General);
         let blocks = |side: u32| side.div_ceil(pattern.block).div_ceil(VOLUME_TILE);
         let groups = [blocks(extent.width), blocks(extent.height), 1];
         self.pass.dispatch(r, &self.compute, slot, &[], groups)?;
         r.use_image(image, ImageUse::ShaderRead);
+        r.use_image(front, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
         Ok(())

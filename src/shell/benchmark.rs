@@ -109,8 +109,28 @@ impl<P: Program> Benchmark<P> {
         samples: Option<u32>,
         warmup: u32,
     ) -> anyhow::Result<Self> {
+        Self::with_script(
+            program,
+            common,
+            Script::default(),
+            validation,
+            samples,
+            warmup,
+        )
+    }
+
+    /// `new`, with `script`'s events fed to the frames as a headless run feeds them
+    /// (a script that holds a key down turns the camera every frame).
+    pub fn with_script(
+        program: P,
+        common: &Common,
+        script: Script,
+        validation: Validation,
+        samples: Option<u32>,
+        warmup: u32,
+    ) -> anyhow::Result<Self> {
         Ok(Self {
-            headless: Headless::new(program, common, Script::default(), validation, samples)?,
+            headless: Headless::new(program, common, script, validation, samples)?,
             last: None,
             warmup,
             steps: 0,
@@ -179,11 +199,12 @@ impl<P: Program> Measured for Benchmark<P> {
     }
 }
 
-/// `--benchmark` of `program`: `--frames` frames (default 300) at `--size`; prints
-/// the report and returns it.
+/// `--benchmark` of `program`: `--frames` frames (default 300) at `--size`, with
+/// `--script`'s events; prints the report and returns it.
 pub fn run<P: Program>(
     program: P,
     common: &Common,
+    script: Script,
     validation: Validation,
 ) -> anyhow::Result<String> {
     let frames = common.frames.unwrap_or(BENCHMARK_FRAMES);
@@ -194,7 +215,14 @@ pub fn run<P: Program>(
         ))
         .into());
     }
-    let mut bench = Benchmark::new(program, common, validation, None, warmup_frames(frames))?;
+    let mut bench = Benchmark::with_script(
+        program,
+        common,
+        script,
+        validation,
+        None,
+        warmup_frames(frames),
+    )?;
     bench.run(frames)?;
     let log = bench.headless().validation_log();
     drop(bench.headless);

@@ -122,7 +122,12 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
 pub fn run_program<P: Program>(program: P, common: &Common) -> anyhow::Result<()> {
     let script = load_script(common)?;
     if common.benchmark {
-        stdout::say(benchmark::run(program, common, Validation::from_env()?)?)
+        stdout::say(benchmark::run(
+            program,
+            common,
+            script,
+            Validation::from_env()?,
+        )?)
     } else if common.headless {
         write_headless(program, common, script)
     } else {

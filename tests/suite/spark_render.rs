@@ -6,7 +6,7 @@ use crate::support;
 use frankenlab::logic::camera::Projection;
 use frankenlab::logic::detail::Detail;
 use frankenlab::programs::sparks::{self, Ex5a, Ex5b, Ex5c, OnOff, SparkKind, SparkShow};
-use frankenlab::render::spark_glow::{GlowBolt, Glowed};
+use frankenlab::render::spark_glow::{GlowBolt, GlowTo, Glowed};
 use frankenlab::render::{Frame, GpuSetup};
 use frankenlab::shell::{Program, Stage};
 use glam::{Vec3, Vec4Swizzles};
@@ -288,7 +288,7 @@ impl Program for CrowdedGlow {
             channel: Vec3::ONE,
             glow: Vec3::ONE,
         };
-        let glowed = gpu.glow.record(frame, &[crowd])?;
+        let glowed = gpu.glow.record(frame, &[crowd], GlowTo::Frame)?;
         let Glowed::LeftOut(why) = glowed else {
             panic!("a glow list of {CROWD} segments in every tile was drawn");
         };

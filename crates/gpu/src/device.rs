@@ -80,6 +80,8 @@ pub struct DeviceInfo {
     pub max_storage_buffer_range: u32,
     /// The most bytes one uniform-buffer descriptor may span.
     pub max_uniform_buffer_range: u32,
+    /// The most texels along any side of a 3-D image.
+    pub max_image_dimension_3d: u32,
 }
 
 /// The logical device, its one graphics+compute queue and the memory allocator.
@@ -655,6 +657,7 @@ fn device_info(
         enabled: needs.features,
         max_storage_buffer_range: limits.max_storage_buffer_range,
         max_uniform_buffer_range: limits.max_uniform_buffer_range,
+        max_image_dimension_3d: limits.max_image_dimension3_d,
     })
 }
 

@@ -70,7 +70,9 @@ pub struct VertexAttribute {
 pub enum Blend {
     Opaque,
     Additive,
-    Alpha,
+    /// Premultiplied alpha: the fragment's colour plus the target's times one minus
+    /// the fragment's alpha.
+    Premultiplied,
 }
 
 /// Everything a graphics pipeline is, for dynamic rendering (no render pass).
@@ -352,9 +354,9 @@ fn blend_state(blend: Blend) -> vk::PipelineColorBlendAttachmentState {
             .src_alpha_blend_factor(vk::BlendFactor::ONE)
             .dst_alpha_blend_factor(vk::BlendFactor::ONE)
             .alpha_blend_op(vk::BlendOp::ADD),
-        Blend::Alpha => state
+        Blend::Premultiplied => state
             .blend_enable(true)
-            .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+            .src_color_blend_factor(vk::BlendFactor::ONE)
             .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
             .color_blend_op(vk::BlendOp::ADD)
             .src_alpha_blend_factor(vk::BlendFactor::ONE)

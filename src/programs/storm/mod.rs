@@ -43,7 +43,7 @@ use crate::logic::camera::SphericalCamera;
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::logic::light::{Lights, PointLight};
 use crate::logic::scene::Scene;
-use crate::render::spark_glow::{Glowed, SparkGlow};
+use crate::render::spark_glow::{GlowTo, Glowed, SparkGlow};
 use crate::render::volume_pass::VolumePass;
 use crate::render::{Frame, GpuSetup, RasterPass};
 use crate::shell::stdout::note;
@@ -135,6 +135,8 @@ pub struct StormFlags {
     pub export_gltf: Option<PathBuf>,
     #[command(flatten)]
     pub gltf: crate::programs::gltf::GltfFlags,
+    #[command(flatten)]
+    pub look: render_mode::RenderFlags,
 }
 
 /// The built-in cumulus: a flat base of large balls and a few on top.
@@ -552,7 +554,7 @@ impl Program for Storm {
             export::check_bolts(&bolts, &style)?;
         }
         let mut scene = Scene::new(SphericalCamera::new(0.3, 0.25, 10.0));
-        scene.clear_color = Vec3::new(0.32, 0.48, 0.72);
+        scene.clear_color = render_mode::DAY_SKY;
         scene.lights = Lights {
             fixed: [
                 PointLight {
@@ -650,7 +652,9 @@ impl Program for Storm {
             .save
             .clone()
             .unwrap_or_else(|| PathBuf::from("storm.json"));
-        let world = World::new(scene, editor, bolts, save_path, flags.mode);
+        let mut world = World::new(scene, editor, bolts, save_path, flags.mode);
+        world.set_look(flags.look.look());
+        world.check_volume()?;
         for (k, cloud) in world.editor.clouds().enumerate() {
             if !cloud.balls.is_empty() && !world.has_surface(k) {
                 note(format_args!(
@@ -706,6 +710,11 @@ impl Program for Storm {
     }
 
     fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<StormGpu> {
+        render_mode::fits_device(
+            self.world.look.voxels,
+            setup.device.info().max_image_dimension_3d,
+        )
+        .map_err(crate::shell::run::BadParameters)?;
         Ok(StormGpu {
             raster: RasterPass::new(setup, &self.world.scene)?,
             glow: SparkGlow::new(setup)?,
@@ -789,8 +798,9 @@ impl Program for Storm {
 
     fn record(&mut self, gpu: &mut StormGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
         gpu.raster.record(frame, &self.world.scene)?;
-        self.record_glow(gpu, frame)?;
-        if self.world.shows == Mode::Render {
+        let render = self.world.shows == Mode::Render;
+        let glowed = self.record_glow(gpu, frame, render)?;
+        if render {
             let uploads = std::mem::take(&mut self.uploads);
             if uploads.medium {
                 gpu.volume.upload(self.world.baked())?;
@@ -798,29 +808,42 @@ impl Program for Storm {
             if uploads.lighting {
                 gpu.volume.upload_lighting(self.world.lighting())?;
             }
-            gpu.volume
-                .record(frame, &self.world.look.volume, self.world.look.exposure)?;
+            let glow = glowed.then(|| gpu.glow.kept()).flatten();
+            gpu.volume.record(
+                frame,
+                &self.world.look.volume,
+                self.world.look.exposure,
+                glow,
+            )?;
         }
         Ok(())
     }
 }
 
 impl Storm {
-    /// The bolts' glow over the raster frame.
-    fn record_glow(&mut self, gpu: &mut StormGpu, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+    /// The bolts' glow: over the raster frame, or kept for the clouds' composite to
+    /// lay by depth when `kept` (the render mode). Whether it was drawn.
+    fn record_glow(
+        &mut self,
+        gpu: &mut StormGpu,
+        frame: &mut Frame<'_>,
+        kept: bool,
+    ) -> anyhow::Result<bool> {
         let bolts = self.world.glow_bolts();
         if bolts.is_empty() {
-            return Ok(());
+            return Ok(false);
         }
-        if let Glowed::LeftOut(why) = gpu.glow.record(frame, bolts)? {
+        let to = if kept { GlowTo::Kept } else { GlowTo::Frame };
+        if let Glowed::LeftOut(why) = gpu.glow.record(frame, bolts, to)? {
             self.glow_left_out += 1;
             if self.glow_left_out == 1 {
                 note(format_args!(
                     "storm: the glow is left out of this frame, and of later ones like it: {why}"
                 ));
             }
+            return Ok(false);
         }
-        Ok(())
+        Ok(true)
     }
 }
 

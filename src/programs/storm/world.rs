@@ -326,6 +326,7 @@ impl World {
             Mode::Cloud | Mode::Render => Vec::new(),
             Mode::Spline => super::spline_lines::handles(self.editor.splines()),
         };
+        self.refresh_background();
         // The render mode draws the clouds as a medium, not as meshes.
         let meshes = self.shows != Mode::Render;
         for (_, object) in self.scene.objects_mut() {
@@ -349,9 +350,9 @@ impl World {
             let volume = Volume::sampled(self.editor.meshers(), self.look.volume);
             self.baked = match (self.bake_stale, &self.baked) {
                 (Stale::Within(lo, hi), Some(previous)) => {
-                    volume.rebake(previous, (lo, hi), BAKE_VOXELS)
+                    volume.rebake(previous, (lo, hi), self.look.voxels)
                 }
-                _ => volume.bake(BAKE_VOXELS),
+                _ => volume.bake(self.look.voxels),
             };
             self.bake_stale = Stale::No;
             self.lighting_stale = true;
@@ -375,11 +376,41 @@ impl World {
     /// Takes `look` for the render mode; a change of the medium re-bakes it, a change
     /// of the bolts' brightness their light.
     pub fn set_look(&mut self, look: RenderLook) {
-        if look.volume != self.look.volume {
+        if look.volume != self.look.volume || look.voxels != self.look.voxels {
             self.bake_stale = Stale::All;
         }
         self.lighting_stale |= look.bolt_power != self.look.bolt_power;
         self.look = look;
+        self.refresh_background();
+    }
+
+    /// The frame's clear colour: the render mode's sky, or the day's.
+    fn refresh_background(&mut self) {
+        self.scene.clear_color = match self.shows {
+            Mode::Render => self.look.background,
+            _ => super::render_mode::DAY_SKY,
+        };
+    }
+
+    /// An error if a bake of the clouds at the look's voxels would pass
+    /// `MAX_VOXELS`, saying what to lower.
+    pub fn check_volume(&self) -> anyhow::Result<()> {
+        let volume = Volume::sampled(self.editor.meshers(), self.look.volume);
+        let Some(grid) = volume.grid(self.look.voxels) else {
+            return Ok(());
+        };
+        let voxels = grid.len() as u64;
+        if voxels > super::render_mode::MAX_VOXELS {
+            anyhow::bail!(
+                "a volume of {} x {} x {} = {voxels} voxels is more than the {} a bake may have: \
+                 lower --volume-voxels",
+                grid.dims[0],
+                grid.dims[1],
+                grid.dims[2],
+                super::render_mode::MAX_VOXELS
+            );
+        }
+        Ok(())
     }
 
     /// The last bake, if there are clouds.

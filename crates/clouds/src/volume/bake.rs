@@ -18,7 +18,7 @@ use super::emitter::Emitter;
 use super::{ISOTROPIC, VolumeParams, ray_box};
 
 /// The most voxels along a baked volume's longest side.
-pub const MAX_BAKE: u32 = 256;
+pub const MAX_BAKE: u32 = 16384;
 
 /// Voxels along the bolt light's longest side (it is smoother than the density).
 pub const LIGHT_VOXELS: u32 = 48;
