@@ -156,8 +156,12 @@ interface! {
             GlowUniforms {
                 inverse_view_proj: mat4,
                 eye: vec4,
-                /// The width, height, tiles across and the segment count.
+                /// The width, height (of the glow image), tiles across and the segment
+                /// count.
                 size: uvec4,
+                /// x: the frame's pixels a side per glow pixel (the depth is read at
+                /// the glow pixel times x).
+                scale: uvec4,
             }
             /// A bolt's colours: every segment of it is drawn in them.
             BoltColors {
@@ -214,6 +218,9 @@ interface! {
             VOLUME_TILE: uint = 8;
             /// The most of Wrenninge's octaves (`clouds::volume::MAX_OCTAVES`).
             MAX_OCTAVES: uint = 8;
+            /// The side, in voxels, of the bricks the march skips when empty
+            /// (`clouds::volume::BRICK`).
+            BRICK: uint = 8;
         }
         structs {
             VolumeUniforms {
@@ -246,7 +253,8 @@ interface! {
                 size: uvec4,
                 /// Which pixels this dispatch marches: each invocation takes a block
                 /// of x by x pixels and marches the one at offset (y, z) in it; w 1
-                /// when it writes its result over the whole block (a preview).
+                /// when it writes its result over the whole block (a preview, at half
+                /// the steps).
                 pattern: uvec4,
             }
         }
@@ -269,6 +277,9 @@ interface! {
             IMAGE = 6: storage_image;
             /// The transmittance from the eye to the glow's depth.
             FRONT = 7: storage_image;
+            /// Each brick of `BRICK`^3 voxels: r above 0 where a sample in it may see
+            /// density.
+            BRICKS = 8: sampled;
         }
     }
     /// The full-screen pass that lays the clouds over the frame (volume_composite.frag).

@@ -60,7 +60,7 @@ void main() {
     float limit = 1.0 / 0.0;
     if (inside) {
         // Sample 0 of a multisampled depth, or the texel.
-        float depth = texelFetch(depth_image, ivec2(pixel), 0).r;
+        float depth = texelFetch(depth_image, ivec2(pixel * g.scale.x), 0).r;
         if (depth < 1.0) {
             limit = length(world(ndc, depth) - o);
         }

@@ -11,6 +11,11 @@
 // eye to the bolts' glow (its depth in the glow image's alpha), so that the composite
 // lays the glow behind the clouds in front of it.
 //
+// Empty space is stepped over: at a sample of no density, if its brick of BRICK^3
+// voxels holds none within a voxel of it (`clouds::volume::Baked::occupancy`), the
+// march goes on at the first of its steps past the brick. The samples it takes are
+// the ones it would have taken without skipping.
+//
 // Each invocation takes a block of `pattern.x` pixels a side and marches the one at
 // offset `pattern.yz`: a full image is one dispatch of 1-pixel blocks; a moving view
 // marches one pixel of each 4 x 4 block and writes it over the block (`pattern.w`),
@@ -33,6 +38,7 @@ layout(set = 0, binding = DEPTH_BINDING) uniform sampler2DMS depth_image;
 layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 #endif
 layout(set = 0, binding = GLOW_BINDING) uniform sampler2D glow_image;
+layout(set = 0, binding = BRICKS_BINDING) uniform sampler3D bricks;
 layout(set = 0, binding = IMAGE_BINDING, rgba16f) uniform writeonly image2D out_image;
 layout(set = 0, binding = FRONT_BINDING, r32f) uniform writeonly image2D front_image;
 
@@ -101,7 +107,8 @@ Marched march(uvec2 pixel) {
     if (u.ground.y > 0.0 && o.y > u.ground.x && d.y < 0.0) {
         ground = (u.ground.x - o.y) / d.y;
     }
-    float glow_depth = texelFetch(glow_image, ivec2(pixel), 0).a;
+    // The glow may be kept at a lower resolution than the frame.
+    float glow_depth = texture(glow_image, (vec2(pixel) + 0.5) / vec2(u.size.xy)).a;
     vec2 span = ray_box(o, d);
     span.y = min(span.y, min(limit, ground));
     vec3 light = vec3(0.0);
@@ -116,8 +123,11 @@ Marched march(uvec2 pixel) {
             b *= u.octaves.z;
             e *= u.octaves.w;
         }
-        uint steps = max(u.size.z, 1u);
+        // A preview takes half the steps.
+        uint steps = max(u.pattern.w == 1u ? u.size.z / 2u : u.size.z, 1u);
         float dt = (span.y - span.x) / float(steps);
+        vec3 voxels = vec3(textureSize(medium_volume, 0));
+        vec3 brick_size = (u.hi.xyz - u.lo.xyz) / voxels * float(BRICK);
         float jitter = unit_float(hash(pixel.x + u.size.x * pixel.y + u.size.w));
         vec3 inverse_span = 1.0 / (u.hi.xyz - u.lo.xyz);
         bool bolts = u.sun.w > 0.0;
@@ -130,6 +140,18 @@ Marched march(uvec2 pixel) {
             vec3 uvw = (p - u.lo.xyz) * inverse_span;
             vec2 m = texture(medium_volume, uvw).rg;
             if (m.r <= 0.0) {
+                ivec3 brick = ivec3(clamp(uvw, 0.0, 1.0) * voxels) / int(BRICK);
+                if (texelFetch(bricks, brick, 0).r <= 0.0) {
+                    // The ray's exit from the brick, and the first step past it.
+                    vec3 lo = u.lo.xyz + vec3(brick) * brick_size;
+                    vec3 far = mix(lo, lo + brick_size, greaterThan(d, vec3(0.0)));
+                    vec3 exits = (far - o) / d;
+                    float exit = min(min(exits.x, exits.y), exits.z);
+                    float next = ceil((exit - span.x) / dt - jitter);
+                    if (next > float(k + 1u)) {
+                        k = uint(min(next, float(steps))) - 1u;
+                    }
+                }
                 continue;
             }
             float sigma = u.medium.y * m.r;

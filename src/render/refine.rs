@@ -1,9 +1,10 @@
 //! Which pixels an expensive full-screen pass computes this frame (the volumetric
 //! clouds' march): all of them (`Refinement::Full`, headless frames), or, in a window,
-//! a sixteenth while the view or the scene changes, written over 4 x 4 blocks (a
-//! preview at a quarter of the resolution), then one more sixteenth each still frame,
-//! in a Bayer order so that each one spreads over the image, until the image is whole
-//! (`Refinement::Progressive`; Nubis updates a sixteenth of its pixels a frame).
+//! a sixteenth while the view or the scene changes, at half the steps, written over
+//! 4 x 4 blocks (a preview at a quarter of the resolution), then a sixteenth at full
+//! quality each still frame, in a Bayer order so that each one spreads over the
+//! image, until the image is whole after sixteen (`Refinement::Progressive`; Nubis
+//! updates a sixteenth of its pixels a frame).
 
 /// The side of a preview's block.
 pub const BLOCK: u32 = 4;
@@ -32,7 +33,7 @@ pub enum Refinement {
 }
 
 /// One dispatch's pixels: blocks of `block` pixels a side, the one at `offset` in
-/// each marched; `fill` writes it over its block.
+/// each marched; `fill` writes it over its block (a preview, at half the steps).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Pattern {
     pub block: u32,
@@ -88,7 +89,7 @@ impl<K: PartialEq> Refiner<K> {
         }
         if self.shown.as_ref() != Some(&key) {
             self.shown = Some(key);
-            self.done = 1;
+            self.done = 0;
             return Some(Pattern {
                 block: BLOCK,
                 offset: ORDER[0],
@@ -119,7 +120,8 @@ mod tests {
         let mut r = Refiner::new(Refinement::Progressive);
         let first = r.next(1).unwrap();
         assert!(first.fill && first.block == BLOCK);
-        let mut seen = vec![first.offset];
+        assert!(!r.finished(), "a preview is not the image");
+        let mut seen = Vec::new();
         while let Some(p) = r.next(1) {
             assert!(!p.fill);
             seen.push(p.offset);

@@ -41,9 +41,10 @@ pub struct GlowBolt {
 pub enum GlowTo {
     /// Added to the frame.
     Frame,
-    /// Kept in the glow image (`SparkGlow::kept`): rgb the glow, a the distance along
-    /// the ray of what it shows.
-    Kept,
+    /// Kept in the glow image (`SparkGlow::kept`) at 1 / the given scale of the
+    /// frame's resolution: rgb the glow, a the distance along the ray of what it
+    /// shows.
+    Kept(u32),
 }
 
 /// What `SparkGlow::record` did with a frame.
@@ -143,7 +144,15 @@ impl SparkGlow {
             })
             .collect();
         let segments = &segments[..];
-        let extent = frame.extent();
+        let scale = match to {
+            GlowTo::Frame => 1,
+            GlowTo::Kept(scale) => scale.max(1),
+        };
+        let full = frame.extent();
+        let extent = vk::Extent2D {
+            width: full.width.div_ceil(scale),
+            height: full.height.div_ceil(scale),
+        };
         if self
             .image
             .as_ref()
@@ -189,6 +198,7 @@ impl SparkGlow {
                 tiles.tiles_x,
                 segments.len() as u32,
             ],
+            scale: [scale, 0, 0, 0],
         };
         let gpu_segments: Vec<Segment> = segments.iter().map(Segment::of).collect();
         let fits = [
@@ -249,7 +259,7 @@ impl SparkGlow {
         let r = frame.recorder;
         frame.begin_pass("glow")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
-        if to == GlowTo::Kept {
+        if to != GlowTo::Frame {
             // The whole image is read later, not just the span.
             r.use_image(image, ImageUse::CopyDestination);
             r.clear_color_image(glow, [0.0; 4])?;
@@ -263,7 +273,7 @@ impl SparkGlow {
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
 
-        if to == GlowTo::Kept {
+        if to != GlowTo::Frame {
             return Ok(Glowed::Drawn);
         }
         // Only the span is composited (on lavapipe a full-screen pass costs several

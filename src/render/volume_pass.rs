@@ -29,9 +29,10 @@ use super::shaders;
 
 const IMAGE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
-/// The baked medium's grid on the GPU.
+/// The baked medium's grid on the GPU, and which of its bricks hold density.
 struct Medium {
     image: Image,
+    bricks: Image,
     lo: glam::Vec3,
     hi: glam::Vec3,
 }
@@ -172,8 +173,17 @@ impl VolumePass {
             vk::Format::R32G32_SFLOAT,
             texels(&pairs),
         )?;
+        let (dims, cells) = baked.occupancy();
+        let bricks = upload_3d(
+            &self.device,
+            "cloud bricks",
+            dims,
+            vk::Format::R8_UNORM,
+            &cells.iter().map(|&c| c * 255).collect::<Vec<u8>>(),
+        )?;
         self.medium = Some(Medium {
             image,
+            bricks,
             lo: baked.grid.lo,
             hi: baked.grid.hi,
         });
@@ -303,7 +313,8 @@ impl VolumePass {
                 (volume_composite::binding::FRONT, front.handle()),
                 (volume_composite::binding::GLOW, glow),
             ],
-            &self.nearest,
+            // The glow may be kept at a lower resolution than the frame.
+            &self.linear,
             None,
         )?;
         Ok(())
@@ -370,6 +381,10 @@ impl VolumePass {
                 (
                     binding::GLOW,
                     sampled(glow, &self.nearest, ImageUse::ShaderRead),
+                ),
+                (
+                    binding::BRICKS,
+                    sampled(medium.bricks.handle(), &self.nearest, ImageUse::ShaderRead),
                 ),
                 (binding::IMAGE, Resource::StorageImage(image.handle())),
                 (binding::FRONT, Resource::StorageImage(front.handle())),

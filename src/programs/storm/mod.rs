@@ -405,6 +405,8 @@ pub struct Storm {
     glow_left_out: u64,
     /// New bakes wait to be uploaded (the render mode).
     uploads: world::Rebaked,
+    /// What the render mode's kept glow shows, and at what scale.
+    glow_shown: Option<(GlowKey, u32)>,
 }
 
 impl Storm {
@@ -678,6 +680,7 @@ impl Program for Storm {
             last_context: None,
             glow_left_out: 0,
             uploads: world::Rebaked::default(),
+            glow_shown: None,
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
@@ -719,6 +722,7 @@ impl Program for Storm {
             raster: RasterPass::new(setup, &self.world.scene)?,
             glow: SparkGlow::new(setup)?,
             volume: VolumePass::new(setup)?,
+            interactive: setup.interactive,
         })
     }
 
@@ -833,8 +837,30 @@ impl Storm {
         if bolts.is_empty() {
             return Ok(false);
         }
-        let to = if kept { GlowTo::Kept } else { GlowTo::Frame };
+        let to = if kept {
+            // In a window, a view that changes keeps the glow at a quarter of the
+            // resolution (as the clouds' preview);
+            // once it is still, the glow is made whole once and then kept as it is.
+            let key = GlowKey {
+                view_proj: frame.camera.view_proj().to_cols_array(),
+                extent: (frame.extent().width, frame.extent().height),
+                generation: self.world.generation,
+                view: frame.view,
+            };
+            let scale = match self.glow_shown {
+                _ if !gpu.interactive => 1,
+                Some((shown, 1)) if shown == key => return Ok(true),
+                Some((shown, _)) if shown == key => 1,
+                _ => crate::render::refine::BLOCK,
+            };
+            self.glow_shown = Some((key, scale));
+            GlowTo::Kept(scale)
+        } else {
+            self.glow_shown = None;
+            GlowTo::Frame
+        };
         if let Glowed::LeftOut(why) = gpu.glow.record(frame, bolts, to)? {
+            self.glow_shown = None;
             self.glow_left_out += 1;
             if self.glow_left_out == 1 {
                 note(format_args!(
@@ -853,4 +879,16 @@ pub struct StormGpu {
     pub raster: RasterPass,
     pub glow: SparkGlow,
     pub volume: VolumePass,
+    /// Frames are shown as they come (`GpuSetup::interactive`).
+    pub interactive: bool,
+}
+
+/// What a kept glow was drawn for: the view, the frame's size, the bolts and raster
+/// frame (`World::generation`) and the view options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct GlowKey {
+    view_proj: [f32; 16],
+    extent: (u32, u32),
+    generation: u64,
+    view: crate::logic::scene::ViewOptions,
 }

@@ -67,8 +67,11 @@ pub struct World {
     /// The bolts' light and the ground's, baked after the medium or the bolts change.
     lighting: Option<(BoltLight, GroundMap)>,
     lighting_stale: bool,
-    /// The bolts as the glow pass takes them.
+    /// The bolts as the glow pass takes them, and a count of the times they and the
+    /// raster frame under them were made again (a glow already drawn of the same
+    /// count and view needs no drawing again).
     glow: Vec<GlowBolt>,
+    pub generation: u64,
 }
 
 /// Voxels along the baked box's longest side.
@@ -127,6 +130,7 @@ impl World {
             lighting: None,
             lighting_stale: true,
             glow: Vec::new(),
+            generation: 0,
         };
         world.refresh();
         world
@@ -335,6 +339,7 @@ impl World {
         self.scene.lines.extend_from_slice(&self.bolt_lines);
         self.scene.spark_lights = self.bolt_lights();
         self.glow = self.make_glow_bolts();
+        self.generation += 1;
     }
 
     /// Bakes the medium when the render mode shows it and the clouds changed since the

@@ -26,6 +26,9 @@ pub const LIGHT_VOXELS: u32 = 48;
 /// Texels along the ground map's side.
 pub const GROUND_TEXELS: u32 = 128;
 
+/// The side, in voxels, of the bricks a march skips when they are empty.
+pub const BRICK: u32 = 8;
+
 /// A box cut into `dims` voxels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
@@ -154,6 +157,36 @@ impl Baked {
             .grid
             .fill(|_, p| self.optical_depth(p, p + sun * far, steps));
         self.sun_depth = depth;
+    }
+
+    /// Which bricks of `BRICK`^3 voxels may give density to a trilinear sample inside
+    /// them: 1 where a voxel of the brick or of the one-voxel border about it has
+    /// density, else 0 (a march may step over them), x fastest; and the bricks along
+    /// each axis.
+    pub fn occupancy(&self) -> ([u32; 3], Vec<u8>) {
+        let dims = self.grid.dims;
+        let bricks = dims.map(|d| d.div_ceil(BRICK));
+        let mut cells = vec![0u8; bricks.iter().map(|&b| b as usize).product()];
+        let [w, h, _] = dims.map(|d| d as usize);
+        let [bw, bh, _] = bricks.map(|b| b as usize);
+        for (i, _) in self.density.iter().enumerate().filter(|(_, d)| **d > 0.0) {
+            let v = [i % w, (i / w) % h, i / (w * h)];
+            // The bricks whose samples this voxel reaches: its own and, at a brick's
+            // edge, the neighbour's.
+            let range = |a: usize| {
+                let lo = v[a].saturating_sub(1) / BRICK as usize;
+                let hi = ((v[a] + 1) / BRICK as usize).min(bricks[a] as usize - 1);
+                lo..=hi
+            };
+            for z in range(2) {
+                for y in range(1) {
+                    for x in range(0) {
+                        cells[x + bw * (y + bh * z)] = 1;
+                    }
+                }
+            }
+        }
+        (bricks, cells)
     }
 
     /// The bolts' light on a grid of `longest` voxels over the same box.

@@ -33,7 +33,7 @@ mod emitter;
 
 use glam::Vec3;
 
-pub use bake::{Baked, BoltLight, GROUND_TEXELS, Grid, GroundMap, LIGHT_VOXELS, MAX_BAKE};
+pub use bake::{BRICK, Baked, BoltLight, GROUND_TEXELS, Grid, GroundMap, LIGHT_VOXELS, MAX_BAKE};
 pub use emitter::{Emitter, MAX_EMITTERS, chords};
 
 use crate::noise::{DetailNoise, remap};
@@ -673,6 +673,37 @@ mod tests {
         assert!(worst < 0.08, "relative difference {worst}");
         let none = baked.bolt_light(&params, &[], 16);
         assert!(none.light.iter().all(|l| *l == [0.0; 4]));
+    }
+
+    #[test]
+    fn empty_bricks_hold_no_density_within_a_voxel_of_them() {
+        let clouds = [ball(FieldFunction::Wyvill, 1.0)];
+        let baked = Volume::new(&clouds, VolumeParams::default())
+            .bake(40)
+            .unwrap();
+        let (bricks, cells) = baked.occupancy();
+        assert!(cells.contains(&0) && cells.contains(&1), "{cells:?}");
+        let grid = baked.grid;
+        for (i, &d) in baked.density.iter().enumerate() {
+            if d <= 0.0 {
+                continue;
+            }
+            let v = grid.at(i);
+            // Every brick holding a voxel next to this one is marked.
+            for dz in -1i32..=1 {
+                for dy in -1i32..=1 {
+                    for dx in -1i32..=1 {
+                        let n = [v[0] as i32 + dx, v[1] as i32 + dy, v[2] as i32 + dz];
+                        if (0..3).any(|a| n[a] < 0 || n[a] >= grid.dims[a] as i32) {
+                            continue;
+                        }
+                        let b = n.map(|c| c as usize / BRICK as usize);
+                        let cell = b[0] + bricks[0] as usize * (b[1] + bricks[1] as usize * b[2]);
+                        assert_eq!(cells[cell], 1, "voxel {v:?}, neighbour {n:?}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
