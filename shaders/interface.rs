@@ -238,7 +238,7 @@ interface! {
                 octaves: vec4,
                 /// xyz towards the sun (unit); w the octaves.
                 sun_direction: vec4,
-                /// rgb the sun; w 1 when the bolt light is on.
+                /// rgb the sun; w what the bolts' light is multiplied by (0: none).
                 sun: vec4,
                 /// rgb the sky; w the exposure the light is tone mapped by.
                 sky: vec4,

@@ -90,7 +90,7 @@ vec3 ground_light(vec3 q) {
     vec2 uv = (q.xz - u.ground_box.xy) / (u.ground_box.zw - u.ground_box.xy);
     vec4 g = texture(ground_map, uv);
     float cos_sun = max(u.sun_direction.y, 0.0);
-    return u.ground_albedo.rgb * ((u.sun.rgb * (g.a * cos_sun) + g.rgb) / PI + u.sky.rgb * u.ground.z);
+    return u.ground_albedo.rgb * ((u.sun.rgb * (g.a * cos_sun) + g.rgb * u.sun.w) / PI + u.sky.rgb * u.ground.z);
 }
 
 Marched march(uvec2 pixel) {
@@ -157,7 +157,7 @@ Marched march(uvec2 pixel) {
             float sigma = u.medium.y * m.r;
             vec3 scattered = sun_and_sky(m.g, phases, octaves);
             if (bolts) {
-                scattered += texture(bolt_volume, uvw).rgb;
+                scattered += texture(bolt_volume, uvw).rgb * u.sun.w;
             }
             vec3 source = scattered * (u.medium.x * m.r);
             float step_t = exp(-sigma * dt);

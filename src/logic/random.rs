@@ -30,6 +30,12 @@ impl SplitMix64 {
         ((u128::from(self.next_u64()) * n as u128) >> 64) as usize
     }
 
+    /// Uniform in [lo, hi).
+    pub fn between(&mut self, lo: f32, hi: f32) -> f32 {
+        let unit = (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32;
+        lo + (hi - lo) * unit
+    }
+
     /// Two distinct indices in `0..n` (n >= 2), in random order.
     pub fn distinct_pair(&mut self, n: usize) -> (usize, usize) {
         let a = self.below(n);

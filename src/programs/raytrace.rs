@@ -322,7 +322,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
         .validate(&segments)
         .map_err(|e| BadParameters(e.into()))?;
     if let Some(path) = &args.export_gltf {
-        check_parent(path)?;
+        crate::shell::video::check_parent(path)?;
         gltf::format_of(path).map_err(BadParameters)?;
         let style = args.gltf.style(params.channel_color, params.glow_color);
         export::check_bolts(&bolts, &style).map_err(|e| BadParameters(e.into()))?;
@@ -330,7 +330,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     match (args.animate, &args.video, &args.out) {
         (_, _, None) => {}
         (None, _, Some(out)) => {
-            check_parent(out)?;
+            crate::shell::video::check_parent(out)?;
             files::rgb_format(out).map_err(BadParameters)?;
         }
         (Some(_), video, Some(out)) => {
@@ -342,7 +342,7 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
                 .into());
             }
             if let Some(video) = video {
-                check_parent(video)?;
+                crate::shell::video::check_parent(video)?;
             }
         }
     }
@@ -450,20 +450,6 @@ fn export_gltf(
     gltf::write(path, scene)
 }
 
-fn check_parent(path: &Path) -> anyhow::Result<()> {
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Some(parent) = parent
-        && !parent.is_dir()
-    {
-        return Err(BadParameters(anyhow::anyhow!(
-            "the folder of {} does not exist",
-            path.display()
-        ))
-        .into());
-    }
-    Ok(())
-}
-
 fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::Bolt>)> {
     let (scene, default_camera, mut bolts) = match args.scene {
         Some(BuiltIn::Paper) => {
@@ -540,28 +526,10 @@ fn animate(
         dir.display()
     ))?;
     if let Some(video) = video {
-        encode_video(dir, video)?;
+        crate::shell::video::encode(dir, "raytrace", 15.0, video)?;
         stdout::say(video.display())?;
     }
     Ok(())
-}
-
-fn encode_video(dir: &Path, video: &Path) -> anyhow::Result<()> {
-    let status = std::process::Command::new("ffmpeg")
-        .args(["-loglevel", "error", "-y", "-framerate", "15", "-i"])
-        .arg(dir.join("raytrace-%04d.png"))
-        .args(["-pix_fmt", "yuv420p"])
-        .arg(video)
-        .status();
-    match status {
-        Ok(s) if s.success() => Ok(()),
-        Ok(s) => bail!("ffmpeg failed ({s}); the frames are in {}", dir.display()),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => bail!(
-            "ffmpeg is not installed (apt-get install ffmpeg); the frames are in {}",
-            dir.display()
-        ),
-        Err(e) => bail!("running ffmpeg: {e}"),
-    }
 }
 
 #[cfg(test)]

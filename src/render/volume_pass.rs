@@ -227,15 +227,16 @@ impl VolumePass {
     }
 
     /// Records the clouds over the frame, after the raster pass (the output in
-    /// `ColorAttachment` use, the depth as the raster pass left it), with `glow` (the
-    /// glow pass's kept image, in `ShaderRead` use) between them: the march (the
-    /// pixels the refinement asks for) and the composite; nothing when nothing is
-    /// uploaded.
+    /// `ColorAttachment` use, the depth as the raster pass left it), with the bolts'
+    /// light times `bolt_light` and `glow` (the glow pass's kept image, in
+    /// `ShaderRead` use) between them: the march (the pixels the refinement asks for)
+    /// and the composite; nothing when nothing is uploaded.
     pub fn record(
         &mut self,
         frame: &mut Frame<'_>,
         params: &VolumeParams,
         exposure: f32,
+        bolt_light: f32,
         glow: Option<gpu::ImageHandle>,
     ) -> anyhow::Result<()> {
         let Some(medium) = &self.medium else {
@@ -283,7 +284,7 @@ impl VolumePass {
                 params.octave_phase,
             ],
             sun_direction: v4(params.sun_direction, params.octaves as f32),
-            sun: v4(params.sun, if l.bolts_on { 1.0 } else { 0.0 }),
+            sun: v4(params.sun, if l.bolts_on { bolt_light } else { 0.0 }),
             sky: v4(params.sky, exposure),
             ground: [
                 params.ground.unwrap_or(0.0),

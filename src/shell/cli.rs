@@ -66,6 +66,9 @@ pub struct Common {
     /// Simulated time of the first frame, in seconds
     #[arg(long, value_name = "T", default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_at)]
     pub at: f64,
+    /// Encode the headless frames into this video with ffmpeg, at --fps
+    #[arg(long, value_name = "FILE.mp4", requires = "headless", value_parser = non_empty_path)]
+    pub video: Option<PathBuf>,
     /// Where headless PNGs go [default: ./frames] and F12 screenshots [default: .]
     #[arg(long, value_name = "DIR", value_parser = non_empty_path)]
     pub out: Option<PathBuf>,
@@ -128,6 +131,7 @@ impl Default for Common {
             fps: 60.0,
             at: 0.0,
             out: None,
+            video: None,
             seed: 0,
             script: None,
         }

@@ -137,7 +137,8 @@ pub struct RenderedFrame<'a> {
     pub screenshot: bool,
 }
 
-/// Renders up to `common.frames` frames (default 1), feeding `script` to the
+/// Renders up to `common.frames` frames (default 1; or the program's own
+/// `Program::animation`, at its rate), feeding `script` to the
 /// controls, and hands each frame to `sink` in order. Escape in the script ends the
 /// run early; so does SIGINT or SIGTERM, after the frames in flight are handed on
 /// (then the result is `signals::Interrupted`). Returns the validation log once every GPU object is destroyed, so it
@@ -149,8 +150,16 @@ pub fn render<P: Program>(
     validation: Validation,
     mut sink: impl FnMut(RenderedFrame<'_>) -> anyhow::Result<()>,
 ) -> anyhow::Result<Arc<ValidationLog>> {
+    let animation = program.animation();
     let mut headless = Headless::new(program, common, script, validation, None)?;
     let log = headless.validation_log();
+    let frames = match animation {
+        Some((frames, fps)) => {
+            headless.fps = fps;
+            frames
+        }
+        None => common.frames.unwrap_or(1),
+    };
     let mut screenshots = Vec::new();
     let mut deliver = |finished: Finished, screenshots: &[u64]| match &finished.image {
         Some(image) => sink(RenderedFrame {
@@ -161,7 +170,7 @@ pub fn render<P: Program>(
         None => Ok(()),
     };
     let mut interrupted = false;
-    for _ in 0..common.frames.unwrap_or(1) {
+    for _ in 0..frames {
         if signals::stop_requested() {
             interrupted = true;
             break;

@@ -18,6 +18,7 @@ pub mod session;
 pub mod signals;
 pub mod stdout;
 pub mod swapchain_output;
+pub mod video;
 pub mod window;
 pub mod window_keys;
 

@@ -79,6 +79,13 @@ pub trait Program: Sized {
         Ok(())
     }
 
+    /// A run of its own length that the flags ask for (storm's `--animate N`): a
+    /// headless run renders that many frames at that rate, in place of `--frames`
+    /// and `--fps`.
+    fn animation(&self) -> Option<(u32, f64)> {
+        None
+    }
+
     /// Where the camera controls start.
     fn stage(&self) -> Stage;
 

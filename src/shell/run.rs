@@ -164,6 +164,10 @@ pub fn check_validation(log: &ValidationLog) -> anyhow::Result<()> {
 
 fn write_headless<P: Program>(program: P, common: &Common, script: Script) -> anyhow::Result<()> {
     let out = common.frames_dir();
+    if let Some(video) = &common.video {
+        crate::shell::video::check_parent(video)?;
+    }
+    let fps = program.animation().map_or(common.fps, |(_, fps)| fps);
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let log = headless::render(program, common, script, Validation::from_env()?, |frame| {
         let path = screenshot::frame_path(&out, P::NAME, frame.index);
@@ -176,5 +180,10 @@ fn write_headless<P: Program>(program: P, common: &Common, script: Script) -> an
         }
         Ok(())
     })?;
-    check_validation(&log)
+    check_validation(&log)?;
+    if let Some(video) = &common.video {
+        crate::shell::video::encode(&out, P::NAME, fps, video)?;
+        stdout::say(video.display())?;
+    }
+    Ok(())
 }

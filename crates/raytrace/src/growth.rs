@@ -46,7 +46,12 @@ impl<'a> Growth<'a> {
     /// its place in the grown bolt (a segment's parents and the segments it continues
     /// arrive no later than it does, so they are always there).
     pub fn frame(&self, frame: u32) -> Vec<Bolt> {
-        let reached = self.longest * (frame + 1).min(self.frames) as f32 / self.frames as f32;
+        self.at((frame + 1).min(self.frames) as f32 / self.frames as f32)
+    }
+
+    /// The bolts grown to `share` (0 to 1) of the longest arrival.
+    pub fn at(&self, share: f32) -> Vec<Bolt> {
+        let reached = self.longest * share.clamp(0.0, 1.0);
         self.bolts
             .iter()
             .zip(&self.arrivals)

@@ -15,6 +15,7 @@
 mod cloud_mode;
 pub mod document;
 mod editor;
+pub mod flash;
 mod job;
 mod render_mode;
 mod spline_lines;
@@ -137,6 +138,11 @@ pub struct StormFlags {
     pub gltf: crate::programs::gltf::GltfFlags,
     #[command(flatten)]
     pub look: render_mode::RenderFlags,
+    /// The strikes' flash in N frames (headless: N frames over 0.6 s; in a window it
+    /// comes again every 2 s): the leader growing through the cloud, then two to four
+    /// return strokes (seeded)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=10000))]
+    pub animate: Option<u32>,
 }
 
 /// The built-in cumulus: a flat base of large balls and a few on top.
@@ -407,6 +413,8 @@ pub struct Storm {
     uploads: world::Rebaked,
     /// What the render mode's kept glow shows, and at what scale.
     glow_shown: Option<(GlowKey, u32)>,
+    /// `--animate`: the flash and its frames.
+    flash: Option<(flash::Flash, u32)>,
 }
 
 impl Storm {
@@ -681,6 +689,9 @@ impl Program for Storm {
             glow_left_out: 0,
             uploads: world::Rebaked::default(),
             glow_shown: None,
+            flash: flags
+                .animate
+                .map(|frames| (flash::Flash::new(seed), frames)),
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
@@ -706,6 +717,11 @@ impl Program for Storm {
             crate::programs::gltf::write(path, self.to_gltf(style)?)?;
         }
         Ok(())
+    }
+
+    fn animation(&self) -> Option<(u32, f64)> {
+        let (_, frames) = self.flash.as_ref()?;
+        Some((*frames, f64::from(frames - 1) / f64::from(flash::DURATION)))
     }
 
     fn stage(&self) -> Stage {
@@ -765,7 +781,11 @@ impl Program for Storm {
         }
     }
 
-    fn update(&mut self, _time: f64) {
+    fn update(&mut self, time: f64) {
+        if let Some((flash, _)) = &self.flash {
+            let t = (time % f64::from(flash::PERIOD)) as f32;
+            self.world.set_flash(Some(flash.at(t)));
+        }
         if let Some(outcome) = self.pending.poll() {
             self.land(outcome);
             self.run_queue();
@@ -817,6 +837,7 @@ impl Program for Storm {
                 frame,
                 &self.world.look.volume,
                 self.world.look.exposure,
+                self.world.bolt_brightness(),
                 glow,
             )?;
         }

@@ -12,6 +12,7 @@ use glam::{Mat4, Vec3};
 use super::Mode;
 use super::document::{CameraDocument, StormDocument};
 use super::editor::Editor;
+use super::flash::FlashState;
 use super::render_mode::RenderLook;
 use crate::logic::camera::CameraView;
 use crate::logic::light::PointLight;
@@ -72,6 +73,8 @@ pub struct World {
     /// count and view needs no drawing again).
     glow: Vec<GlowBolt>,
     pub generation: u64,
+    /// The bolts' moment in an animated flash (`--animate`): grown part and light.
+    flash: Option<FlashState>,
 }
 
 /// Voxels along the baked box's longest side.
@@ -131,6 +134,7 @@ impl World {
             lighting_stale: true,
             glow: Vec::new(),
             generation: 0,
+            flash: None,
         };
         world.refresh();
         world
@@ -217,15 +221,51 @@ impl World {
     }
 
     fn make_glow_bolts(&self) -> Vec<GlowBolt> {
-        self.editor
-            .splines()
-            .colored_bolts()
+        let light = self.flash.map_or(1.0, |f| f.brightness);
+        self.shown_bolts()
+            .iter()
             .map(|(bolt, colors)| GlowBolt {
                 segments: raytrace::segments_of([bolt], None),
-                channel: colors.channel,
-                glow: colors.glow,
+                channel: colors.channel * light,
+                glow: colors.glow * light,
             })
             .collect()
+    }
+
+    /// The splines' and strikes' bolts in their colours, as much of them as a flash
+    /// has grown.
+    fn shown_bolts(&self) -> Vec<(lightning::Bolt, lightning::spline_document::SplineColors)> {
+        let (bolts, colors): (
+            Vec<lightning::Bolt>,
+            Vec<lightning::spline_document::SplineColors>,
+        ) = self
+            .editor
+            .splines()
+            .colored_bolts()
+            .map(|(b, c)| (b.clone(), c))
+            .unzip();
+        let bolts = match self.flash {
+            Some(flash) if flash.grown < 1.0 => raytrace::Growth::new(&bolts, 1).at(flash.grown),
+            _ => bolts,
+        };
+        bolts.into_iter().zip(colors).collect()
+    }
+
+    /// Puts the bolts at `flash`'s moment (`None`: whole and steady).
+    pub fn set_flash(&mut self, flash: Option<FlashState>) {
+        if flash == self.flash {
+            return;
+        }
+        let grown = |f: Option<FlashState>| f.map_or(1.0, |f| f.grown);
+        self.lighting_stale |= grown(flash) != grown(self.flash);
+        self.flash = flash;
+        self.glow = self.make_glow_bolts();
+        self.generation += 1;
+    }
+
+    /// How bright the bolts' light is now, 0 to 1 (a flash's moment).
+    pub fn bolt_brightness(&self) -> f32 {
+        self.flash.map_or(1.0, |f| f.brightness)
     }
 
     /// Points along the bolts' main channels that light the scene, each in its
@@ -432,10 +472,9 @@ impl World {
     /// branches dimmer, as at most `MAX_EMITTERS` chords.
     pub fn emitters(&self) -> Vec<Emitter> {
         let power = self.look.bolt_power;
-        let colored = self
-            .editor
-            .splines()
-            .colored_bolts()
+        let shown = self.shown_bolts();
+        let colored = shown
+            .iter()
             .map(|(bolt, colors)| (bolt, colors.glow))
             .chain(self.bolts.iter().map(|b| (b, BOLT_LINE_COLOR)));
         let segments: Vec<(Vec3, Vec3, Vec3)> = colored
