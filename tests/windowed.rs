@@ -737,3 +737,75 @@ fn the_spline_mode_edits_in_depth_in_a_window() {
     assert!(app.alive());
     app.quit(&x);
 }
+
+/// The share of the 4 x 4 blocks of `image` within `area` (x0, y0, x1, y1) whose
+/// pixels are all alike: the render mode's preview while the view moves.
+fn uniform_blocks(image: &RgbaImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> f64 {
+    let (mut uniform, mut all) = (0, 0);
+    for by in (y0 / 4..y1 / 4).map(|b| b * 4) {
+        for bx in (x0 / 4..x1 / 4).map(|b| b * 4) {
+            let first = image.get_pixel(bx, by);
+            let same = (0..16).all(|k| image.get_pixel(bx + k % 4, by + k / 4) == first);
+            uniform += usize::from(same);
+            all += 1;
+        }
+    }
+    uniform as f64 / all as f64
+}
+
+#[test]
+fn the_render_mode_previews_while_moving_refines_when_still_and_resizes() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let mut app = start_with(
+        &x,
+        "windowed-render",
+        "storm",
+        &["--mode", "render", "--strike", "ground"],
+    );
+    let w = app.window.clone();
+    // Sixteen still frames refine the image; then it stays as it is.
+    std::thread::sleep(Duration::from_millis(1500));
+    let still = app.screenshot(&x);
+    std::thread::sleep(Duration::from_millis(500));
+    let again = app.screenshot(&x);
+    assert!(
+        mean_difference(&still, &again) < 0.5,
+        "a still view stays: {}",
+        mean_difference(&still, &again)
+    );
+    let cloud = (200, 60, 440, 240);
+    x.xdotool(&["keydown", "Left"]).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let moving = app.screenshot(&x);
+    x.xdotool(&["keyup", "Left"]).unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let refined = app.screenshot(&x);
+    let (preview, whole) = (
+        uniform_blocks(&moving, cloud),
+        uniform_blocks(&refined, cloud),
+    );
+    assert!(
+        preview > whole + 0.2,
+        "4 x 4 blocks alike while moving ({preview:.2}), not once still ({whole:.2})"
+    );
+    assert!(mean_difference(&still, &refined) > 1.0, "the view turned");
+    for (width, height) in [(500, 300), (1, 1), (800, 450)] {
+        x.xdotool(&["windowsize", &w, &width.to_string(), &height.to_string()])
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(500));
+        assert!(app.alive(), "storm died after a resize to {width}x{height}");
+    }
+    x.xdotool(&["windowfocus", "--sync", &w]).unwrap();
+    std::thread::sleep(Duration::from_millis(1000));
+    let resized = app.screenshot(&x);
+    assert_eq!(resized.dimensions(), (800, 450));
+    assert!(
+        resized.get_pixel(400, 40)[2] > resized.get_pixel(400, 40)[0] + 40,
+        "the sky after the resizes"
+    );
+    app.quit(&x);
+}

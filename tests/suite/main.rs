@@ -22,4 +22,5 @@ mod spark_render;
 mod storm;
 mod storm_render;
 mod storm_spline;
+mod storm_volume;
 mod volume_reference;

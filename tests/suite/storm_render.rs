@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::support;
 
-fn render(dir: &Path, name: &str, extra: &[&str]) -> image::RgbaImage {
+pub(super) fn render(dir: &Path, name: &str, extra: &[&str]) -> image::RgbaImage {
     let out = dir.join(name);
     let mut args = vec![
         "--headless",
@@ -39,7 +39,7 @@ fn spline(dir: &Path, name: &str, rgb: f32) -> std::path::PathBuf {
     path
 }
 
-fn luma(image: &image::RgbaImage, x: u32, y: u32) -> u32 {
+pub(super) fn luma(image: &image::RgbaImage, x: u32, y: u32) -> u32 {
     let p = image.get_pixel(x, y);
     u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2])
 }
@@ -82,7 +82,7 @@ fn the_cumulus_as_a_medium_lit_by_a_bolt_inside_it() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-fn to_linear(c: u8) -> f32 {
+pub(super) fn to_linear(c: u8) -> f32 {
     let c = f32::from(c) / 255.0;
     if c <= 0.04045 {
         c / 12.92
@@ -91,7 +91,7 @@ fn to_linear(c: u8) -> f32 {
     }
 }
 
-fn to_srgb(c: f32) -> f32 {
+pub(super) fn to_srgb(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);
     255.0
         * if c <= 0.0031308 {
