@@ -66,6 +66,17 @@ fn the_cumulus_as_a_medium_lit_by_a_bolt_inside_it() {
     let lit = render(&dir, "lit", &["--spline", bright.to_str().unwrap()]);
     let unlit = render(&dir, "unlit", &["--spline", dark.to_str().unwrap()]);
     assert_eq!(unlit, plain, "a bolt of no light changes nothing");
+    let off = render(
+        &dir,
+        "off",
+        &[
+            "--spline",
+            bright.to_str().unwrap(),
+            "--bolt-intensity",
+            "0",
+        ],
+    );
+    assert_eq!(off, plain, "a bolt of intensity 0 changes nothing");
     let raised: Vec<(u32, u32, i64)> = plain
         .enumerate_pixels()
         .map(|(x, y, _)| {

@@ -153,7 +153,7 @@ fn a_bolt_inside_lights_the_cloud_around_it_and_agrees_with_the_reference() {
     }
     eprintln!("{compared} pixels compared, at most {worst:.1} of 255 apart");
     assert!(compared > 20, "{compared} pixels of cloud compared");
-    // Measured on lavapipe: at most 2.3 of 255.
+    // Measured on lavapipe: at most 3.3 of 255.
     assert!(worst <= 8.0, "GPU and CPU {worst} of 255 apart");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -33,6 +33,7 @@ use glam::{Vec2, Vec3};
 pub use cloud_mode::{CloudMode, Command, THRESHOLD_STEP};
 pub use editor::{Editor, RESIZE_STEP, Selection};
 pub use job::{Job, MAX_QUEUED, Pending};
+pub use render_mode::RenderLook;
 pub use spline_mode::SplineMode;
 pub use world::World;
 

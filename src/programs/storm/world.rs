@@ -221,7 +221,13 @@ impl World {
     }
 
     fn make_glow_bolts(&self) -> Vec<GlowBolt> {
-        let light = self.flash.map_or(1.0, |f| f.brightness);
+        // The render mode's bolt intensity is the channel's and glow's too: at 0 a
+        // bolt is not there.
+        let intensity = match self.shows {
+            Mode::Render => self.look.bolt_power / RenderLook::default().bolt_power,
+            _ => 1.0,
+        };
+        let light = self.flash.map_or(1.0, |f| f.brightness) * intensity;
         self.shown_bolts()
             .iter()
             .map(|(bolt, colors)| GlowBolt {
@@ -424,8 +430,13 @@ impl World {
         if look.volume != self.look.volume || look.voxels != self.look.voxels {
             self.bake_stale = Stale::All;
         }
-        self.lighting_stale |= look.bolt_power != self.look.bolt_power;
+        let power = look.bolt_power != self.look.bolt_power;
+        self.lighting_stale |= power;
         self.look = look;
+        if power {
+            self.glow = self.make_glow_bolts();
+            self.generation += 1;
+        }
         self.refresh_background();
     }
 

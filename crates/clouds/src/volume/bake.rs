@@ -21,7 +21,7 @@ use super::{ISOTROPIC, VolumeParams, ray_box};
 pub const MAX_BAKE: u32 = 16384;
 
 /// Voxels along the bolt light's longest side (it is smoother than the density).
-pub const LIGHT_VOXELS: u32 = 48;
+pub const LIGHT_VOXELS: u32 = 40;
 
 /// Texels along the ground map's side.
 pub const GROUND_TEXELS: u32 = 128;
@@ -126,7 +126,7 @@ impl Baked {
     }
 
     /// The optical depth (density x length) from `from` to `to`, in `steps` midpoint
-    /// steps of the part inside the box.
+    /// steps of the part inside the box, each the density of the voxel holding it.
     pub fn optical_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
         let length = from.distance(to);
         if length < 1e-6 {
@@ -142,10 +142,22 @@ impl Baked {
         }
         let steps = steps.max(1);
         let dt = (far - near) / steps as f32;
-        (0..steps)
-            .map(|k| self.density_near(from + direction * (near + (k as f32 + 0.5) * dt)))
-            .sum::<f32>()
-            * dt
+        // Marched in voxel coordinates: the first step's middle, then a step's length.
+        let scale = UVec3::from(self.grid.dims).as_vec3() / (self.grid.hi - self.grid.lo);
+        let mut at = (from + direction * (near + 0.5 * dt) - self.grid.lo) * scale;
+        let step = direction * dt * scale;
+        let [w, h, d] = self.grid.dims.map(|n| n as f32);
+        let (wi, hi) = (self.grid.dims[0] as usize, self.grid.dims[1] as usize);
+        let mut sum = 0.0;
+        for _ in 0..steps {
+            // Truncation floors the non-negative coordinates kept here.
+            if at.x >= 0.0 && at.y >= 0.0 && at.z >= 0.0 && at.x < w && at.y < h && at.z < d {
+                let (x, y, z) = (at.x as usize, at.y as usize, at.z as usize);
+                sum += self.density[x + wi * (y + hi * z)];
+            }
+            at += step;
+        }
+        sum * dt
     }
 
     /// The depth towards the sun of every voxel, marched through the density.

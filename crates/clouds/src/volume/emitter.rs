@@ -14,7 +14,7 @@
 use glam::Vec3;
 
 /// The most emitters a storm's light bake takes (its cost is voxels x emitters).
-pub const MAX_EMITTERS: usize = 48;
+pub const MAX_EMITTERS: usize = 24;
 
 /// A straight piece of a bolt that gives light.
 #[derive(Clone, Copy, Debug, PartialEq)]
