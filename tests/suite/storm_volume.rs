@@ -227,6 +227,12 @@ fn an_animated_strike_grows_then_flashes_two_to_four_times() {
 fn the_render_modes_bad_input_is_refused_and_writes_nothing() {
     let dir = support::temp_dir("storm-volume-bad");
     let out = dir.join("frames");
+    // A bolt file past the storm's 200,000 segments.
+    let huge = dir.join("huge.json");
+    let segment = r#"{"start": [0, 0, 0], "end": [0, -0.1, 0]}"#;
+    let segments = vec![segment; 200_001].join(",");
+    std::fs::write(&huge, format!(r#"{{"segments": [{segments}]}}"#)).unwrap();
+    let huge = huge.to_str().unwrap();
     for (flags, says) in [
         (&["--steps", "5000"][..], "1..=1024"),
         (&["--exposure", "NaN"], "expected a number from 0.01 to 100"),
@@ -237,6 +243,7 @@ fn the_render_modes_bad_input_is_refused_and_writes_nothing() {
         (&["--volume-voxels", "1000"], "lower --volume-voxels"),
         (&["--sun", "400,10"], "expected AZ,EL"),
         (&["--animate", "1"], "2..=10000"),
+        (&["--bolt", huge], "a storm holds at most 200000"),
     ] {
         let mut args = vec![
             "--headless",

@@ -555,6 +555,14 @@ impl Program for Storm {
             .iter()
             .map(|p| crate::programs::raytrace::load_bolt(p))
             .collect::<anyhow::Result<Vec<_>>>()?;
+        let segments: usize = bolts.iter().map(|b| b.segments.len()).sum();
+        if segments > splines::MAX_SEGMENTS {
+            anyhow::bail!(
+                "the --bolt files hold {segments} segments; a storm holds at most {} (the \
+                 glow and the clouds' light are made from them)",
+                splines::MAX_SEGMENTS
+            );
+        }
         if let Some(path) = &flags.export_gltf {
             crate::programs::gltf::format_of(path)?;
         }

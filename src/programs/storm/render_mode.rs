@@ -280,7 +280,7 @@ mod tests {
     use crate::programs::storm::{Editor, Mode, default_cloud};
 
     #[test]
-    fn a_new_medium_is_baked_again_and_a_new_exposure_is_not() {
+    fn only_what_a_change_of_look_reaches_is_baked_again() {
         let editor = Editor::new(&[default_cloud(0)], 0).unwrap();
         let scene = Scene::new(SphericalCamera::new(0.3, 0.25, 10.0));
         let mut world = World::new(
@@ -303,6 +303,19 @@ mod tests {
             "the exposure is the march's only"
         );
         let mut look = world.look;
+        look.volume.g_forward = 0.3;
+        world.set_look(look);
+        assert_eq!(world.bake_if_stale(), Rebaked::default(), "a new phase");
+        look.volume.scattering = 4.0;
+        world.set_look(look);
+        assert_eq!(
+            world.bake_if_stale(),
+            Rebaked {
+                medium: false,
+                lighting: true
+            },
+            "a new extinction: the light through the cloud"
+        );
         look.volume.sun_direction = direction(90.0, 30.0);
         world.set_look(look);
         assert!(world.bake_if_stale().medium, "a new sun");

@@ -424,14 +424,16 @@ impl World {
         done
     }
 
-    /// Takes `look` for the render mode; a change of the medium re-bakes it, a change
-    /// of the bolts' brightness their light.
+    /// Takes `look` for the render mode: a change of what the medium's bake depends on
+    /// re-bakes it; of the extinction, the ground or the bolts' brightness, their
+    /// light; of anything else (phase, steps, sun and sky colours, exposure), only the
+    /// march.
     pub fn set_look(&mut self, look: RenderLook) {
-        if look.volume != self.look.volume || look.voxels != self.look.voxels {
+        if !look.volume.bakes_alike(&self.look.volume) || look.voxels != self.look.voxels {
             self.bake_stale = Stale::All;
         }
         let power = look.bolt_power != self.look.bolt_power;
-        self.lighting_stale |= power;
+        self.lighting_stale |= power || !look.volume.lights_alike(&self.look.volume);
         self.look = look;
         if power {
             self.glow = self.make_glow_bolts();

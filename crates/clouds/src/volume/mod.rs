@@ -100,6 +100,23 @@ impl VolumeParams {
         (self.scattering + self.absorption) * self.density_scale
     }
 
+    /// Whether `other` bakes the same medium (`Volume::bake`: density and depth
+    /// towards the sun), whatever its light and scattering.
+    pub fn bakes_alike(&self, other: &Self) -> bool {
+        (self.edge, self.erosion, self.noise_frequency, self.seed)
+            == (other.edge, other.erosion, other.noise_frequency, other.seed)
+            && (self.sun_direction, self.shadow_steps) == (other.sun_direction, other.shadow_steps)
+    }
+
+    /// Whether `other` bakes the same bolts' and ground's light from the same medium
+    /// (`Baked::bolt_light`, `Baked::ground`): the same extinction and emitters'
+    /// softening, the same ground.
+    pub fn lights_alike(&self, other: &Self) -> bool {
+        self.bakes_alike(other)
+            && self.extinction() == other.extinction()
+            && (self.light_radius, self.ground) == (other.light_radius, other.ground)
+    }
+
     /// Where the ray from `origin` along `direction` meets the ground from above.
     pub fn ground_hit(&self, origin: Vec3, direction: Vec3) -> Option<f32> {
         let y = self.ground?;
