@@ -12,6 +12,7 @@
 //! (`render_mode`: the clouds as a medium, a first cut), keys in docs/CONTROLS.md; M
 //! goes round them.
 
+mod bake;
 mod cloud_mode;
 pub mod document;
 mod editor;
@@ -416,6 +417,8 @@ pub struct Storm {
     glow_shown: Option<(GlowKey, u32)>,
     /// `--animate`: the flash and its frames.
     flash: Option<(flash::Flash, u32)>,
+    /// The render mode's bake on a thread of its own (in a window).
+    baking: Option<bake::Baking>,
 }
 
 impl Storm {
@@ -701,6 +704,7 @@ impl Program for Storm {
             flash: flags
                 .animate
                 .map(|frames| (flash::Flash::new(seed), frames)),
+            baking: None,
             outputs: StormOutputs {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
@@ -799,9 +803,6 @@ impl Program for Storm {
             self.land(outcome);
             self.run_queue();
         }
-        let baked = self.world.bake_if_stale();
-        self.uploads.medium |= baked.medium;
-        self.uploads.lighting |= baked.lighting;
     }
 
     fn ui(&mut self, ctx: &egui::Context) {
@@ -834,6 +835,7 @@ impl Program for Storm {
         let render = self.world.shows == Mode::Render;
         let glowed = self.record_glow(gpu, frame, render)?;
         if render {
+            self.bake(gpu.interactive);
             let uploads = std::mem::take(&mut self.uploads);
             if uploads.medium {
                 gpu.volume.upload(self.world.baked())?;
@@ -855,6 +857,38 @@ impl Program for Storm {
 }
 
 impl Storm {
+    /// Makes the render mode's bakes that are out of date: here, or in a window on a
+    /// thread of their own (the frames go on with the last bake until it lands).
+    fn bake(&mut self, interactive: bool) {
+        if let Some(baking) = self.baking.take() {
+            match baking.finished() {
+                Ok(outputs) => self.install(outputs),
+                Err(running) => {
+                    self.baking = Some(running);
+                    return;
+                }
+            }
+        }
+        let Some(inputs) = self.world.take_bake() else {
+            return;
+        };
+        if interactive {
+            self.baking = Some(bake::Baking::start(inputs));
+        } else {
+            self.install(Some(bake::run(inputs)));
+        }
+    }
+
+    fn install(&mut self, outputs: Option<bake::Outputs>) {
+        let Some(outputs) = outputs else {
+            note("storm: the render mode's bake failed; the last one is kept");
+            return;
+        };
+        let done = self.world.install_bake(outputs);
+        self.uploads.medium |= done.medium;
+        self.uploads.lighting |= done.lighting;
+    }
+
     /// The bolts' glow: over the raster frame, or kept for the clouds' composite to
     /// lay by depth when `kept` (the render mode). Whether it was drawn.
     fn record_glow(

@@ -5,11 +5,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use clouds::volume::{Baked, BoltLight, Emitter, GroundMap, LIGHT_VOXELS, MAX_EMITTERS, Volume};
+use std::sync::Arc;
+
+use clouds::volume::{Baked, BoltLight, Emitter, GroundMap, MAX_EMITTERS, Volume};
 use clouds::{Changes, Cloud, CloudMesh};
 use glam::{Mat4, Vec3};
 
 use super::Mode;
+use super::bake::{Inputs, Outputs, Stale};
 use super::document::{CameraDocument, StormDocument};
 use super::editor::Editor;
 use super::flash::FlashState;
@@ -63,7 +66,7 @@ pub struct World {
     /// The render mode's look, and its medium's bake (made when the render mode shows
     /// the clouds after an edit or a change of look).
     pub look: RenderLook,
-    baked: Option<Baked>,
+    baked: Option<Arc<Baked>>,
     bake_stale: Stale,
     /// The bolts' light and the ground's, baked after the medium or the bolts change.
     lighting: Option<(BoltLight, GroundMap)>,
@@ -79,25 +82,6 @@ pub struct World {
 
 /// Voxels along the baked box's longest side.
 pub const BAKE_VOXELS: u32 = 96;
-
-/// What of the medium's bake an edit left out of date.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Stale {
-    No,
-    /// The field changed only within this box.
-    Within(Vec3, Vec3),
-    All,
-}
-
-impl Stale {
-    fn and(self, other: Stale) -> Stale {
-        match (self, other) {
-            (Stale::All, _) | (_, Stale::All) => Stale::All,
-            (Stale::No, s) | (s, Stale::No) => s,
-            (Stale::Within(a, b), Stale::Within(c, d)) => Stale::Within(a.min(c), b.max(d)),
-        }
-    }
-}
 
 /// What `World::bake_if_stale` baked again.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -388,40 +372,53 @@ impl World {
         self.generation += 1;
     }
 
-    /// Bakes the medium when the render mode shows it and the clouds changed since the
-    /// last bake, from the meshers' sampled fields (no sum over every ball), only the
-    /// voxels an edit reached when it can; then the bolts' and the ground's light when
-    /// the medium or the bolts changed. Says what it baked.
-    pub fn bake_if_stale(&mut self) -> Rebaked {
-        let mut done = Rebaked::default();
-        if self.shows != Mode::Render {
-            return done;
+    /// What the render mode's bakes are to be made from, if the render mode shows
+    /// the clouds and something changed since the last bake: the medium when the
+    /// clouds changed (only the voxels an edit reached when it can), from the
+    /// meshers' sampled fields (no sum over every ball); then the bolts' and the
+    /// ground's light when the medium or the bolts changed. The world counts them as
+    /// made from now on.
+    pub fn take_bake(&mut self) -> Option<Inputs> {
+        if self.shows != Mode::Render || (self.bake_stale == Stale::No && !self.lighting_stale) {
+            return None;
         }
-        if self.bake_stale != Stale::No {
-            let volume = Volume::sampled(self.editor.meshers(), self.look.volume);
-            self.baked = match (self.bake_stale, &self.baked) {
-                (Stale::Within(lo, hi), Some(previous)) => {
-                    volume.rebake(previous, (lo, hi), self.look.voxels)
-                }
-                _ => volume.bake(self.look.voxels),
-            };
-            self.bake_stale = Stale::No;
-            self.lighting_stale = true;
-            done.medium = true;
+        let lighting = (self.lighting_stale || self.bake_stale != Stale::No).then(|| {
+            let ground = self.look.volume.ground.unwrap_or(super::strike::GROUND_Y);
+            (self.emitters(), ground)
+        });
+        let inputs = Inputs {
+            meshers: self.editor.meshers().to_vec(),
+            params: self.look.volume,
+            voxels: self.look.voxels,
+            medium: std::mem::replace(&mut self.bake_stale, Stale::No),
+            previous: self.baked.clone(),
+            lighting,
+        };
+        self.lighting_stale = false;
+        Some(inputs)
+    }
+
+    /// Takes what a bake made; says what it was.
+    pub fn install_bake(&mut self, outputs: Outputs) -> Rebaked {
+        let done = Rebaked {
+            medium: outputs.medium.is_some(),
+            lighting: outputs.lighting.is_some(),
+        };
+        if let Some(medium) = outputs.medium {
+            self.baked = medium;
         }
-        if self.lighting_stale {
-            let emitters = self.emitters();
-            let q = &self.look.volume;
-            self.lighting = self.baked.as_ref().map(|b| {
-                (
-                    b.bolt_light(q, &emitters, LIGHT_VOXELS),
-                    b.ground(q, &emitters, q.ground.unwrap_or(super::strike::GROUND_Y)),
-                )
-            });
-            self.lighting_stale = false;
-            done.lighting = true;
+        if let Some(lighting) = outputs.lighting {
+            self.lighting = lighting;
         }
         done
+    }
+
+    /// `take_bake`, run here and installed.
+    pub fn bake_if_stale(&mut self) -> Rebaked {
+        match self.take_bake() {
+            Some(inputs) => self.install_bake(super::bake::run(inputs)),
+            None => Rebaked::default(),
+        }
     }
 
     /// Takes `look` for the render mode: a change of what the medium's bake depends on
@@ -473,7 +470,7 @@ impl World {
 
     /// The last bake, if there are clouds.
     pub fn baked(&self) -> Option<&Baked> {
-        self.baked.as_ref()
+        self.baked.as_deref()
     }
 
     /// The bolts' light and the ground's, if there are clouds.

@@ -1,0 +1,137 @@
+//! The render mode's bakes (the medium, then the bolts' and the ground's light) as a
+//! value: what they are made from, taken from the world when something is out of
+//! date, and what they made. Headless frames bake on the frame thread, so that every
+//! frame shows its edits; a window bakes on a thread of its own (`Baking`) and keeps
+//! drawing the last bake until the new one lands.
+
+use std::sync::Arc;
+use std::thread::JoinHandle;
+
+use clouds::Mesher;
+use clouds::volume::{Baked, BoltLight, Emitter, GroundMap, LIGHT_VOXELS, Volume, VolumeParams};
+use glam::Vec3;
+
+/// What of the medium's bake an edit left out of date.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stale {
+    No,
+    /// The field changed only within this box.
+    Within(Vec3, Vec3),
+    All,
+}
+
+impl Stale {
+    /// Both `self` and `other`.
+    pub fn and(self, other: Stale) -> Stale {
+        match (self, other) {
+            (Stale::All, _) | (_, Stale::All) => Stale::All,
+            (Stale::No, s) | (s, Stale::No) => s,
+            (Stale::Within(a, b), Stale::Within(c, d)) => Stale::Within(a.min(c), b.max(d)),
+        }
+    }
+}
+
+/// What a bake is made from (owned, so that it can run on a thread of its own).
+pub struct Inputs {
+    pub meshers: Vec<Mesher>,
+    pub params: VolumeParams,
+    pub voxels: u32,
+    /// The medium: kept (`No`), re-baked within a box from `previous`, or whole.
+    pub medium: Stale,
+    pub previous: Option<Arc<Baked>>,
+    /// The bolts' light and the ground's, when they are to be made again.
+    pub lighting: Option<(Vec<Emitter>, f32)>,
+}
+
+/// What a bake made: a new medium (`None` inside: no clouds) and new lighting, each
+/// when it was made again.
+pub struct Outputs {
+    pub medium: Option<Option<Arc<Baked>>>,
+    pub lighting: Option<Option<(BoltLight, GroundMap)>>,
+}
+
+/// Runs the bakes `inputs` asks for.
+pub fn run(inputs: Inputs) -> Outputs {
+    let volume = Volume::sampled(&inputs.meshers, inputs.params);
+    let medium = match (inputs.medium, &inputs.previous) {
+        (Stale::No, _) => None,
+        (Stale::Within(lo, hi), Some(previous)) => Some(
+            volume
+                .rebake(previous, (lo, hi), inputs.voxels)
+                .map(Arc::new),
+        ),
+        _ => Some(volume.bake(inputs.voxels).map(Arc::new)),
+    };
+    let baked = medium.clone().unwrap_or(inputs.previous);
+    let lighting = inputs.lighting.map(|(emitters, ground)| {
+        baked.map(|b| {
+            (
+                b.bolt_light(&inputs.params, &emitters, LIGHT_VOXELS),
+                b.ground(&inputs.params, &emitters, ground),
+            )
+        })
+    });
+    Outputs { medium, lighting }
+}
+
+/// A bake on a thread of its own.
+pub struct Baking(JoinHandle<Outputs>);
+
+impl Baking {
+    pub fn start(inputs: Inputs) -> Self {
+        Self(std::thread::spawn(move || run(inputs)))
+    }
+
+    /// The outputs once the bake is done (`Err` gives the bake back if it is not);
+    /// a bake that panicked made nothing.
+    pub fn finished(self) -> Result<Option<Outputs>, Self> {
+        if !self.0.is_finished() {
+            return Err(self);
+        }
+        Ok(self.0.join().ok())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs() -> Inputs {
+        let cloud = crate::programs::storm::default_cloud(0);
+        Inputs {
+            meshers: vec![Mesher::new(&cloud).unwrap()],
+            params: VolumeParams::default(),
+            voxels: 24,
+            medium: Stale::All,
+            previous: None,
+            lighting: Some((vec![Emitter::point(Vec3::ZERO, Vec3::ONE)], -5.0)),
+        }
+    }
+
+    #[test]
+    fn a_bake_on_its_own_thread_makes_what_one_here_makes() {
+        let here = run(inputs());
+        let mut baking = Baking::start(inputs());
+        let there = loop {
+            match baking.finished() {
+                Ok(outputs) => break outputs.expect("no panic"),
+                Err(running) => {
+                    baking = running;
+                    std::thread::sleep(std::time::Duration::from_millis(5));
+                }
+            }
+        };
+        assert!(here.medium.as_ref().unwrap().is_some());
+        assert_eq!(here.medium, there.medium);
+        assert_eq!(here.lighting, there.lighting);
+    }
+
+    #[test]
+    fn stale_boxes_join() {
+        let a = Stale::Within(Vec3::ZERO, Vec3::ONE);
+        let b = Stale::Within(Vec3::splat(-1.0), Vec3::splat(0.5));
+        assert_eq!(a.and(b), Stale::Within(Vec3::splat(-1.0), Vec3::ONE));
+        assert_eq!(a.and(Stale::No), a);
+        assert_eq!(Stale::No.and(Stale::All), Stale::All);
+    }
+}
