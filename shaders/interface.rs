@@ -265,7 +265,7 @@ interface! {
             MEDIUM = 1: sampled;
             /// The bolts' in-scattered light (rgb), a coarser grid over the same box.
             BOLT_LIGHT = 2: sampled;
-            /// The ground map: rgb the bolts' irradiance, a the sun's transmittance.
+            /// The ground map: rgb the bolts' irradiance.
             GROUND = 3: sampled;
             /// The raster frame's depth: the march stops at what is drawn.
             DEPTH = 4: sampled;

@@ -85,12 +85,21 @@ vec3 sun_and_sky(float depth, float phases[MAX_OCTAVES], uint octaves) {
     return light + u.sky.rgb * (ISOTROPIC * exp(-extinction * 0.25 * depth));
 }
 
-// The ground's light at `q` (`clouds::volume::ground_radiance`).
+// The ground's light at `q` (`clouds::volume::ground_radiance`): the bolts' from the
+// ground map, the sun's through the clouds from the baked depth to the sun where the
+// sun's ray from `q` enters the box (nothing is in the way below it).
 vec3 ground_light(vec3 q) {
     vec2 uv = (q.xz - u.ground_box.xy) / (u.ground_box.zw - u.ground_box.xy);
-    vec4 g = texture(ground_map, uv);
+    vec3 bolts = texture(ground_map, uv).rgb;
+    float sun = 1.0;
+    vec2 span = ray_box(q, u.sun_direction.xyz);
+    if (span.x < span.y) {
+        vec3 entry = q + u.sun_direction.xyz * span.x;
+        float depth = texture(medium_volume, (entry - u.lo.xyz) / (u.hi.xyz - u.lo.xyz)).g;
+        sun = exp(-u.medium.y * depth);
+    }
     float cos_sun = max(u.sun_direction.y, 0.0);
-    return u.ground_albedo.rgb * ((u.sun.rgb * (g.a * cos_sun) + g.rgb * u.sun.w) / PI + u.sky.rgb * u.ground.z);
+    return u.ground_albedo.rgb * ((u.sun.rgb * (sun * cos_sun) + bolts * u.sun.w) / PI + u.sky.rgb * u.ground.z);
 }
 
 Marched march(uvec2 pixel) {

@@ -803,9 +803,7 @@ fn the_render_mode_previews_while_moving_refines_when_still_and_resizes() {
     std::thread::sleep(Duration::from_millis(1000));
     let resized = app.screenshot(&x);
     assert_eq!(resized.dimensions(), (800, 450));
-    assert!(
-        resized.get_pixel(400, 40)[2] > resized.get_pixel(400, 40)[0] + 40,
-        "the sky after the resizes"
-    );
+    let sky = resized.get_pixel(760, 20);
+    assert!(sky[2] > sky[0] + 40, "the sky after the resizes: {sky:?}");
     app.quit(&x);
 }

@@ -105,7 +105,7 @@ fn unlit(device: &Arc<Device>) -> gpu::Result<Lighting> {
             format,
             texels(&[0.0f32; 4]),
         )?,
-        ground: upload_2d(device, "no ground map", 1, texels(&[0.0f32, 0.0, 0.0, 1.0]))?,
+        ground: upload_2d(device, "no ground map", 1, texels(&[0.0f32; 4]))?,
         ground_box: [-1.0, -1.0, 1.0, 1.0],
         bolts_on: false,
     })

@@ -261,3 +261,93 @@ fn the_render_modes_bad_input_is_refused_and_writes_nothing() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_ground_and_the_clouds_shadow_on_it_agree_with_the_reference() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("storm-volume-ground");
+    let camera = CameraDocument {
+        eye: Vec3::new(2.0, 4.0, 10.0),
+        target: Vec3::new(1.0, -4.0, 0.0),
+    };
+    let cloud = frankenlab::programs::storm::default_cloud(0);
+    let storm = serde_json::json!({
+        "clouds": [serde_json::from_str::<serde_json::Value>(&cloud.to_json()).unwrap()],
+        "camera": {"eye": camera.eye.to_array(), "target": camera.target.to_array()},
+    });
+    let file = dir.join("storm.json");
+    std::fs::write(&file, storm.to_string()).unwrap();
+    let script = dir.join("axes.txt");
+    std::fs::write(&script, "0 key L\n").unwrap();
+    let gpu = render(
+        &dir,
+        "ground",
+        &[
+            "--storm",
+            file.to_str().unwrap(),
+            "--script",
+            script.to_str().unwrap(),
+        ],
+    );
+    let (w, h) = gpu.dimensions();
+    let view = CameraView::of(&CameraRig::new(camera.spherical()), w, h);
+    let clouds = [cloud];
+    let params = VolumeParams {
+        steps: 64,
+        shadow_steps: 8,
+        ground: Some(-5.0),
+        ..VolumeParams::default()
+    };
+    let reference = Volume::new(&clouds, params);
+    let (mut shadowed, mut open, mut worst) = (0, 0, 0.0f32);
+    let (mut compared, mut far) = (0usize, 0usize);
+    for y in (0..h).step_by(4) {
+        for x in (0..w).step_by(6) {
+            let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+            let Some(t) = params.ground_hit(origin, direction) else {
+                continue;
+            };
+            // Only the ground seen past no cloud.
+            let ground = origin + direction * t;
+            let r = reference.march(origin, direction, &[], 0.5);
+            if (r.light - reference.ground_radiance(ground, &[])).length() > 1e-4 {
+                continue;
+            }
+            let sun = reference.ground_radiance(ground, &[]);
+            let unshadowed = {
+                let none = Volume::new(&[], params);
+                none.ground_radiance(ground, &[])
+            };
+            if sun.x < 0.6 * unshadowed.x {
+                shadowed += 1;
+            } else {
+                open += 1;
+            }
+            for c in 0..3 {
+                let expected = to_srgb(1.0 - (-sun[c]).exp());
+                let got = f32::from(gpu.get_pixel(x, y)[c]);
+                far += usize::from((got - expected).abs() > 8.0);
+                compared += 1;
+                worst = worst.max((got - expected).abs());
+            }
+        }
+    }
+    eprintln!(
+        "{shadowed} shadowed and {open} open ground pixels: {far} of {compared} channels more \
+         than 8 of 255 apart, at most {worst:.1}"
+    );
+    assert!(
+        shadowed > 10 && open > 10,
+        "{shadowed} shadowed, {open} open"
+    );
+    // The march takes the depth to the sun where the sun's ray enters the baked box,
+    // the reference marches the field: they part only along the shadow's edge
+    // (measured: 15 of 2,361 channels more than 8 apart, at most 40.6).
+    assert!(
+        far * 50 < compared,
+        "{far} of {compared} ground channels more than 8 of 255 apart"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

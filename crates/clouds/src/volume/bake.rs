@@ -5,8 +5,9 @@
 //!   its balls reach, `Volume::rebake`);
 //! - `BoltLight`: the bolts' in-scattered light at each voxel of a coarser grid over
 //!   the same box, through the clouds' own transmittance (after an edit of a bolt);
-//! - `GroundMap`: on the ground under the clouds, the bolts' light reaching it and the
-//!   sun's transmittance through the clouds (their shadows).
+//! - `GroundMap`: on the ground under the clouds, the bolts' light reaching it through
+//!   the clouds (the march takes the clouds' shadows from the sun's depth at the
+//!   point where the sun's ray enters the box, sharper than a map).
 //!
 //! The transmittances are marched through the baked density (nearest voxel), so a
 //! light bake costs voxels x emitters x shadow steps lookups and no field sums.
@@ -222,9 +223,8 @@ impl Baked {
         BoltLight { grid, light }
     }
 
-    /// The ground at height `y` under the clouds: the bolts' light reaching it and
-    /// the sun's transmittance, over a square about the box wide enough for the
-    /// clouds' shadows and the bolts' light.
+    /// The ground at height `y` under the clouds: the bolts' light reaching it, over a
+    /// square about the box wide enough for the light to have faded at its edge.
     pub fn ground(&self, params: &VolumeParams, emitters: &[Emitter], y: f32) -> GroundMap {
         let (lo, hi) = (self.grid.lo, self.grid.hi);
         let reach = (hi - lo).max_element() + (lo.y - y).max(0.0) * 2.0;
@@ -238,10 +238,10 @@ impl Baked {
                 let uv = (Vec2::new((i % n) as f32, (i / n) as f32) + 0.5) / n as f32;
                 let xz = from + (to - from) * uv;
                 let q = Vec3::new(xz.x, y, xz.y);
-                let (bolt, sun) = ground_light(params, emitters, q, |a, b| {
+                let bolt = ground_bolt_light(params, emitters, q, |a, b| {
                     self.optical_depth(a, b, params.shadow_steps)
                 });
-                [bolt.x, bolt.y, bolt.z, sun]
+                [bolt.x, bolt.y, bolt.z, 0.0]
             })
             .collect();
         GroundMap {
@@ -262,7 +262,7 @@ pub struct BoltLight {
 }
 
 /// The ground under the clouds, `size` x `size` texels over x in [lo.x, hi.x] and z in
-/// [lo.y, hi.y]: rgb the bolts' irradiance, a the sun's transmittance.
+/// [lo.y, hi.y]: rgb the bolts' irradiance, an unused a.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundMap {
     pub lo: Vec2,
@@ -287,14 +287,14 @@ pub(super) fn emitted(
     light
 }
 
-/// At the ground point `q` (facing up): the emitters' irradiance and the sun's
-/// transmittance, with `depth(a, b)` the optical depth between two points.
-pub(super) fn ground_light(
+/// At the ground point `q` (facing up): the emitters' irradiance, with `depth(a, b)`
+/// the optical depth between two points.
+pub(super) fn ground_bolt_light(
     params: &VolumeParams,
     emitters: &[Emitter],
     q: Vec3,
     depth: impl Fn(Vec3, Vec3) -> f32,
-) -> (Vec3, f32) {
+) -> Vec3 {
     let mut bolt = Vec3::ZERO;
     for e in emitters {
         let to = e.nearest(q);
@@ -304,7 +304,5 @@ pub(super) fn ground_light(
             bolt += e.intensity * (cos * t * e.falloff(q, params.light_radius));
         }
     }
-    let far = q + params.sun_direction * 1e4;
-    let sun = (-params.extinction() * depth(q, far)).exp();
-    (bolt, sun)
+    bolt
 }

@@ -392,10 +392,13 @@ impl<'a> Volume<'a> {
     /// The ground's radiance at `q` (on the ground plane), lit by the sun through the
     /// clouds, the sky and `emitters`.
     pub fn ground_radiance(&self, q: Vec3, emitters: &[Emitter]) -> Vec3 {
-        let (bolt, sun) = bake::ground_light(&self.params, emitters, q, |a, b| {
-            self.clipped_depth(a, b, self.params.shadow_steps)
+        let steps = self.params.shadow_steps;
+        let bolt = bake::ground_bolt_light(&self.params, emitters, q, |a, b| {
+            self.clipped_depth(a, b, steps)
         });
-        ground_radiance(&self.params, bolt, sun)
+        let sun = q + self.params.sun_direction * 1e4;
+        let t = (-self.params.extinction() * self.clipped_depth(q, sun, steps)).exp();
+        ground_radiance(&self.params, bolt, t)
     }
 
     /// The ray from `origin` along the unit `direction` through the clouds, with its
@@ -768,17 +771,6 @@ mod tests {
         let under = volume.ground_radiance(Vec3::new(0.0, -3.0, 0.0), &[]);
         let open = volume.ground_radiance(Vec3::new(6.0, -3.0, 0.0), &[]);
         assert!(under.x < 0.5 * open.x, "a shadow: {under} against {open}");
-        let baked = volume.bake(48).unwrap();
-        let map = baked.ground(&day, &[], -3.0);
-        let texel = |x: f32, z: f32| {
-            let uv = (glam::Vec2::new(x, z) - map.lo) / (map.hi - map.lo);
-            let n = map.size as f32;
-            map.texels[(uv.x * n) as usize + map.size as usize * (uv.y * n) as usize]
-        };
-        assert!(
-            texel(0.0, 0.0)[3] < 0.5 * texel(6.0, 0.0)[3],
-            "the map's shadow"
-        );
         let night = VolumeParams {
             sun: Vec3::ZERO,
             sky: Vec3::ZERO,
@@ -793,6 +785,27 @@ mod tests {
         let near = dark.ground_radiance(Vec3::new(0.3, -3.0, 0.0), &below);
         let far = dark.ground_radiance(Vec3::new(4.0, -3.0, 0.0), &below);
         assert!(near.x > 4.0 * far.x && far.x > 0.0, "{near} {far}");
+        // The map holds the same light at its texels.
+        let map = dark.bake(48).unwrap().ground(&night, &below, -3.0);
+        let n = map.size as usize;
+        let (texel, at) = map
+            .texels
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let uv = (glam::Vec2::new((i % n) as f32, (i / n) as f32) + 0.5) / n as f32;
+                let xz = map.lo + (map.hi - map.lo) * uv;
+                (t, Vec3::new(xz.x, -3.0, xz.y))
+            })
+            .max_by(|a, b| a.0[0].total_cmp(&b.0[0]))
+            .unwrap();
+        let exact = dark.ground_radiance(at, &below) * std::f32::consts::PI / night.ground_albedo;
+        assert!(
+            (texel[0] - exact.x).abs() < 0.05 * exact.x,
+            "the map's brightest texel {} against {}",
+            texel[0],
+            exact.x
+        );
         assert_eq!(
             dark.ground_radiance(Vec3::new(0.3, -3.0, 0.0), &[]),
             Vec3::ZERO
