@@ -27,6 +27,33 @@ pub(super) fn render(dir: &Path, name: &str, extra: &[&str]) -> image::RgbaImage
     image
 }
 
+/// The built-in cumulus (a storm file of it) seen from `camera`, with `extra` flags
+/// and the axes hidden (L: the march would stop where they are drawn).
+pub(super) fn render_cumulus(
+    dir: &Path,
+    name: &str,
+    camera: &frankenlab::programs::storm::document::CameraDocument,
+    extra: &[&str],
+) -> image::RgbaImage {
+    let cloud = frankenlab::programs::storm::default_cloud(0);
+    let storm = serde_json::json!({
+        "clouds": [serde_json::from_str::<serde_json::Value>(&cloud.to_json()).unwrap()],
+        "camera": {"eye": camera.eye.to_array(), "target": camera.target.to_array()},
+    });
+    let file = dir.join(format!("{name}.json"));
+    std::fs::write(&file, storm.to_string()).unwrap();
+    let script = dir.join("axes.txt");
+    std::fs::write(&script, "0 key L\n").unwrap();
+    let mut args = vec![
+        "--storm",
+        file.to_str().unwrap(),
+        "--script",
+        script.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    render(dir, name, &args)
+}
+
 /// A spline inside the cumulus, in front, drawn in `rgb`.
 fn spline(dir: &Path, name: &str, rgb: f32) -> std::path::PathBuf {
     let path = dir.join(name);
@@ -132,25 +159,7 @@ fn the_gpu_march_agrees_with_the_cpu_reference() {
         eye: Vec3::new(2.5, -1.0, 8.5),
         target: Vec3::new(0.2, 0.6, 0.0),
     };
-    let storm = serde_json::json!({
-        "clouds": [serde_json::from_str::<serde_json::Value>(&cloud.to_json()).unwrap()],
-        "camera": {"eye": camera.eye.to_array(), "target": camera.target.to_array()},
-    });
-    let file = dir.join("storm.json");
-    std::fs::write(&file, storm.to_string()).unwrap();
-    // L hides the axes, which would stop the march where they are drawn.
-    let script = dir.join("axes.txt");
-    std::fs::write(&script, "0 key L\n").unwrap();
-    let gpu = render(
-        &dir,
-        "reference",
-        &[
-            "--storm",
-            file.to_str().unwrap(),
-            "--script",
-            script.to_str().unwrap(),
-        ],
-    );
+    let gpu = render_cumulus(&dir, "reference", &camera, &[]);
     let (w, h) = gpu.dimensions();
     let view = CameraView::of(&CameraRig::new(camera.spherical()), w, h);
     let clouds = [cloud];

@@ -10,7 +10,7 @@ use frankenlab::programs::storm::document::CameraDocument;
 use frankenlab::programs::storm::flash::{DURATION, Flash};
 use glam::Vec3;
 
-use super::storm_render::{luma, render, to_linear, to_srgb};
+use super::storm_render::{luma, render_cumulus, to_linear, to_srgb};
 use crate::support;
 
 /// A straight spline through the cumulus, `rgb` its channel and glow.
@@ -25,54 +25,33 @@ fn inside(dir: &Path, name: &str, rgb: f32) -> std::path::PathBuf {
     path
 }
 
-/// The cumulus seen from below and in front, as a storm file.
-fn storm_file(dir: &Path) -> (std::path::PathBuf, CameraDocument) {
-    let camera = CameraDocument {
-        eye: Vec3::new(1.5, -0.8, 8.0),
-        target: Vec3::new(0.1, 0.4, 0.0),
-    };
-    let cloud = frankenlab::programs::storm::default_cloud(0);
-    let storm = serde_json::json!({
-        "clouds": [serde_json::from_str::<serde_json::Value>(&cloud.to_json()).unwrap()],
-        "camera": {"eye": camera.eye.to_array(), "target": camera.target.to_array()},
-    });
-    let file = dir.join("storm.json");
-    std::fs::write(&file, storm.to_string()).unwrap();
-    (file, camera)
-}
-
 #[test]
 fn a_bolt_inside_lights_the_cloud_around_it_and_agrees_with_the_reference() {
     if !support::vulkan_available() {
         return;
     }
     let dir = support::temp_dir("storm-volume-night");
-    let (file, camera) = storm_file(&dir);
-    let script = dir.join("axes.txt");
-    std::fs::write(&script, "0 key L\n").unwrap();
+    let camera = CameraDocument {
+        eye: Vec3::new(1.5, -0.8, 8.0),
+        target: Vec3::new(0.1, 0.4, 0.0),
+    };
     let (bright, dark) = (
         inside(&dir, "bright.json", 1.0),
         inside(&dir, "dark.json", 0.0),
     );
     let bolts = dir.join("bolts");
-    let args = |spline: &Path| {
-        vec![
-            "--storm".to_string(),
-            file.to_str().unwrap().into(),
-            "--script".into(),
-            script.to_str().unwrap().into(),
-            "--night".into(),
-            "--spline".into(),
-            spline.to_str().unwrap().into(),
-            "--export-bolts".into(),
-            bolts.to_str().unwrap().into(),
-        ]
+    let night = |name: &str, spline: &Path| {
+        let args = [
+            "--night",
+            "--spline",
+            spline.to_str().unwrap(),
+            "--export-bolts",
+            bolts.to_str().unwrap(),
+        ];
+        render_cumulus(&dir, name, &camera, &args)
     };
-    fn as_str(v: &[String]) -> Vec<&str> {
-        v.iter().map(String::as_str).collect()
-    }
-    let lit = render(&dir, "night-lit", &as_str(&args(&bright)));
-    let unlit = render(&dir, "night-unlit", &as_str(&args(&dark)));
+    let lit = night("night-lit", &bright);
+    let unlit = night("night-unlit", &dark);
     let (w, h) = lit.dimensions();
     let view = CameraView::of(&CameraRig::new(camera.spherical()), w, h);
 
@@ -272,28 +251,10 @@ fn the_ground_and_the_clouds_shadow_on_it_agree_with_the_reference() {
         eye: Vec3::new(2.0, 4.0, 10.0),
         target: Vec3::new(1.0, -4.0, 0.0),
     };
-    let cloud = frankenlab::programs::storm::default_cloud(0);
-    let storm = serde_json::json!({
-        "clouds": [serde_json::from_str::<serde_json::Value>(&cloud.to_json()).unwrap()],
-        "camera": {"eye": camera.eye.to_array(), "target": camera.target.to_array()},
-    });
-    let file = dir.join("storm.json");
-    std::fs::write(&file, storm.to_string()).unwrap();
-    let script = dir.join("axes.txt");
-    std::fs::write(&script, "0 key L\n").unwrap();
-    let gpu = render(
-        &dir,
-        "ground",
-        &[
-            "--storm",
-            file.to_str().unwrap(),
-            "--script",
-            script.to_str().unwrap(),
-        ],
-    );
+    let gpu = render_cumulus(&dir, "ground", &camera, &[]);
     let (w, h) = gpu.dimensions();
     let view = CameraView::of(&CameraRig::new(camera.spherical()), w, h);
-    let clouds = [cloud];
+    let clouds = [frankenlab::programs::storm::default_cloud(0)];
     let params = VolumeParams {
         steps: 64,
         shadow_steps: 8,
