@@ -146,7 +146,13 @@ Marched march(uvec2 pixel) {
                 front = transmittance;
             }
             vec3 p = o + d * t;
-            vec3 uvw = (p - u.lo.xyz) * inverse_span;
+            // Each sample is moved by up to half a voxel along each axis, seeded by
+            // the pixel and the step: the trilinear interpolation's creases at the
+            // voxels' planes, which showed as contour rings on curved clouds, become
+            // a fine grain.
+            uint h = hash(pixel.x * 73856093u ^ pixel.y * 19349663u ^ k * 83492791u ^ u.size.w);
+            vec3 wobble = vec3(unit_float(h), unit_float(hash(h)), unit_float(hash(h + 1u))) - 0.5;
+            vec3 uvw = (p - u.lo.xyz) * inverse_span + wobble / voxels;
             vec2 m = texture(medium_volume, uvw).rg;
             if (m.r <= 0.0) {
                 ivec3 brick = ivec3(clamp(uvw, 0.0, 1.0) * voxels) / int(BRICK);

@@ -142,7 +142,7 @@ pub(super) fn to_srgb(c: f32) -> f32 {
 /// The GPU march (on the baked medium, jittered) against the CPU reference (the
 /// medium itself, a step's middle) at pixels across the cloud, composited alike:
 /// within 10 of 255 a channel (the bake's voxels and the jitter account for it;
-/// measured: at most 4.7 on lavapipe).
+/// measured: at most 3.1 on lavapipe).
 #[test]
 fn the_gpu_march_agrees_with_the_cpu_reference() {
     use clouds::volume::{Volume, VolumeParams};

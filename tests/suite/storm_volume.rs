@@ -132,7 +132,7 @@ fn a_bolt_inside_lights_the_cloud_around_it_and_agrees_with_the_reference() {
     }
     eprintln!("{compared} pixels compared, at most {worst:.1} of 255 apart");
     assert!(compared > 20, "{compared} pixels of cloud compared");
-    // Measured on lavapipe: at most 3.3 of 255.
+    // Measured on lavapipe: at most 5.5 of 255.
     assert!(worst <= 8.0, "GPU and CPU {worst} of 255 apart");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -303,9 +303,10 @@ fn the_ground_and_the_clouds_shadow_on_it_agree_with_the_reference() {
         shadowed > 10 && open > 10,
         "{shadowed} shadowed, {open} open"
     );
-    // The march takes the depth to the sun where the sun's ray enters the baked box,
-    // the reference marches the field: they part only along the shadow's edge
-    // (measured: 15 of 2,361 channels more than 8 apart, at most 40.6).
+    // The march takes the depth to the sun where the sun's ray enters the baked box
+    // (swept through the baked density), the reference marches the field: they part
+    // only along the shadow's edge (measured: 39 of 2,361 channels more than 8
+    // apart, at most 61.2).
     assert!(
         far * 50 < compared,
         "{far} of {compared} ground channels more than 8 of 255 apart"

@@ -67,8 +67,14 @@ proptest! {
             let main = bolt.main_channel();
             for s in &main[..main.len() - 1] {
                 let aim = params.end - s.start;
-                prop_assert!(s.length() <= 2.0 * params.mean_length * (1.0 + 1e-5));
-                if s.length() > 1e-6 {
+                // The length is measured between the ends, each to a float's step.
+                let slack = 1e-6 * (1.0 + s.start.length());
+                prop_assert!(s.length() <= 2.0 * params.mean_length * (1.0 + 1e-5) + slack);
+                // A segment's direction is known only to a float's step at its ends
+                // over its length: about 1.2e-7 x |start| / length radians. Shorter
+                // segments than this bound's 0.05 degrees are left out (one of 0.24
+                // degrees was seen on a step of about 1e-5 at |start| = 4).
+                if s.length() > 2e-4 * (1.0 + s.start.length()) {
                     let turn = angle_between(aim, s.end - s.start).to_degrees();
                     prop_assert!(turn <= params.max_angle_deg + 0.05, "turned {} > {}", turn, params.max_angle_deg);
                 }

@@ -161,14 +161,74 @@ impl Baked {
         sum * dt
     }
 
-    /// The depth towards the sun of every voxel, marched through the density.
+    /// The depth towards the sun of every voxel, swept layer by layer from the sun's
+    /// side of the box along the axis the sun's direction is most along: a voxel's
+    /// depth is the depth one layer nearer the sun, where the sun's ray from the
+    /// voxel's centre crosses that layer (interpolated bilinearly there), plus the
+    /// trapezoid of the two densities over the path between. Every voxel costs the
+    /// same few lookups, and the depth varies smoothly from voxel to voxel (a march of
+    /// a few nearest-voxel samples from each voxel left contour rings on the clouds).
     pub(super) fn march_sun(&mut self, params: &VolumeParams) {
         let sun = params.sun_direction;
-        let steps = params.shadow_steps;
-        let far = (self.grid.hi - self.grid.lo).length();
-        let depth = self
-            .grid
-            .fill(|_, p| self.optical_depth(p, p + sun * far, steps));
+        let dims = self.grid.dims.map(|d| d as usize);
+        let voxel = (self.grid.hi - self.grid.lo) / UVec3::from(self.grid.dims).as_vec3();
+        // The sweep's axis and the two across it.
+        let a = (0..3)
+            .max_by(|&i, &j| sun[i].abs().total_cmp(&sun[j].abs()))
+            .expect("three axes");
+        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+        // One layer along `a` towards the sun: the path's length, and the shift in
+        // voxels across.
+        let path = voxel[a] / sun[a].abs().max(1e-6);
+        let shift = (sun[b] * path / voxel[b], sun[c] * path / voxel[c]);
+        let index = |v: [usize; 3]| v[0] + dims[0] * (v[1] + dims[1] * v[2]);
+        let at = |layer: usize, u: usize, w: usize| {
+            let mut v = [0; 3];
+            (v[a], v[b], v[c]) = (layer, u, w);
+            index(v)
+        };
+        let mut depth = vec![0.0f32; self.density.len()];
+        let layers: Vec<usize> = if sun[a] > 0.0 {
+            (0..dims[a]).rev().collect()
+        } else {
+            (0..dims[a]).collect()
+        };
+        // The layer nearest the sun: half a layer of its own density to the box.
+        for u in 0..dims[b] {
+            for w in 0..dims[c] {
+                let i = at(layers[0], u, w);
+                depth[i] = self.density[i] * path * 0.5;
+            }
+        }
+        for pair in layers.windows(2) {
+            let (nearer, layer) = (pair[0], pair[1]);
+            let row: Vec<f32> = (0..dims[b] * dims[c])
+                .into_par_iter()
+                .map(|k| {
+                    let (u, w) = (k / dims[c], k % dims[c]);
+                    let here = self.density[at(layer, u, w)];
+                    let (qu, qw) = (u as f32 + shift.0, w as f32 + shift.1);
+                    let inside = |q: f32, n: usize| q >= 0.0 && q <= (n - 1) as f32;
+                    if !(inside(qu, dims[b]) && inside(qw, dims[c])) {
+                        // The ray leaves the box through a side before that layer.
+                        return here * path * 0.5;
+                    }
+                    let (u0, w0) = (qu.floor() as usize, qw.floor() as usize);
+                    let (u1, w1) = ((u0 + 1).min(dims[b] - 1), (w0 + 1).min(dims[c] - 1));
+                    let (fu, fw) = (qu - u0 as f32, qw - w0 as f32);
+                    let bilinear = |values: &[f32]| {
+                        let v = |u, w| values[at(nearer, u, w)];
+                        let top = v(u0, w0) + (v(u1, w0) - v(u0, w0)) * fu;
+                        let bottom = v(u0, w1) + (v(u1, w1) - v(u0, w1)) * fu;
+                        top + (bottom - top) * fw
+                    };
+                    bilinear(&depth) + (bilinear(&self.density) + here) * path * 0.5
+                })
+                .collect();
+            for (k, d) in row.into_iter().enumerate() {
+                depth[at(layer, k / dims[c], k % dims[c])] = d;
+            }
+        }
         self.sun_depth = depth;
     }
 

@@ -696,6 +696,35 @@ mod tests {
     }
 
     #[test]
+    fn the_swept_depth_to_the_sun_is_the_march_through_the_bake() {
+        // A saturated core, the sun at a slant: the sweep against a fine march of the
+        // same baked density from each voxel, within a few percent inside the cloud.
+        let clouds = [ball(FieldFunction::ModifiedWyvill, 3.0)];
+        let params = VolumeParams {
+            erosion: 0.0,
+            sun_direction: Vec3::new(0.5, 0.8, -0.3).normalize(),
+            ..VolumeParams::default()
+        };
+        let baked = Volume::new(&clouds, params).bake(40).unwrap();
+        let far = (baked.grid.hi - baked.grid.lo).length();
+        let (mut compared, mut worst) = (0, 0.0f32);
+        for (i, &swept) in baked.sun_depth.iter().enumerate() {
+            let p = baked.grid.centre(baked.grid.at(i));
+            let marched = baked.optical_depth(p, p + params.sun_direction * far, 400);
+            if baked.density[i] < 0.5 || marched < 0.5 {
+                continue;
+            }
+            compared += 1;
+            worst = worst.max((swept - marched).abs() / marched);
+        }
+        assert!(compared > 1000, "{compared} voxels compared");
+        assert!(
+            worst < 0.1,
+            "the sweep and the march {worst} apart (relative)"
+        );
+    }
+
+    #[test]
     fn empty_bricks_hold_no_density_within_a_voxel_of_them() {
         let clouds = [ball(FieldFunction::Wyvill, 1.0)];
         let baked = Volume::new(&clouds, VolumeParams::default())
