@@ -9,8 +9,9 @@
 //! What every mode shares is the `World` (the scene and its one camera, the editor
 //! and its undo history, the bolts); each mode has its own input and panel (`Modes`):
 //! the cloud mode (`cloud_mode`), the spline mode (`spline_mode`) and the render mode
-//! (`render_mode`: the clouds as a medium, a first cut), keys in docs/CONTROLS.md; M
-//! goes round them.
+//! (`render_mode`: the clouds as a volumetric medium lit by the sun and the bolts,
+//! baked by `bake`, its strikes animated by `flash`), keys in docs/CONTROLS.md; M goes
+//! round them.
 
 mod bake;
 mod cloud_mode;
@@ -67,8 +68,7 @@ pub enum Mode {
     Cloud,
     /// 3-D B-splines and their bolts among the clouds: edit, strike, save
     Spline,
-    /// Volumetric clouds lit by the sun, the sky and the bolts (the first cut: not yet
-    /// interactive on lavapipe)
+    /// Volumetric clouds lit by the sun, the sky and the bolts inside them
     Render,
 }
 
