@@ -176,7 +176,9 @@ Marched march(uvec2 pixel) {
             }
             vec3 source = scattered * (u.medium.x * m.r);
             float step_t = exp(-sigma * dt);
-            light += transmittance * (source - source * step_t) / sigma;
+            // A medium of no extinction (a density scale, scattering and absorption
+            // of 0): the limit of (1 - exp(-sigma dt)) / sigma, dt.
+            light += transmittance * (sigma > 1e-6 ? (source - source * step_t) / sigma : source * dt);
             transmittance *= step_t;
             if (transmittance < 1e-4) {
                 break;

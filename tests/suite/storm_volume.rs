@@ -203,6 +203,29 @@ fn an_animated_strike_grows_then_flashes_two_to_four_times() {
 }
 
 #[test]
+fn a_medium_of_no_density_leaves_the_ground_as_it_is() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let dir = support::temp_dir("storm-volume-empty");
+    let camera = CameraDocument {
+        eye: Vec3::new(2.0, 4.0, 10.0),
+        target: Vec3::new(1.0, -4.0, 0.0),
+    };
+    let image = render_cumulus(&dir, "no-density", &camera, &["--density-scale", "0"]);
+    // The view is all ground, the cloud near its top: every pixel the same
+    // unshadowed ground (a density scale of 0 once made the cloud a black hole: 0 / 0
+    // in the march).
+    let ground = *image.get_pixel(0, image.height() - 1);
+    let others = image.pixels().filter(|p| **p != ground).count();
+    assert_eq!(
+        others, 0,
+        "{others} pixels differ from the ground {ground:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn the_render_modes_bad_input_is_refused_and_writes_nothing() {
     let dir = support::temp_dir("storm-volume-bad");
     let out = dir.join("frames");

@@ -218,7 +218,8 @@ pub fn henyey_greenstein(g: f32, cos: f32) -> f32 {
 
 /// One step of Hillaire's energy-conserving integration: the light and the
 /// transmittance so far, after a step of length `dt` through a medium of extinction
-/// `sigma_t` (above 0) whose in-scattered light is `source`.
+/// `sigma_t` whose in-scattered light is `source` (with no extinction, the limit:
+/// `source` times `dt`).
 pub fn integrate_step(
     (light, transmittance): (Vec3, f32),
     source: Vec3,
@@ -226,10 +227,12 @@ pub fn integrate_step(
     dt: f32,
 ) -> (Vec3, f32) {
     let step = (-sigma_t * dt).exp();
-    (
-        light + transmittance * (source - source * step) / sigma_t,
-        transmittance * step,
-    )
+    let added = if sigma_t > 1e-6 {
+        (source - source * step) / sigma_t
+    } else {
+        source * dt
+    };
+    (light + transmittance * added, transmittance * step)
 }
 
 /// Where the ray meets the box, as distances along it, if it does.
@@ -568,6 +571,9 @@ mod tests {
             );
             assert!((t - (-sigma * length).exp()).abs() < 1e-6);
         }
+        // No extinction: the light adds up, nothing is dimmed (no 0 / 0).
+        let (light, t) = integrate_step((Vec3::ZERO, 1.0), source, 0.0, length);
+        assert_eq!((light, t), (source * length, 1.0));
     }
 
     #[test]
