@@ -221,11 +221,6 @@ impl VolumePass {
         Ok(())
     }
 
-    /// Whether the image shows the last frame's view at full quality.
-    pub fn refined(&self) -> bool {
-        self.refiner.finished()
-    }
-
     /// Records the clouds over the frame, after the raster pass (the output in
     /// `ColorAttachment` use, the depth as the raster pass left it), with the bolts'
     /// light times `bolt_light` and `glow` (the glow pass's kept image, in

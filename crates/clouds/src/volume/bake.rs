@@ -95,20 +95,6 @@ impl Grid {
             .map(|i| f(i, self.centre(self.at(i))))
             .collect()
     }
-
-    /// The linear index of the voxel holding `p`, if it is in the box.
-    pub fn index_of(&self, p: Vec3) -> Option<usize> {
-        let c = ((p - self.lo) / self.voxel()).floor();
-        let dims = UVec3::from(self.dims).as_vec3();
-        if c.cmplt(Vec3::ZERO).any() || c.cmpge(dims).any() {
-            return None;
-        }
-        let c = c.as_uvec3();
-        Some(
-            c.x as usize
-                + self.dims[0] as usize * (c.y as usize + self.dims[1] as usize * c.z as usize),
-        )
-    }
 }
 
 /// The medium sampled on a grid for a GPU march: the density at each voxel's centre
@@ -121,11 +107,6 @@ pub struct Baked {
 }
 
 impl Baked {
-    /// The density of the voxel holding `p`; 0 outside the box.
-    pub fn density_near(&self, p: Vec3) -> f32 {
-        self.grid.index_of(p).map_or(0.0, |i| self.density[i])
-    }
-
     /// The optical depth (density x length) from `from` to `to`, in `steps` midpoint
     /// steps of the part inside the box, each the density of the voxel holding it.
     pub fn optical_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
