@@ -18,8 +18,9 @@
 //
 // Each invocation takes a block of `pattern.x` pixels a side and marches the one at
 // offset `pattern.yz`: a full image is one dispatch of 1-pixel blocks; a moving view
-// marches one pixel of each 4 x 4 block and writes it over the block (`pattern.w`),
-// and a still one refines the other fifteen offsets over fifteen frames.
+// marches one pixel of each 4 x 4 block at half the steps and writes it over the
+// block (`pattern.w`), and a still one marches the sixteen offsets at full quality
+// over sixteen frames.
 // Included by volume_march.comp and, with MULTISAMPLED defined, volume_march_ms.comp.
 #extension GL_GOOGLE_include_directive : require
 #include "interface/common.glsl"

@@ -1,6 +1,7 @@
 //! storm's volumetric clouds over the raster frame. The medium baked on the CPU
-//! (`clouds::volume`: density and the depth towards the sun; the bolts' light; the
-//! ground's light and shadow) is uploaded as textures when it is baked; each frame a
+//! (`clouds::volume`: density and the depth towards the sun, which also gives the
+//! clouds' shadow on the ground; the bolts' light; their light on the ground) is
+//! uploaded as textures when it is baked; each frame a
 //! compute pass marches rays through them, stopped at the raster depth, into a
 //! storage image that a full-screen pass lays over the frame, alpha-blended so that
 //! the frame shows through by the clouds' transmittance. The bolts' glow, kept by the
@@ -8,9 +9,9 @@
 //! it, over those behind it.
 //!
 //! Headless, every frame marches every pixel. In a window (`refine::Refinement`) a
-//! changing view marches a sixteenth of the pixels as a preview, and a still one
-//! refines the rest over the next fifteen frames; then nothing is marched until
-//! something changes.
+//! changing view marches a sixteenth of the pixels at half the steps as a preview,
+//! and a still one marches every pixel at full quality over the next sixteen frames;
+//! then nothing is marched until something changes.
 
 use std::sync::Arc;
 

@@ -39,15 +39,17 @@ pub struct Inputs {
     /// The medium: kept (`No`), re-baked within a box from `previous`, or whole.
     pub medium: Stale,
     pub previous: Option<Arc<Baked>>,
-    /// The bolts' light and the ground's, when they are to be made again.
-    pub lighting: Option<(Vec<Emitter>, f32)>,
+    /// The bolts, and the ground's height: their light and the ground's are made
+    /// again by every bake (after the medium or the bolts changed, or the look).
+    pub emitters: Vec<Emitter>,
+    pub ground: f32,
 }
 
-/// What a bake made: a new medium (`None` inside: no clouds) and new lighting, each
-/// when it was made again.
+/// What a bake made: a new medium when it was made again (`None` inside: no
+/// clouds), and the lighting of the medium it has (`None`: no clouds).
 pub struct Outputs {
     pub medium: Option<Option<Arc<Baked>>>,
-    pub lighting: Option<Option<(BoltLight, GroundMap)>>,
+    pub lighting: Option<(BoltLight, GroundMap)>,
 }
 
 /// Runs the bakes `inputs` asks for.
@@ -63,13 +65,11 @@ pub fn run(inputs: Inputs) -> Outputs {
         _ => Some(volume.bake(inputs.voxels).map(Arc::new)),
     };
     let baked = medium.clone().unwrap_or(inputs.previous);
-    let lighting = inputs.lighting.map(|(emitters, ground)| {
-        baked.map(|b| {
-            (
-                b.bolt_light(&inputs.params, &emitters, LIGHT_VOXELS),
-                b.ground(&inputs.params, &emitters, ground),
-            )
-        })
+    let lighting = baked.map(|b| {
+        (
+            b.bolt_light(&inputs.params, &inputs.emitters, LIGHT_VOXELS),
+            b.ground(&inputs.params, &inputs.emitters, inputs.ground),
+        )
     });
     Outputs { medium, lighting }
 }
@@ -104,7 +104,8 @@ mod tests {
             voxels: 24,
             medium: Stale::All,
             previous: None,
-            lighting: Some((vec![Emitter::point(Vec3::ZERO, Vec3::ONE)], -5.0)),
+            emitters: vec![Emitter::point(Vec3::ZERO, Vec3::ONE)],
+            ground: -5.0,
         }
     }
 

@@ -375,24 +375,20 @@ impl World {
     /// What the render mode's bakes are to be made from, if the render mode shows
     /// the clouds and something changed since the last bake: the medium when the
     /// clouds changed (only the voxels an edit reached when it can), from the
-    /// meshers' sampled fields (no sum over every ball); then the bolts' and the
-    /// ground's light when the medium or the bolts changed. The world counts them as
-    /// made from now on.
+    /// meshers' sampled fields (no sum over every ball); then, always, the bolts' and
+    /// the ground's light. The world counts them as made from now on.
     pub fn take_bake(&mut self) -> Option<Inputs> {
         if self.shows != Mode::Render || (self.bake_stale == Stale::No && !self.lighting_stale) {
             return None;
         }
-        let lighting = (self.lighting_stale || self.bake_stale != Stale::No).then(|| {
-            let ground = self.look.volume.ground.unwrap_or(super::strike::GROUND_Y);
-            (self.emitters(), ground)
-        });
         let inputs = Inputs {
             meshers: self.editor.meshers().to_vec(),
             params: self.look.volume,
             voxels: self.look.voxels,
             medium: std::mem::replace(&mut self.bake_stale, Stale::No),
             previous: self.baked.clone(),
-            lighting,
+            emitters: self.emitters(),
+            ground: self.look.volume.ground.unwrap_or(super::strike::GROUND_Y),
         };
         self.lighting_stale = false;
         Some(inputs)
@@ -400,17 +396,15 @@ impl World {
 
     /// Takes what a bake made; says what it was.
     pub fn install_bake(&mut self, outputs: Outputs) -> Rebaked {
-        let done = Rebaked {
-            medium: outputs.medium.is_some(),
-            lighting: outputs.lighting.is_some(),
-        };
-        if let Some(medium) = outputs.medium {
-            self.baked = medium;
+        let medium = outputs.medium.is_some();
+        if let Some(baked) = outputs.medium {
+            self.baked = baked;
         }
-        if let Some(lighting) = outputs.lighting {
-            self.lighting = lighting;
+        self.lighting = outputs.lighting;
+        Rebaked {
+            medium,
+            lighting: true,
         }
-        done
     }
 
     /// `take_bake`, run here and installed.
