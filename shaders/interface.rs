@@ -282,6 +282,56 @@ interface! {
             BRICKS = 8: sampled;
         }
     }
+    /// The clouds' density baked from their balls (field_bake.comp), the CPU
+    /// reference's `clouds::volume::Volume::densities` on the GPU.
+    mod field_bake {
+        consts {
+            /// The bake's workgroup side, in voxels.
+            FIELD_TILE: uint = 4;
+            /// The side, in voxels, of the bricks the balls are binned by
+            /// (`clouds::volume::BRICK`).
+            FIELD_BRICK: uint = 8;
+        }
+        structs {
+            FieldParams {
+                /// xyz: the grid's low corner; w: the edge the density rises over,
+                /// as a share of the threshold.
+                lo: vec4,
+                /// xyz: a voxel's size; w: the erosion (0: none).
+                voxel: vec4,
+                /// xyz: the first voxel baked; w: the balls.
+                origin: uvec4,
+                /// xyz: the voxels baked along each axis.
+                extent: uvec4,
+                /// xyz: the grid's bricks along each axis.
+                bricks: uvec4,
+                /// x: the noise's cells per unit length.
+                noise: vec4,
+                /// xy: the noise's seed, low and high words.
+                seed: uvec4,
+            }
+            /// A ball (`clouds::volume::BinnedBall`).
+            FieldBall {
+                /// xyz: the centre; w: the support radius squared.
+                center: vec4,
+                /// x: the cloud; y: its field function (0 inverse square, 1 Wyvill,
+                /// 2 modified Wyvill); z: its threshold's bits.
+                cloud: uvec4,
+            }
+        }
+        bindings {
+            /// `FieldParams`.
+            PARAMS = 0: uniform;
+            /// Every `FieldBall`, cloud by cloud.
+            BALLS = 1: storage;
+            /// Each brick's first index into `INDICES`, and one past the last brick's.
+            OFFSETS = 2: storage;
+            /// The bricks' balls.
+            INDICES = 3: storage;
+            /// The density of each voxel baked, x fastest.
+            DENSITY = 4: storage;
+        }
+    }
     /// The full-screen pass that lays the clouds over the frame (volume_composite.frag).
     mod volume_composite {
         consts {}

@@ -5,6 +5,7 @@
 mod bolt_plan;
 pub mod bolt_trace;
 mod composite;
+pub mod field_bake;
 pub mod frame;
 mod gpu_mesh;
 pub mod interface;

@@ -11,6 +11,7 @@ mod bolt;
 mod cli;
 mod controls;
 mod ex1_render;
+mod field_bake;
 mod glow_render;
 mod gpu_features;
 mod hardening;

@@ -27,6 +27,7 @@ pub mod strike;
 mod world;
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use anyhow::Context;
 use clouds::{Cloud, CloudMesh, FieldFunction, GrowthParams, Metaball};
@@ -47,6 +48,7 @@ use crate::logic::camera::SphericalCamera;
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::logic::light::{Lights, PointLight};
 use crate::logic::scene::Scene;
+use crate::render::field_bake::FieldBake;
 use crate::render::spark_glow::{GlowTo, Glowed, SparkGlow};
 use crate::render::volume_pass::VolumePass;
 use crate::render::{Frame, GpuSetup, RasterPass};
@@ -751,6 +753,7 @@ impl Program for Storm {
             raster: RasterPass::new(setup, &self.world.scene)?,
             glow: SparkGlow::new(setup)?,
             volume: VolumePass::new(setup)?,
+            field: Arc::new(Mutex::new(FieldBake::new(setup.device)?)),
             interactive: setup.interactive,
         })
     }
@@ -835,7 +838,7 @@ impl Program for Storm {
         let render = self.world.shows == Mode::Render;
         let glowed = self.record_glow(gpu, frame, render)?;
         if render {
-            self.bake(gpu.interactive);
+            self.bake(gpu);
             let uploads = std::mem::take(&mut self.uploads);
             if uploads.medium {
                 gpu.volume.upload(self.world.baked())?;
@@ -859,7 +862,7 @@ impl Program for Storm {
 impl Storm {
     /// Makes the render mode's bakes that are out of date: here, or in a window on a
     /// thread of their own (the frames go on with the last bake until it lands).
-    fn bake(&mut self, interactive: bool) {
+    fn bake(&mut self, gpu: &StormGpu) {
         if let Some(baking) = self.baking.take() {
             match baking.finished() {
                 Ok(outputs) => self.install(outputs),
@@ -872,17 +875,25 @@ impl Storm {
         let Some(inputs) = self.world.take_bake() else {
             return;
         };
-        if interactive {
-            self.baking = Some(bake::Baking::start(inputs));
+        if gpu.interactive {
+            self.baking = Some(bake::Baking::start(inputs, gpu.field.clone()));
         } else {
-            self.install(Some(bake::run(inputs)));
+            let mut field = gpu.field.lock().unwrap_or_else(|p| p.into_inner());
+            let outputs = bake::run(inputs, &mut *field);
+            drop(field);
+            self.install(outputs);
         }
     }
 
-    fn install(&mut self, outputs: Option<bake::Outputs>) {
-        let Some(outputs) = outputs else {
-            note("storm: the render mode's bake failed; the last one is kept");
-            return;
+    fn install(&mut self, outputs: anyhow::Result<bake::Outputs>) {
+        let outputs = match outputs {
+            Ok(outputs) => outputs,
+            Err(e) => {
+                note(format_args!(
+                    "storm: the render mode's bake failed ({e:#}); the last one is kept"
+                ));
+                return;
+            }
         };
         let done = self.world.install_bake(outputs);
         self.uploads.medium |= done.medium;
@@ -943,6 +954,9 @@ pub struct StormGpu {
     pub raster: RasterPass,
     pub glow: SparkGlow,
     pub volume: VolumePass,
+    /// The clouds' densities, baked by a compute pass (on the bake's thread in a
+    /// window).
+    pub field: bake::SharedDensities,
     /// Frames are shown as they come (`GpuSetup::interactive`).
     pub interactive: bool,
 }

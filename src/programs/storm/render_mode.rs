@@ -276,6 +276,7 @@ mod tests {
     use super::*;
     use crate::logic::camera::SphericalCamera;
     use crate::logic::scene::Scene;
+    use crate::programs::storm::bake::CpuDensities;
     use crate::programs::storm::world::Rebaked;
     use crate::programs::storm::{Editor, Mode, default_cloud};
 
@@ -290,26 +291,37 @@ mod tests {
             "unused.json".into(),
             Mode::Render,
         );
-        assert!(world.bake_if_stale().medium, "the first bake");
-        assert_eq!(world.bake_if_stale(), Rebaked::default(), "nothing changed");
+        assert!(
+            world.bake_if_stale(&mut CpuDensities).unwrap().medium,
+            "the first bake"
+        );
+        assert_eq!(
+            world.bake_if_stale(&mut CpuDensities).unwrap(),
+            Rebaked::default(),
+            "nothing changed"
+        );
         let first = world.baked().unwrap().sun_depth.clone();
         world.set_look(RenderLook {
             exposure: 3.0,
             ..world.look
         });
         assert_eq!(
-            world.bake_if_stale(),
+            world.bake_if_stale(&mut CpuDensities).unwrap(),
             Rebaked::default(),
             "the exposure is the march's only"
         );
         let mut look = world.look;
         look.volume.g_forward = 0.3;
         world.set_look(look);
-        assert_eq!(world.bake_if_stale(), Rebaked::default(), "a new phase");
+        assert_eq!(
+            world.bake_if_stale(&mut CpuDensities).unwrap(),
+            Rebaked::default(),
+            "a new phase"
+        );
         look.volume.scattering = 4.0;
         world.set_look(look);
         assert_eq!(
-            world.bake_if_stale(),
+            world.bake_if_stale(&mut CpuDensities).unwrap(),
             Rebaked {
                 medium: false,
                 lighting: true
@@ -318,7 +330,10 @@ mod tests {
         );
         look.volume.sun_direction = direction(90.0, 30.0);
         world.set_look(look);
-        assert!(world.bake_if_stale().medium, "a new sun");
+        assert!(
+            world.bake_if_stale(&mut CpuDensities).unwrap().medium,
+            "a new sun"
+        );
         assert_ne!(world.baked().unwrap().sun_depth, first);
     }
 

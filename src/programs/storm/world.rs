@@ -12,7 +12,7 @@ use clouds::{Changes, Cloud, CloudMesh};
 use glam::{Mat4, Vec3};
 
 use super::Mode;
-use super::bake::{Inputs, Outputs, Stale};
+use super::bake::{Densities, Inputs, Outputs, Stale};
 use super::document::{CameraDocument, StormDocument};
 use super::editor::Editor;
 use super::flash::FlashState;
@@ -374,15 +374,14 @@ impl World {
 
     /// What the render mode's bakes are to be made from, if the render mode shows
     /// the clouds and something changed since the last bake: the medium when the
-    /// clouds changed (only the voxels an edit reached when it can), from the
-    /// meshers' sampled fields (no sum over every ball); then, always, the bolts' and
-    /// the ground's light. The world counts them as made from now on.
+    /// clouds changed (only the voxels an edit reached when it can); then, always,
+    /// the bolts' and the ground's light. The world counts them as made from now on.
     pub fn take_bake(&mut self) -> Option<Inputs> {
         if self.shows != Mode::Render || (self.bake_stale == Stale::No && !self.lighting_stale) {
             return None;
         }
         let inputs = Inputs {
-            meshers: self.editor.meshers().to_vec(),
+            clouds: self.clouds().cloned().collect(),
             params: self.look.volume,
             voxels: self.look.voxels,
             medium: std::mem::replace(&mut self.bake_stale, Stale::No),
@@ -407,11 +406,11 @@ impl World {
         }
     }
 
-    /// `take_bake`, run here and installed.
-    pub fn bake_if_stale(&mut self) -> Rebaked {
+    /// `take_bake`, run here with the densities from `source` and installed.
+    pub fn bake_if_stale(&mut self, source: &mut dyn Densities) -> anyhow::Result<Rebaked> {
         match self.take_bake() {
-            Some(inputs) => self.install_bake(super::bake::run(inputs)),
-            None => Rebaked::default(),
+            Some(inputs) => Ok(self.install_bake(super::bake::run(inputs, source)?)),
+            None => Ok(Rebaked::default()),
         }
     }
 
@@ -444,8 +443,8 @@ impl World {
     /// An error if a bake of the clouds at the look's voxels would pass
     /// `MAX_VOXELS`, saying what to lower.
     pub fn check_volume(&self) -> anyhow::Result<()> {
-        let volume = Volume::sampled(self.editor.meshers(), self.look.volume);
-        let Some(grid) = volume.grid(self.look.voxels) else {
+        let clouds: Vec<Cloud> = self.clouds().cloned().collect();
+        let Some(grid) = Volume::new(&clouds, self.look.volume).grid(self.look.voxels) else {
             return Ok(());
         };
         let voxels = grid.len() as u64;

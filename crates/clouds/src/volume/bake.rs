@@ -95,6 +95,69 @@ impl Grid {
             .map(|i| f(i, self.centre(self.at(i))))
             .collect()
     }
+
+    /// Every voxel.
+    pub fn whole(&self) -> VoxelBox {
+        VoxelBox {
+            lo: [0; 3],
+            hi: self.dims,
+        }
+    }
+
+    /// The voxels whose centres lie in the box `lo` to `hi`, and one more on each
+    /// side (a bake of them re-bakes at least every voxel the box holds), within the
+    /// grid; `None` when none are.
+    pub fn within(&self, lo: Vec3, hi: Vec3) -> Option<VoxelBox> {
+        let voxel = self.voxel();
+        let from = ((lo - self.lo) / voxel - 0.5).floor() - 1.0;
+        let to = ((hi - self.lo) / voxel - 0.5).ceil() + 2.0;
+        let dims = UVec3::from(self.dims).as_vec3();
+        let from = from.clamp(Vec3::ZERO, dims).as_uvec3();
+        let to = to.clamp(Vec3::ZERO, dims).as_uvec3();
+        from.cmplt(to).all().then(|| VoxelBox {
+            lo: from.to_array(),
+            hi: to.to_array(),
+        })
+    }
+}
+
+/// The voxels from `lo` up to, not including, `hi` of a grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct VoxelBox {
+    pub lo: [u32; 3],
+    pub hi: [u32; 3],
+}
+
+impl VoxelBox {
+    /// The voxels along each axis.
+    pub fn dims(&self) -> [u32; 3] {
+        [0, 1, 2].map(|a| self.hi[a] - self.lo[a])
+    }
+
+    pub fn len(&self) -> usize {
+        self.dims().iter().map(|&d| d as usize).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The voxel of linear index `i` of the box (x fastest), in the grid's voxels.
+    pub fn at(&self, i: usize) -> [u32; 3] {
+        let [w, h, _] = self.dims().map(|d| d as usize);
+        let local = [i % w, (i / w) % h, i / (w * h)];
+        [0, 1, 2].map(|a| self.lo[a] + local[a] as u32)
+    }
+
+    /// `f` at each voxel of the box, in order, in parallel.
+    pub fn fill<T: Send>(&self, grid: &Grid, f: impl Fn(Vec3) -> T + Sync) -> Vec<T> {
+        let [w, h, _] = self.dims().map(|d| d as usize);
+        (0..self.len())
+            .into_par_iter()
+            .with_min_len(w * h)
+            .map(|i| f(grid.centre(self.at(i))))
+            .collect()
+    }
 }
 
 /// The medium sampled on a grid for a GPU march: the density at each voxel's centre
@@ -107,6 +170,32 @@ pub struct Baked {
 }
 
 impl Baked {
+    /// The medium of `density` on `grid` (x fastest, then y, then z), its depth
+    /// towards the sun swept through it.
+    pub fn new(grid: Grid, density: Vec<f32>, params: &VolumeParams) -> Self {
+        assert_eq!(density.len(), grid.len(), "a density a voxel");
+        let mut baked = Self {
+            grid,
+            density,
+            sun_depth: Vec::new(),
+        };
+        baked.march_sun(params);
+        baked
+    }
+
+    /// This medium with the density of the voxels of `voxels` replaced by `values`
+    /// (x fastest), the depth towards the sun swept again.
+    pub fn replaced(&self, voxels: VoxelBox, values: &[f32], params: &VolumeParams) -> Self {
+        assert_eq!(values.len(), voxels.len(), "a density a voxel of the box");
+        let mut density = self.density.clone();
+        let [w, h, _] = self.grid.dims.map(|d| d as usize);
+        for (i, &value) in values.iter().enumerate() {
+            let [x, y, z] = voxels.at(i).map(|c| c as usize);
+            density[x + w * (y + h * z)] = value;
+        }
+        Self::new(self.grid, density, params)
+    }
+
     /// The optical depth (density x length) from `from` to `to`, in `steps` midpoint
     /// steps of the part inside the box, each the density of the voxel holding it.
     pub fn optical_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
@@ -149,7 +238,7 @@ impl Baked {
     /// trapezoid of the two densities over the path between. Every voxel costs the
     /// same few lookups, and the depth varies smoothly from voxel to voxel (a march of
     /// a few nearest-voxel samples from each voxel left contour rings on the clouds).
-    pub(super) fn march_sun(&mut self, params: &VolumeParams) {
+    fn march_sun(&mut self, params: &VolumeParams) {
         let sun = params.sun_direction;
         let dims = self.grid.dims.map(|d| d as usize);
         let voxel = (self.grid.hi - self.grid.lo) / UVec3::from(self.grid.dims).as_vec3();

@@ -29,11 +29,15 @@
 //!   facing it through the clouds.
 
 mod bake;
+mod bins;
 mod emitter;
 
 use glam::Vec3;
 
-pub use bake::{BRICK, Baked, BoltLight, GROUND_TEXELS, Grid, GroundMap, LIGHT_VOXELS, MAX_BAKE};
+pub use bake::{
+    BRICK, Baked, BoltLight, GROUND_TEXELS, Grid, GroundMap, LIGHT_VOXELS, MAX_BAKE, VoxelBox,
+};
+pub use bins::{BinnedBall, FieldBins};
 pub use emitter::{Emitter, MAX_EMITTERS, chords};
 
 use crate::noise::{DetailNoise, remap};
@@ -289,14 +293,22 @@ impl<'a> Volume<'a> {
     /// depth towards the sun marched through the baked density. Voxels are baked in
     /// parallel. `None` when there are no balls.
     pub fn bake(&self, longest: u32) -> Option<Baked> {
-        let grid = self.grid(longest)?;
-        let mut baked = Baked {
-            grid,
-            density: grid.fill(|_, p| self.density(p)),
-            sun_depth: Vec::new(),
+        self.bake_by(longest, |grid, voxels| self.cpu_densities(grid, voxels))
+            .unwrap_or_else(|never| match never {})
+    }
+
+    /// `bake` with the densities from `densities` (of the grid's voxels in a box, as
+    /// `densities` here makes them): a GPU bake's.
+    pub fn bake_by<E>(
+        &self,
+        longest: u32,
+        densities: impl FnOnce(&Grid, VoxelBox) -> Result<Vec<f32>, E>,
+    ) -> Result<Option<Baked>, E> {
+        let Some(grid) = self.grid(longest) else {
+            return Ok(None);
         };
-        baked.march_sun(&self.params);
-        Some(baked)
+        let density = densities(&grid, grid.whole())?;
+        Ok(Some(Baked::new(grid, density, &self.params)))
     }
 
     /// `previous` baked again after an edit that changed the field only within the box
@@ -304,24 +316,44 @@ impl<'a> Volume<'a> {
     /// the depth towards the sun. The same as `bake` when the grid is the same; a
     /// whole bake when the clouds' box (so the grid) changed.
     pub fn rebake(&self, previous: &Baked, changed: (Vec3, Vec3), longest: u32) -> Option<Baked> {
-        let grid = self.grid(longest)?;
-        if grid != previous.grid {
-            return self.bake(longest);
-        }
-        let (lo, hi) = changed;
-        let mut baked = Baked {
-            grid,
-            density: grid.fill(|i, p| {
-                if p.cmpge(lo).all() && p.cmple(hi).all() {
-                    self.density(p)
-                } else {
-                    previous.density[i]
+        self.rebake_by(previous, changed, longest, |grid, voxels| {
+            self.cpu_densities(grid, voxels)
+        })
+        .unwrap_or_else(|never| match never {})
+    }
+
+    /// `rebake` with the densities from `densities`, as `bake_by`.
+    pub fn rebake_by<E>(
+        &self,
+        previous: &Baked,
+        changed: (Vec3, Vec3),
+        longest: u32,
+        densities: impl FnOnce(&Grid, VoxelBox) -> Result<Vec<f32>, E>,
+    ) -> Result<Option<Baked>, E> {
+        match self.grid(longest) {
+            Some(grid) if grid == previous.grid => match grid.within(changed.0, changed.1) {
+                Some(voxels) => {
+                    let values = densities(&grid, voxels)?;
+                    Ok(Some(previous.replaced(voxels, &values, &self.params)))
                 }
-            }),
-            sun_depth: Vec::new(),
-        };
-        baked.march_sun(&self.params);
-        Some(baked)
+                None => Ok(Some(previous.clone())),
+            },
+            _ => self.bake_by(longest, densities),
+        }
+    }
+
+    fn cpu_densities(
+        &self,
+        grid: &Grid,
+        voxels: VoxelBox,
+    ) -> Result<Vec<f32>, std::convert::Infallible> {
+        Ok(self.densities(grid, voxels))
+    }
+
+    /// The density at the centre of each voxel of `voxels` of `grid`, x fastest: what
+    /// a GPU bake of the same voxels is tested against.
+    pub fn densities(&self, grid: &Grid, voxels: VoxelBox) -> Vec<f32> {
+        voxels.fill(grid, |p| self.density(p))
     }
 
     /// The density at `p`: the densest cloud's there, eroded.
