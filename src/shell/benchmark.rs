@@ -14,12 +14,15 @@ use crate::shell::frame_loop::Finished;
 use crate::shell::headless::Headless;
 use crate::shell::program::Program;
 
-/// Frames dropped before measuring: a fifth of the run, at most 30.
 /// The fewest frames `--benchmark` takes: fewer leave no frame-to-frame time with
 /// the frames in flight (1 frame measured none, 2 measured one that was not waited
 /// for).
 pub const MIN_BENCHMARK_FRAMES: u32 = 10;
 
+/// The longest `Benchmark::settle` renders frames waiting for a program's work.
+pub const SETTLE_LIMIT: Duration = Duration::from_secs(120);
+
+/// Frames dropped before measuring: a fifth of the run, at most 30.
 pub fn warmup_frames(frames: u32) -> u32 {
     (frames / 5).min(30)
 }
@@ -165,6 +168,30 @@ impl<P: Program> Benchmark<P> {
         Ok(())
     }
 
+    /// Renders frames, unmeasured, until the program's work off the frame thread has
+    /// landed (`Program::working`: storm's first bake in a window), so that the
+    /// measured frames show it; an error past `SETTLE_LIMIT`. Returns the frames.
+    pub fn settle(&mut self) -> anyhow::Result<u32> {
+        let started = Instant::now();
+        let mut frames = 0;
+        while self.headless.session.program.working() {
+            if started.elapsed() > SETTLE_LIMIT {
+                anyhow::bail!(
+                    "the program's work was still under way after {} s of frames",
+                    SETTLE_LIMIT.as_secs()
+                );
+            }
+            self.headless.step(false)?;
+            frames += 1;
+        }
+        self.headless.finish()?;
+        // The frames were warm-up: the measure starts after as many more.
+        self.warmup += frames;
+        self.steps += frames;
+        self.last = None;
+        Ok(frames)
+    }
+
     fn add(&mut self, finished: &Finished) {
         if finished.serial >= u64::from(self.warmup) {
             self.samples.add(finished);
@@ -223,6 +250,7 @@ pub fn run<P: Program>(
         None,
         warmup_frames(frames),
     )?;
+    bench.settle()?;
     bench.run(frames)?;
     let log = bench.headless().validation_log();
     drop(bench.headless);

@@ -109,6 +109,13 @@ pub trait Program: Sized {
     /// takes; a window never does, and its frames go on while the work runs).
     fn settle(&mut self) {}
 
+    /// Whether work the program runs off the frame thread, which its frames will
+    /// show when it lands, is still under way (storm's bakes in a window). Benchmarks
+    /// render frames until it is done before they measure (`Benchmark::settle`).
+    fn working(&self) -> bool {
+        false
+    }
+
     /// Adds the program's own panels to the overlay (windows, and headless `--ui`).
     fn ui(&mut self, _ctx: &egui::Context) {}
 

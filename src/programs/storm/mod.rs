@@ -797,6 +797,10 @@ impl Program for Storm {
         }
     }
 
+    fn working(&self) -> bool {
+        self.baking.is_some() || self.world.bake_due()
+    }
+
     fn update(&mut self, time: f64) {
         if let Some((flash, _)) = &self.flash {
             let t = (time % f64::from(flash::PERIOD)) as f32;

@@ -372,12 +372,17 @@ impl World {
         self.generation += 1;
     }
 
+    /// Whether the render mode shows a bake that is out of date.
+    pub fn bake_due(&self) -> bool {
+        self.shows == Mode::Render && (self.bake_stale != Stale::No || self.lighting_stale)
+    }
+
     /// What the render mode's bakes are to be made from, if the render mode shows
     /// the clouds and something changed since the last bake: the medium when the
     /// clouds changed (only the voxels an edit reached when it can); then, always,
     /// the bolts' and the ground's light. The world counts them as made from now on.
     pub fn take_bake(&mut self) -> Option<Inputs> {
-        if self.shows != Mode::Render || (self.bake_stale == Stale::No && !self.lighting_stale) {
+        if !self.bake_due() {
             return None;
         }
         let inputs = Inputs {
