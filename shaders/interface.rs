@@ -269,17 +269,15 @@ interface! {
             GROUND = 3: sampled;
             /// The raster frame's depth: the march stops at what is drawn.
             DEPTH = 4: sampled;
-            /// The bolts' glow (`spark_glow`): a the distance along the ray of what it
-            /// shows.
+            /// The bolts' glow (`spark_glow`): rgb its light, a the distance along the
+            /// ray of what it shows.
             GLOW = 5: sampled;
-            /// rgb the light scattered to the eye (premultiplied), a = 1 -
-            /// transmittance.
+            /// rgb the light scattered to the eye (premultiplied) plus the glow dimmed
+            /// by the clouds in front of it, a = 1 - transmittance.
             IMAGE = 6: storage_image;
-            /// The transmittance from the eye to the glow's depth.
-            FRONT = 7: storage_image;
             /// Each brick of `BRICK`^3 voxels: r above 0 where a sample in it may see
             /// density.
-            BRICKS = 8: sampled;
+            BRICKS = 7: sampled;
         }
     }
     /// The clouds' density baked from their balls (field_bake.comp), the CPU
@@ -339,10 +337,6 @@ interface! {
         bindings {
             /// The march's image.
             IMAGE = 0: sampled;
-            /// The transmittance in front of the glow.
-            FRONT = 1: sampled;
-            /// The bolts' glow.
-            GLOW = 2: sampled;
         }
     }
     /// The gpu crate's checks (tests/gpu_features.rs): check_fill.comp.

@@ -7,9 +7,9 @@
 // own transmittance; each step integrated as Hillaire does. A ray that meets the
 // ground brings back its light (the sun through the clouds' shadow, the sky, the
 // bolts) and nothing of the frame behind. Writes the light over a = 1 -
-// transmittance, and a, for a premultiplied composite, and the transmittance from the
-// eye to the bolts' glow (its depth in the glow image's alpha), so that the composite
-// lays the glow behind the clouds in front of it.
+// transmittance, and a, for a premultiplied composite, plus the bolts' glow (the glow
+// pass's image, drawn before the march) times the transmittance from the eye to the
+// glow's depth (its alpha): the glow lies behind the clouds in front of it.
 //
 // Empty space is stepped over: at a sample of no density, if its brick of BRICK^3
 // voxels holds none within a voxel of it (`clouds::volume::Baked::occupancy`), the
@@ -41,14 +41,6 @@ layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 layout(set = 0, binding = GLOW_BINDING) uniform sampler2D glow_image;
 layout(set = 0, binding = BRICKS_BINDING) uniform sampler3D bricks;
 layout(set = 0, binding = IMAGE_BINDING, rgba16f) uniform writeonly image2D out_image;
-layout(set = 0, binding = FRONT_BINDING, r32f) uniform writeonly image2D front_image;
-
-// What a ray brings back: the light (premultiplied, tone mapped) and alpha, and the
-// transmittance in front of the glow.
-struct Marched {
-    vec4 light;
-    float front;
-};
 
 const float PI = 3.14159265;
 const float ISOTROPIC = 1.0 / (4.0 * PI);
@@ -103,7 +95,9 @@ vec3 ground_light(vec3 q) {
     return u.ground_albedo.rgb * ((u.sun.rgb * (sun * cos_sun) + bolts * u.sun.w) / PI + u.sky.rgb * u.ground.z);
 }
 
-Marched march(uvec2 pixel) {
+// What a ray brings back: the light (premultiplied, tone mapped) with the glow
+// through the clouds in front of it, and alpha.
+vec4 march(uvec2 pixel) {
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(u.size.xy) * 2.0 - 1.0;
     vec3 o = u.eye.xyz;
     vec3 d = normalize(world(ndc, 1.0) - o);
@@ -118,7 +112,8 @@ Marched march(uvec2 pixel) {
         ground = (u.ground.x - o.y) / d.y;
     }
     // The glow may be kept at a lower resolution than the frame.
-    float glow_depth = texture(glow_image, (vec2(pixel) + 0.5) / vec2(u.size.xy)).a;
+    vec4 glow = texture(glow_image, (vec2(pixel) + 0.5) / vec2(u.size.xy));
+    float glow_depth = glow.a;
     vec2 span = ray_box(o, d);
     span.y = min(span.y, min(limit, ground));
     vec3 light = vec3(0.0);
@@ -199,7 +194,7 @@ Marched march(uvec2 pixel) {
     float alpha = 1.0 - transmittance;
     // Tone mapped by exposure (the frame's own colours are in [0, 1] already).
     vec3 colour = alpha > 1e-5 ? 1.0 - exp(-light / alpha * u.sky.w) : vec3(0.0);
-    return Marched(vec4(colour * alpha, alpha), front);
+    return vec4(colour * alpha + front * glow.rgb, alpha);
 }
 
 void main() {
@@ -208,19 +203,17 @@ void main() {
     if (block.x >= u.size.x || block.y >= u.size.y) {
         return;
     }
-    Marched result = march(pixel);
+    vec4 result = march(pixel);
     if (u.pattern.w == 0u) {
         if (pixel == block + u.pattern.yz) {
-            imageStore(out_image, ivec2(pixel), result.light);
-            imageStore(front_image, ivec2(pixel), vec4(result.front));
+            imageStore(out_image, ivec2(pixel), result);
         }
         return;
     }
     uvec2 end = min(block + u.pattern.x, u.size.xy);
     for (uint y = block.y; y < end.y; y++) {
         for (uint x = block.x; x < end.x; x++) {
-            imageStore(out_image, ivec2(x, y), result.light);
-            imageStore(front_image, ivec2(x, y), vec4(result.front));
+            imageStore(out_image, ivec2(x, y), result);
         }
     }
 }

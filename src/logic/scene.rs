@@ -172,7 +172,7 @@ pub enum PolygonMode {
 }
 
 /// What is drawn besides the scene's objects, and how.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ViewOptions {
     /// O: solid objects as a flat fill with their edges drawn over it.
     pub outline: bool,

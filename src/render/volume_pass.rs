@@ -5,8 +5,8 @@
 //! compute pass marches rays through them, stopped at the raster depth, into a
 //! storage image that a full-screen pass lays over the frame, alpha-blended so that
 //! the frame shows through by the clouds' transmittance. The bolts' glow, kept by the
-//! glow pass with its depth, is laid between them: dimmed by the clouds in front of
-//! it, over those behind it.
+//! glow pass with its depth, is laid between them by the march: dimmed by the clouds
+//! in front of it, over those behind it.
 //!
 //! Headless, every frame marches every pixel. In a window (`refine::Refinement`) a
 //! changing view marches a sixteenth of the pixels at half the steps as a preview,
@@ -52,16 +52,17 @@ pub struct VolumePass {
     pass: ComputePass,
     compute: ComputePipeline,
     composite: Composite,
-    /// The march's light and alpha, and the transmittance in front of the glow, at
-    /// the frame's size.
-    image: Option<(Image, Image)>,
+    /// The march's light (with the glow) and alpha, at the frame's size.
+    image: Option<Image>,
     /// A black glow, for frames with none.
     no_glow: Image,
     medium: Option<Medium>,
     lighting: Lighting,
     linear: Sampler,
     nearest: Sampler,
-    refiner: Refiner<VolumeUniforms>,
+    /// What the march was for: its uniforms and what the frame and the glow show
+    /// beyond the view (`record`'s `shown`).
+    refiner: Refiner<(VolumeUniforms, u64)>,
 }
 
 fn texels<T: bytemuck::Pod>(values: &[T]) -> &[u8] {
@@ -226,7 +227,10 @@ impl VolumePass {
     /// `ColorAttachment` use, the depth as the raster pass left it), with the bolts'
     /// light times `bolt_light` and `glow` (the glow pass's kept image, in
     /// `ShaderRead` use) between them: the march (the pixels the refinement asks for)
-    /// and the composite; nothing when nothing is uploaded.
+    /// and the composite; nothing when nothing is uploaded. `shown` changes whenever
+    /// the raster frame or the glow shows something new other than by the view (an
+    /// edit, a view option, the glow drawn or not), which the march reads: the
+    /// refinement starts again.
     pub fn record(
         &mut self,
         frame: &mut Frame<'_>,
@@ -234,6 +238,7 @@ impl VolumePass {
         exposure: f32,
         bolt_light: f32,
         glow: Option<gpu::ImageHandle>,
+        shown: u64,
     ) -> anyhow::Result<()> {
         let Some(medium) = &self.medium else {
             return Ok(());
@@ -242,21 +247,14 @@ impl VolumePass {
         if self
             .image
             .as_ref()
-            .is_none_or(|(image, _)| image.handle().extent() != extent)
+            .is_none_or(|image| image.handle().extent() != extent)
         {
             let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
-            let desc = |format| ImageDesc::new_2d(extent.width, extent.height, format, usage);
-            self.image = Some((
-                Image::new(&self.device, "clouds", desc(IMAGE_FORMAT))?,
-                Image::new(
-                    &self.device,
-                    "clouds in front of the glow",
-                    desc(vk::Format::R32_SFLOAT),
-                )?,
-            ));
+            let desc = ImageDesc::new_2d(extent.width, extent.height, IMAGE_FORMAT, usage);
+            self.image = Some(Image::new(&self.device, "clouds", desc)?);
         }
-        let (image, front) = self.image.as_ref().expect("made above");
-        if image.last_use() == ImageUse::Undefined || front.last_use() == ImageUse::Undefined {
+        let image = self.image.as_ref().expect("made above");
+        if image.last_use() == ImageUse::Undefined {
             self.refiner.reset();
         }
         let glow = glow.unwrap_or_else(|| self.no_glow.handle());
@@ -298,20 +296,15 @@ impl VolumePass {
             ],
             pattern: [0; 4],
         };
-        if let Some(pattern) = self.refiner.next(key) {
+        if let Some(pattern) = self.refiner.next((key, shown)) {
             self.march(frame, key, pattern, glow)?;
         }
-        let (image, front) = self.image.as_ref().expect("made above");
+        let image = self.image.as_ref().expect("made above");
         self.composite.record(
             frame,
             "volume composite",
-            &[
-                (volume_composite::binding::IMAGE, image.handle()),
-                (volume_composite::binding::FRONT, front.handle()),
-                (volume_composite::binding::GLOW, glow),
-            ],
-            // The glow may be kept at a lower resolution than the frame.
-            &self.linear,
+            &[(volume_composite::binding::IMAGE, image.handle())],
+            &self.nearest,
             None,
         )?;
         Ok(())
@@ -325,7 +318,7 @@ impl VolumePass {
         pattern: Pattern,
         glow: gpu::ImageHandle,
     ) -> anyhow::Result<()> {
-        let (Some(medium), Some((image, front))) = (&self.medium, &self.image) else {
+        let (Some(medium), Some(image)) = (&self.medium, &self.image) else {
             return Ok(());
         };
         let uniforms = VolumeUniforms {
@@ -384,7 +377,6 @@ impl VolumePass {
                     sampled(medium.bricks.handle(), &self.nearest, ImageUse::ShaderRead),
                 ),
                 (binding::IMAGE, Resource::StorageImage(image.handle())),
-                (binding::FRONT, Resource::StorageImage(front.handle())),
             ],
         )?;
         let r = frame.recorder;
@@ -392,12 +384,10 @@ impl VolumePass {
         frame.begin_pass(pattern.label())?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
         r.use_image(image, ImageUse::General);
-        r.use_image(front, ImageUse::General);
         let blocks = |side: u32| side.div_ceil(pattern.block).div_ceil(VOLUME_TILE);
         let groups = [blocks(extent.width), blocks(extent.height), 1];
         self.pass.dispatch(r, &self.compute, slot, &[], groups)?;
         r.use_image(image, ImageUse::ShaderRead);
-        r.use_image(front, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
         Ok(())

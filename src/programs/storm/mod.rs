@@ -26,6 +26,7 @@ pub mod splines;
 pub mod strike;
 mod world;
 
+use std::hash::{DefaultHasher, Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
@@ -851,12 +852,16 @@ impl Program for Storm {
                 gpu.volume.upload_lighting(self.world.lighting())?;
             }
             let glow = glowed.then(|| gpu.glow.kept()).flatten();
+            // What the march reads beyond the view: the raster frame and the glow.
+            let mut shown = DefaultHasher::new();
+            (self.world.generation, frame.view, glow.is_some()).hash(&mut shown);
             gpu.volume.record(
                 frame,
                 &self.world.look.volume,
                 self.world.look.exposure,
                 self.world.bolt_brightness(),
                 glow,
+                shown.finish(),
             )?;
         }
         Ok(())
@@ -904,8 +909,8 @@ impl Storm {
         self.uploads.lighting |= done.lighting;
     }
 
-    /// The bolts' glow: over the raster frame, or kept for the clouds' composite to
-    /// lay by depth when `kept` (the render mode). Whether it was drawn.
+    /// The bolts' glow: over the raster frame, or kept for the clouds' march to lay
+    /// by depth when `kept` (the render mode). Whether it was drawn.
     fn record_glow(
         &mut self,
         gpu: &mut StormGpu,

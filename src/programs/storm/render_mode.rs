@@ -261,8 +261,8 @@ pub fn ui(world: &World, ui: &mut egui::Ui) -> Option<RenderLook> {
             });
         });
     ui.small(
-        "the medium is baked on the CPU after each edit and marched on the GPU · U undo · M \
-         mode · F5 save · F9 load",
+        "the medium is baked after each edit (its density on the GPU, its light on the CPU) \
+         and marched on the GPU · U undo · M mode · F5 save · F9 load",
     );
     if !edited {
         return None;
