@@ -1,5 +1,6 @@
 //! Rotations and random directions with libm's trigonometry, so a bolt is the same
-//! bit for bit wherever it is generated.
+//! bit for bit wherever it is generated. Sine and cosine of one angle come from one
+//! `sincosf`, which gives libm's `sinf` and `cosf` bit for bit with one reduction.
 
 use glam::Vec3;
 use rand::RngExt;
@@ -8,7 +9,7 @@ use crate::Rng;
 
 /// `v` rotated by `angle` radians about the unit `axis` (Rodrigues' formula).
 pub fn rotate(v: Vec3, axis: Vec3, angle: f32) -> Vec3 {
-    let (sin, cos) = (libm::sinf(angle), libm::cosf(angle));
+    let (sin, cos) = libm::sincosf(angle);
     v * cos + axis.cross(v) * sin + axis * axis.dot(v) * (1.0 - cos)
 }
 
@@ -17,7 +18,8 @@ pub fn random_unit(rng: &mut Rng) -> Vec3 {
     let z: f32 = rng.random_range(-1.0..=1.0);
     let phi: f32 = rng.random_range(0.0..std::f32::consts::TAU);
     let r = libm::sqrtf((1.0 - z * z).max(0.0));
-    Vec3::new(r * libm::cosf(phi), r * libm::sinf(phi), z)
+    let (sin, cos) = libm::sincosf(phi);
+    Vec3::new(r * cos, r * sin, z)
 }
 
 /// Some unit vector perpendicular to the unit `v`.

@@ -103,17 +103,26 @@ impl Walk {
             })?;
             Ok::<usize, LightningError>(index)
         };
-        while (self.to - at).length() >= self.mean_length {
-            let aim = (self.to - at).normalize();
+        // Each step depends on the one before, so the walk is as fast as that chain of
+        // dependent operations. What is left to go is turned before it is scaled, so
+        // its length's square root and division run beside the rotation, not before
+        // it: one square root a step instead of three (docs/PERFORMANCE.md).
+        loop {
+            let left = self.to - at;
+            let distance = left.length();
+            if distance < self.mean_length {
+                break;
+            }
             let axis = random_unit(rng);
             let turn: f32 = if self.max_angle > 0.0 {
                 rng.random_range(-self.max_angle..=self.max_angle)
             } else {
                 0.0
             };
-            let direction = rotate(aim, axis, turn).normalize();
+            let turned = rotate(left, axis, turn);
             let length: f32 = rng.random_range(0.0..=2.0 * self.mean_length);
-            let next = at + direction * length;
+            let direction = turned * distance.recip();
+            let next = at + turned * (length / distance);
             let index = push(builder, at, next, &mut parent)?;
             steps.push((index, direction));
             at = next;

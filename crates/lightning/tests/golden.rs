@@ -70,9 +70,14 @@ fn dbm_scene(solver: Solver) -> DbmParams {
     }
 }
 
+/// Changed once, on 2026-12-25, for the spark and the branching spark: their walk turns
+/// what is left to go before scaling it (one square root a step instead of three), so
+/// their points moved by rounding. Over 400 seeds of each, every bolt kept its segment
+/// count and its points moved by at most 2.1e-6 (docs/PERFORMANCE.md, "Branching bolt
+/// generation").
 const KNOWN: [(&str, usize, u64); 6] = [
-    ("spark", 9, 10248758084885674642),
-    ("branching", 21, 5969012441283329891),
+    ("spark", 9, 8612450876258201514),
+    ("branching", 21, 3794654452840134619),
     ("paper", 506, 5724628946977918676),
     ("spline", 120, 6114184701855443330),
     ("dbm fslg", 83, 16826794573842460608),
