@@ -4,6 +4,8 @@
 //! programs declare their own flags; a frame can record compute work before the
 //! raster pass and a pass after it that loads the raster output, each timed by name.
 
+use std::sync::{Arc, OnceLock};
+
 use crate::support;
 
 use frankenlab::logic::camera::SphericalCamera;
@@ -34,6 +36,11 @@ struct Growing {
     /// Swallows the Left arrow when set.
     keeps_left: bool,
     seen: Vec<InputEvent>,
+    /// The device, kept at build time, and its count of released objects not yet
+    /// destroyed, read each frame right after the raster pass recorded (while the
+    /// frame's recording is open, so nothing it dropped can have been destroyed yet).
+    device: OnceLock<Arc<gpu::Device>>,
+    pending_while_recording: Vec<usize>,
 }
 
 impl Program for Growing {
@@ -50,6 +57,8 @@ impl Program for Growing {
             sphere: None,
             keeps_left: false,
             seen: Vec::new(),
+            device: OnceLock::new(),
+            pending_while_recording: Vec::new(),
         })
     }
 
@@ -58,6 +67,7 @@ impl Program for Growing {
     }
 
     fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.device.get_or_init(|| setup.device.clone());
         Ok(RasterPass::new(setup, &self.scene)?)
     }
 
@@ -90,7 +100,11 @@ impl Program for Growing {
     }
 
     fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
-        Ok(pass.record(frame, &self.scene)?)
+        pass.record(frame, &self.scene)?;
+        if let Some(device) = self.device.get() {
+            self.pending_while_recording.push(device.pending_releases());
+        }
+        Ok(())
     }
 }
 
@@ -119,13 +133,17 @@ fn meshes_added_replaced_and_removed_while_running_are_drawn_as_they_are() {
     );
     assert!(!centre(7), "the mesh and its object are gone at 1.75 s");
 
-    let mut retired = Vec::new();
+    // Whether the GPU has finished a frame by the next submission is up to the
+    // driver, so the count is read while the replacing frame is still recording: the
+    // buffers it dropped wait in the device's queue for that frame's submission.
+    let (mut retired, mut while_recording) = (Vec::new(), Vec::new());
     support::animate(support::program::<Growing>(0), SIZE, SIZE, 8, 4.0, |h| {
         retired.push(h.frame_loop.pending_releases());
+        while_recording.clone_from(&h.session.program.pending_while_recording);
     });
     assert!(
-        retired.iter().any(|&r| r > 0),
-        "the replaced buffers wait for their frames: {retired:?}"
+        while_recording.iter().any(|&r| r > 0),
+        "the replaced buffers wait for their frames: {while_recording:?}"
     );
     assert_eq!(*retired.last().unwrap(), 0, "and are gone at the end");
 }
