@@ -2,7 +2,8 @@
 //! old ones destroyed after their frames without a device wait; a program declares
 //! what it needs from the device, and a device without it is refused by name; a program sees input before the camera;
 //! programs declare their own flags; a frame can record compute work before the
-//! raster pass and a pass after it that loads the raster output, each timed by name.
+//! raster pass and a pass after it that loads the raster output, each timed by name;
+//! a benchmark waits for a program's work off the frame thread before it measures.
 
 use std::sync::{Arc, OnceLock};
 
@@ -426,4 +427,74 @@ fn only_the_raytracer_needs_subgroup_votes() {
         BoltTracer::REQUIREMENTS.missing(&no_subgroups),
         ["subgroup basic and vote operations in compute"]
     );
+}
+
+/// Off-frame work that lands after its fifth frame: `working` until then.
+struct Busy {
+    inner: Growing,
+    updates: u32,
+}
+
+impl Program for Busy {
+    type Flags = NoFlags;
+    type Gpu = RasterPass;
+    const NAME: &'static str = "busy";
+    const ABOUT: &'static str = "work under way for five frames";
+
+    fn new(flags: NoFlags, seed: u64) -> anyhow::Result<Self> {
+        Ok(Self {
+            inner: Growing::new(flags, seed)?,
+            updates: 0,
+        })
+    }
+
+    fn stage(&self) -> Stage {
+        self.inner.stage()
+    }
+
+    fn working(&self) -> bool {
+        self.updates < 5
+    }
+
+    fn update(&mut self, time: f64) {
+        self.updates += 1;
+        self.inner.update(time);
+    }
+
+    fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<RasterPass> {
+        self.inner.build(setup)
+    }
+
+    fn record(&mut self, pass: &mut RasterPass, frame: &mut Frame<'_>) -> anyhow::Result<()> {
+        self.inner.record(pass, frame)
+    }
+}
+
+#[test]
+fn a_benchmark_measures_only_frames_after_the_programs_work_has_landed() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let common = support::headless(SIZE, SIZE);
+    let mut bench = Benchmark::new(
+        support::program::<Busy>(0),
+        &common,
+        Validation::Required,
+        None,
+        2,
+    )
+    .unwrap();
+    let settled = bench.settle().unwrap();
+    assert!(!bench.headless().session.program.working());
+    assert!((1..=5).contains(&settled), "{settled} unmeasured frames");
+    bench.run(8).unwrap();
+    assert_eq!(
+        bench.samples.wall.len(),
+        6,
+        "8 frames after the settling ones, 2 of them warm-up"
+    );
+    assert!(bench.headless().session.program.updates >= 5 + 8);
+    let log = bench.headless().validation_log();
+    drop(bench);
+    assert_eq!(log.count(), 0, "{:#?}", log.messages());
 }
