@@ -476,10 +476,21 @@ fn a_buffer_dropped_while_a_frame_reads_it_is_freed_after_that_frame() {
         let r = frames.record().unwrap();
         r.copy_buffer(&source, &target, BYTES).unwrap();
     }
-    // Dropped while the frame that reads it is still being recorded ...
+    // Dropped while the frame that reads it is still being recorded: nothing can
+    // destroy it before that frame is submitted.
     drop(source);
+    assert!(
+        device.pending_releases() >= 2,
+        "the buffer and its memory wait"
+    );
+    assert!(
+        device.allocated_bytes() >= before + BYTES,
+        "its memory is still allocated while the frame records"
+    );
     frames.submit(false, None).unwrap();
-    // ... and while it runs: an upload in between must not free it either.
+    // An upload in between submits and collects: it may destroy the buffer only if
+    // the frame has finished by then (which is up to the driver); destroying it
+    // while the frame still reads it would be a validation error, checked below.
     let upload = Buffer::with_data(
         device,
         "upload",
@@ -487,14 +498,6 @@ fn a_buffer_dropped_while_a_frame_reads_it_is_freed_after_that_frame() {
         &[1u32],
     );
     drop(upload.unwrap());
-    assert!(
-        device.pending_releases() >= 2,
-        "the buffer and its memory wait"
-    );
-    assert!(
-        device.allocated_bytes() >= before + BYTES,
-        "its memory is still allocated while the frame may run"
-    );
     frames.wait_all().unwrap();
     assert_eq!(device.pending_releases(), 0, "destroyed after the frame");
     assert_eq!(device.allocated_bytes(), before, "and its memory freed");
