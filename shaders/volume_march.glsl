@@ -111,9 +111,13 @@ vec4 march(uvec2 pixel) {
     if (u.ground.y > 0.0 && o.y > u.ground.x && d.y < 0.0) {
         ground = (u.ground.x - o.y) / d.y;
     }
-    // The glow may be kept at a lower resolution than the frame.
-    vec4 glow = texture(glow_image, (vec2(pixel) + 0.5) / vec2(u.size.xy));
-    float glow_depth = glow.a;
+    // The glow may be kept at a lower resolution than the frame: its colour is
+    // filtered, its depth (alpha) taken from the one texel holding the pixel, since
+    // depths blended across the bolt's edge are no surface's.
+    vec2 glow_uv = (vec2(pixel) + 0.5) / vec2(u.size.xy);
+    vec3 glow = texture(glow_image, glow_uv).rgb;
+    ivec2 glow_texel = ivec2(glow_uv * vec2(textureSize(glow_image, 0)));
+    float glow_depth = texelFetch(glow_image, glow_texel, 0).a;
     vec2 span = ray_box(o, d);
     span.y = min(span.y, min(limit, ground));
     vec3 light = vec3(0.0);
@@ -194,7 +198,7 @@ vec4 march(uvec2 pixel) {
     float alpha = 1.0 - transmittance;
     // Tone mapped by exposure (the frame's own colours are in [0, 1] already).
     vec3 colour = alpha > 1e-5 ? 1.0 - exp(-light / alpha * u.sky.w) : vec3(0.0);
-    return vec4(colour * alpha + front * glow.rgb, alpha);
+    return vec4(colour * alpha + front * glow, alpha);
 }
 
 void main() {

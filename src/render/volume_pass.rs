@@ -370,7 +370,7 @@ impl VolumePass {
                 ),
                 (
                     binding::GLOW,
-                    sampled(glow, &self.nearest, ImageUse::ShaderRead),
+                    sampled(glow, &self.linear, ImageUse::ShaderRead),
                 ),
                 (
                     binding::BRICKS,
