@@ -158,14 +158,6 @@ fn camera(text: &str) -> Result<Camera, String> {
 /// has cores (thousands of threads cost far more than they share out).
 pub const MAX_THREADS: u16 = 256;
 
-/// Reads a bolt file, with every number checked.
-pub fn load_bolt(path: &Path) -> anyhow::Result<lightning::Bolt> {
-    let text = crate::shell::input_file::read_text(path)?;
-    let document = lightning::document::BoltDocument::parse(&text)
-        .with_context(|| format!("{}", path.display()))?;
-    Ok(document.bolt())
-}
-
 /// Where the figure's two strikes start.
 const FIGURE_STARTS: [Vec3; 2] = [Vec3::new(-1.3, 5.0, 0.2), Vec3::new(1.1, 5.0, -0.5)];
 
@@ -321,11 +313,56 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
     params
         .validate(&segments)
         .map_err(|e| BadParameters(e.into()))?;
+    check_outputs(args, &params, &bolts)?;
+    if let Some(path) = &args.export_gltf {
+        export_gltf(path, args, &params, &bolts)?;
+        let line = path.display().to_string();
+        match &args.out {
+            Some(out) if stdout::is_stdout(out) => stdout::note(line),
+            _ => stdout::say(line)?,
+        }
+    }
+    let Some(out) = &args.out else {
+        return Ok(());
+    };
+    let method = if args.brute_force {
+        Method::BruteForce
+    } else {
+        Method::Tiled
+    };
+    let renderer = Renderer::for_args(args)?;
+    match args.animate {
+        None => still(args.repeat, out, &renderer, &params, &segments, method)?,
+        Some(frames) => {
+            let animation = Animation {
+                dir: out,
+                frames,
+                video: args.video.as_deref(),
+            };
+            animate(animation, &renderer, &params, &bolts, floor, method)?;
+        }
+    }
+    if let Renderer::Gpu(_, device) = &renderer {
+        let log = device.instance().validation_log().clone();
+        drop(renderer);
+        crate::shell::run::check_validation(&log)?;
+    }
+    Ok(())
+}
+
+/// Refuses, before any work, outputs that cannot be written: a glTF file of a bad
+/// format or in a missing folder, an image of an unknown format, an animation's
+/// folder that is a file.
+fn check_outputs(
+    args: &RaytraceArgs,
+    params: &RenderParams,
+    bolts: &[lightning::Bolt],
+) -> anyhow::Result<()> {
     if let Some(path) = &args.export_gltf {
         crate::shell::video::check_parent(path)?;
         gltf::format_of(path).map_err(BadParameters)?;
         let style = args.gltf.style(params.channel_color, params.glow_color);
-        export::check_bolts(&bolts, &style).map_err(|e| BadParameters(e.into()))?;
+        export::check_bolts(bolts, &style).map_err(|e| BadParameters(e.into()))?;
     }
     match (args.animate, &args.video, &args.out) {
         (_, _, None) => {}
@@ -346,81 +383,67 @@ pub fn run(args: &RaytraceArgs) -> anyhow::Result<()> {
             }
         }
     }
-    if let Some(path) = &args.export_gltf {
-        export_gltf(path, args, &params, &bolts)?;
-        let line = path.display().to_string();
-        match &args.out {
-            Some(out) if stdout::is_stdout(out) => stdout::note(line),
-            _ => stdout::say(line)?,
+    Ok(())
+}
+
+impl Renderer {
+    /// The renderer `args` ask for: the CPU's (`--cpu`) or a GPU device's.
+    fn for_args(args: &RaytraceArgs) -> anyhow::Result<Self> {
+        Ok(if args.cpu {
+            Renderer::Cpu(args.threads.map(usize::from))
+        } else {
+            let instance = context::create_instance(Vec::new(), Validation::from_env()?)?;
+            let device =
+                context::create_device(&instance, None, "raytrace", &BoltTracer::REQUIREMENTS)?;
+            Renderer::Gpu(Box::new(BoltTracer::new(&device)?), device)
+        })
+    }
+}
+
+/// Renders one image `repeat` times (Ctrl+C between repeats stops them; the last
+/// image is still written) and writes it to `out`.
+fn still(
+    repeat: u32,
+    out: &Path,
+    renderer: &Renderer,
+    params: &RenderParams,
+    segments: &[TraceSegment],
+    method: Method,
+) -> anyhow::Result<()> {
+    // An image written to stdout (`--out /dev/stdout`) is all that goes there:
+    // the render_ms lines and the path go to stderr instead.
+    let to_stdout = stdout::is_stdout(out);
+    let report = |line: String| {
+        if to_stdout {
+            stdout::note(line);
+            Ok(())
+        } else {
+            stdout::say(line)
+        }
+    };
+    // Ctrl+C between repeats stops them; the last image is still written. Each
+    // render's time is printed as the next one starts, the last once its image
+    // is written: a single render that cannot be written prints nothing.
+    let mut rgb = Vec::new();
+    let mut last = None;
+    for _ in 0..repeat {
+        if let Some(line) = last.take() {
+            report(line)?;
+        }
+        let (image, ms) = renderer.render(params, segments, method)?;
+        last = Some(format!("render_ms={ms:.3}"));
+        rgb = image;
+        if crate::shell::signals::stop_requested() {
+            break;
         }
     }
-    let Some(out) = &args.out else {
-        return Ok(());
-    };
-    let method = if args.brute_force {
-        Method::BruteForce
-    } else {
-        Method::Tiled
-    };
-    let renderer = if args.cpu {
-        Renderer::Cpu(args.threads.map(usize::from))
-    } else {
-        let instance = context::create_instance(Vec::new(), Validation::from_env()?)?;
-        let device =
-            context::create_device(&instance, None, "raytrace", &BoltTracer::REQUIREMENTS)?;
-        Renderer::Gpu(Box::new(BoltTracer::new(&device)?), device)
-    };
-    match args.animate {
-        None => {
-            // An image written to stdout (`--out /dev/stdout`) is all that goes there:
-            // the render_ms lines and the path go to stderr instead.
-            let to_stdout = stdout::is_stdout(out);
-            let report = |line: String| {
-                if to_stdout {
-                    stdout::note(line);
-                    Ok(())
-                } else {
-                    stdout::say(line)
-                }
-            };
-            // Ctrl+C between repeats stops them; the last image is still written. Each
-            // render's time is printed as the next one starts, the last once its image
-            // is written: a single render that cannot be written prints nothing.
-            let mut rgb = Vec::new();
-            let mut last = None;
-            for _ in 0..args.repeat {
-                if let Some(line) = last.take() {
-                    report(line)?;
-                }
-                let (image, ms) = renderer.render(&params, &segments, method)?;
-                last = Some(format!("render_ms={ms:.3}"));
-                rgb = image;
-                if crate::shell::signals::stop_requested() {
-                    break;
-                }
-            }
-            files::write_rgb(out, params.width, params.height, &rgb)?;
-            if let Some(line) = last {
-                report(line)?;
-            }
-            report(out.display().to_string())?;
-            if crate::shell::signals::stop_requested() {
-                return Err(crate::shell::signals::Interrupted.into());
-            }
-        }
-        Some(frames) => {
-            let animation = Animation {
-                dir: out,
-                frames,
-                video: args.video.as_deref(),
-            };
-            animate(animation, &renderer, &params, &bolts, floor, method)?;
-        }
+    files::write_rgb(out, params.width, params.height, &rgb)?;
+    if let Some(line) = last {
+        report(line)?;
     }
-    if let Renderer::Gpu(_, device) = &renderer {
-        let log = device.instance().validation_log().clone();
-        drop(renderer);
-        crate::shell::run::check_validation(&log)?;
+    report(out.display().to_string())?;
+    if crate::shell::signals::stop_requested() {
+        return Err(crate::shell::signals::Interrupted.into());
     }
     Ok(())
 }
@@ -459,7 +482,7 @@ fn prepare(args: &RaytraceArgs) -> anyhow::Result<(RenderParams, Vec<lightning::
         None => (Some(Scene::paper()), None, Vec::new()),
     };
     for path in &args.bolts {
-        bolts.push(load_bolt(path)?);
+        bolts.push(crate::programs::files::load_bolt(path)?);
     }
     if bolts.is_empty() {
         bail!("nothing to render: give --bolt FILE (from `bolt`) or --scene paper");

@@ -296,8 +296,9 @@ impl SparkShow {
     }
 }
 
-/// The most points of a spark that light the scene while the glow is on.
-pub const SPARK_LIGHTS: usize = 16;
+/// The most points of a spark that light the scene while the glow is on: as many as
+/// the frame's uniforms hold.
+pub const SPARK_LIGHTS: usize = crate::render::uniforms::MAX_SPARK_LIGHTS;
 /// Each spark light's strength (it falls off as 1 / (1 + d^2)).
 pub const SPARK_LIGHT_POWER: f32 = 0.35;
 /// How often the spark's light flickers, per second.

@@ -4,8 +4,8 @@
 //! of them, the specialization constants of its pipeline. `bolt_trace` encodes it.
 
 use raytrace::{
-    LightSampler, Method, Primitive as ScenePrimitive, RenderParams, TraceSegment, bin, bin_cells,
-    seen_tiles,
+    Basis, LightSampler, Method, Primitive as ScenePrimitive, RenderParams, Scene, TileLists,
+    TraceSegment, bin, bin_cells, seen_tiles,
 };
 
 use super::interface::common::Segment;
@@ -106,6 +106,115 @@ fn flags(params: &RenderParams, method: Method) -> u32 {
     .fold(0, |all, (_, flag)| all | flag)
 }
 
+/// The primitives of `scene` sorted by kind for the shader's shadow loops (a stable
+/// sort: the nearest hit among equally near ones may differ from the CPU's only on
+/// exact ties), with one zeroed entry more, and the count of each kind.
+fn sorted_primitives(scene: Option<&Scene>) -> anyhow::Result<(Vec<Primitive>, [u32; 3])> {
+    let mut primitives: Vec<Primitive> = scene
+        .map(|s| s.primitives.iter().map(primitive).collect())
+        .unwrap_or_default();
+    primitives.sort_by_key(|q| q.albedo[3] as u32);
+    if primitives.len() > MAX_GPU_PRIMITIVES {
+        anyhow::bail!(
+            "the GPU renderer takes at most {MAX_GPU_PRIMITIVES} primitives; the scene has {}",
+            primitives.len()
+        );
+    }
+    let kinds = [0, 1, 2].map(|kind| {
+        primitives
+            .iter()
+            .filter(|q| q.albedo[3] as u32 == kind)
+            .count() as u32
+    });
+    primitives.push(Primitive::default());
+    Ok((primitives, kinds))
+}
+
+/// The tile order and its dispatches: the tiles that segments reach, then those that
+/// only see the scene, then those that see nothing (brute force: every tile, in one
+/// dispatch with the segment loop), each run of them with its pipeline.
+fn tile_order(
+    params: &RenderParams,
+    tiles: &TileLists,
+    basis: &Basis,
+    method: Method,
+    warm: Option<u32>,
+    kinds: [u32; 3],
+) -> (Vec<u32>, Vec<Dispatch>) {
+    let (width, height) = (params.width, params.height);
+    let tile_count = tiles.offsets.len() - 1;
+    let reached = |t: usize| {
+        warm.is_some() || method == Method::BruteForce || tiles.offsets[t] < tiles.offsets[t + 1]
+    };
+    let seen = params
+        .scene
+        .as_ref()
+        .map(|s| seen_tiles(s, params.camera.eye, basis, width, height));
+    let sees = |t: u32| seen.as_ref().is_some_and(|seen| seen[t as usize]);
+    let (mut order, rest): (Vec<u32>, Vec<u32>) =
+        (0..tile_count as u32).partition(|&t| reached(t as usize));
+    let (scenery, empty): (Vec<u32>, Vec<u32>) = rest.into_iter().partition(|&t| sees(t));
+    let busy = order.len() as u32;
+    let lit = scenery.len() as u32;
+    order.extend(scenery);
+    order.extend(empty);
+    let flags = flags(params, method);
+    let dispatches = [
+        (0, busy, warm.unwrap_or(0)),
+        (busy, lit, NO_SEGMENTS),
+        (busy + lit, tile_count as u32 - busy - lit, EMPTY),
+    ]
+    .into_iter()
+    .filter(|&(_, count, _)| count > 0)
+    .map(|(first, count, extra)| Dispatch {
+        first,
+        count,
+        constants: [kinds[0], kinds[1], kinds[2], flags | extra],
+    })
+    .collect();
+    (order, dispatches)
+}
+
+/// The uniform block of the render: the camera, the colours, the sizes and counts,
+/// the tone map and the light pool's grid.
+fn uniforms(
+    params: &RenderParams,
+    basis: &Basis,
+    sampler: &LightSampler,
+    tiles_x: u32,
+    counts: [u32; 2],
+) -> Params {
+    let (width, height) = (params.width, params.height);
+    let [segments, band_count] = counts;
+    let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
+    Params {
+        eye: v4(params.camera.eye, 0.0),
+        forward: v4(basis.forward, basis.tan_half),
+        right: v4(basis.right, width as f32 / height as f32),
+        up: v4(basis.up, 0.0),
+        channel_color: v4(params.channel_color, 0.0),
+        glow_color: v4(params.glow_color, 0.0),
+        light_color: v4(params.light_color, params.light_power),
+        ambient: v4(
+            params
+                .scene
+                .as_ref()
+                .map_or(glam::Vec3::ZERO, |s| s.ambient),
+            sampler.total_length,
+        ),
+        size: [width, height, tiles_x, segments],
+        counts: [band_count, params.light_samples, params.seed, 0],
+        tone: [
+            params.exposure.unwrap_or(1.0),
+            1.0 / params.light_samples as f32,
+            0.0,
+            0.0,
+        ],
+        pool_origin: v4(sampler.pool.origin, 0.0),
+        pool_step: v4(sampler.pool.step, 0.0),
+    }
+}
+
 /// The plan of rendering `segments` as `params` says, after validating them. With
 /// `warm` (the `NO_SEGMENTS` and `EMPTY` bits of a pipeline to warm up), every tile
 /// goes in one dispatch of that pipeline, and the image is not the render's.
@@ -131,91 +240,18 @@ pub fn plan(
     offsets.extend(tiles.offsets.iter().map(|o| o + band_pairs));
     indices.extend_from_slice(&tiles.indices);
 
-    let scene = params.scene.as_ref();
-    // Sorted by kind for the shader's shadow loops (a stable sort: the nearest hit
-    // among equally near ones may differ from the CPU's only on exact ties).
-    let mut primitives: Vec<Primitive> = scene
-        .map(|s| s.primitives.iter().map(primitive).collect())
-        .unwrap_or_default();
-    primitives.sort_by_key(|q| q.albedo[3] as u32);
-    if primitives.len() > MAX_GPU_PRIMITIVES {
-        anyhow::bail!(
-            "the GPU renderer takes at most {MAX_GPU_PRIMITIVES} primitives; the scene has {}",
-            primitives.len()
-        );
-    }
-    let kinds = [0, 1, 2].map(|kind| {
-        primitives
-            .iter()
-            .filter(|q| q.albedo[3] as u32 == kind)
-            .count() as u32
-    });
-    primitives.push(Primitive::default());
-
-    // The tiles that segments reach, then those that only see the scene, then those
-    // that see nothing (brute force: every tile, in one dispatch with the segment
-    // loop), each run of them with its pipeline.
-    let tile_count = tiles.offsets.len() - 1;
-    let reached = |t: usize| {
-        warm.is_some() || method == Method::BruteForce || tiles.offsets[t] < tiles.offsets[t + 1]
-    };
-    let seen = scene.map(|s| seen_tiles(s, eye, &basis, width, height));
-    let sees = |t: u32| seen.as_ref().is_some_and(|seen| seen[t as usize]);
-    let (mut order, rest): (Vec<u32>, Vec<u32>) =
-        (0..tile_count as u32).partition(|&t| reached(t as usize));
-    let (scenery, empty): (Vec<u32>, Vec<u32>) = rest.into_iter().partition(|&t| sees(t));
-    let busy = order.len() as u32;
-    let lit = scenery.len() as u32;
-    order.extend(scenery);
-    order.extend(empty);
-    let flags = flags(params, method);
-    let dispatches = [
-        (0, busy, warm.unwrap_or(0)),
-        (busy, lit, NO_SEGMENTS),
-        (busy + lit, tile_count as u32 - busy - lit, EMPTY),
-    ]
-    .into_iter()
-    .filter(|&(_, count, _)| count > 0)
-    .map(|(first, count, extra)| Dispatch {
-        first,
-        count,
-        constants: [kinds[0], kinds[1], kinds[2], flags | extra],
-    })
-    .collect();
-
+    let (primitives, kinds) = sorted_primitives(params.scene.as_ref())?;
+    let (order, dispatches) = tile_order(params, &tiles, &basis, method, warm, kinds);
     let sampler = LightSampler::new(segments, params.seed);
     let mut light_pool = sampler.pool.words.clone();
     light_pool.resize(POOL as usize, 0);
-    let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
-    let uniforms = Params {
-        eye: v4(eye, 0.0),
-        forward: v4(basis.forward, basis.tan_half),
-        right: v4(basis.right, width as f32 / height as f32),
-        up: v4(basis.up, 0.0),
-        channel_color: v4(params.channel_color, 0.0),
-        glow_color: v4(params.glow_color, 0.0),
-        light_color: v4(params.light_color, params.light_power),
-        ambient: v4(
-            scene.map_or(glam::Vec3::ZERO, |s| s.ambient),
-            sampler.total_length,
-        ),
-        size: [width, height, tiles.tiles_x, segments.len() as u32],
-        counts: [band_count, params.light_samples, params.seed, 0],
-        tone: [
-            params.exposure.unwrap_or(1.0),
-            1.0 / params.light_samples as f32,
-            0.0,
-            0.0,
-        ],
-        pool_origin: v4(sampler.pool.origin, 0.0),
-        pool_step: v4(sampler.pool.step, 0.0),
-    };
+    let counts = [segments.len() as u32, band_count];
     let pairs = match method {
         Method::Tiled => visited,
         Method::BruteForce => u64::from(width) * u64::from(height) * segments.len() as u64,
     };
     Ok(Plan {
-        params: uniforms,
+        params: uniforms(params, &basis, &sampler, tiles.tiles_x, counts),
         segments: segments.iter().map(Segment::of).collect(),
         offsets,
         indices,

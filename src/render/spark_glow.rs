@@ -14,7 +14,7 @@ use gpu::{
     Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer, Image, ImageDesc,
     ImageUse, Resource, Sampler, SamplerDesc, ShaderModule, vk,
 };
-use raytrace::{Camera, TraceSegment, bin};
+use raytrace::{Camera, TileLists, TraceSegment, bin};
 
 use super::composite::Composite;
 use super::frame::{Frame, GpuSetup};
@@ -22,6 +22,7 @@ use super::interface::common::Segment;
 use super::interface::glow_composite;
 use super::interface::spark_glow::{BINDINGS, BoltColors, GlowUniforms, binding};
 use super::shaders;
+use crate::logic::camera::CameraView;
 
 const GLOW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
@@ -128,22 +129,6 @@ impl SparkGlow {
         bolts: &[GlowBolt],
         to: GlowTo,
     ) -> anyhow::Result<Glowed> {
-        let segments: Vec<TraceSegment> = bolts
-            .iter()
-            .flat_map(|b| b.segments.iter().copied())
-            .collect();
-        let bolt_of: Vec<u32> = (0u32..)
-            .zip(bolts)
-            .flat_map(|(k, b)| std::iter::repeat_n(k, b.segments.len()))
-            .collect();
-        let palette: Vec<BoltColors> = bolts
-            .iter()
-            .map(|b| BoltColors {
-                channel: b.channel.extend(0.0).to_array(),
-                glow: b.glow.extend(0.0).to_array(),
-            })
-            .collect();
-        let segments = &segments[..];
         let scale = match to {
             GlowTo::Frame => 1,
             GlowTo::Kept(scale) => scale.max(1),
@@ -153,109 +138,26 @@ impl SparkGlow {
             width: full.width.div_ceil(scale),
             height: full.height.div_ceil(scale),
         };
-        if self
-            .image
-            .as_ref()
-            .is_none_or(|image| image.handle().extent() != extent)
-        {
-            let desc = ImageDesc::new_2d(
-                extent.width,
-                extent.height,
-                GLOW_FORMAT,
-                vk::ImageUsageFlags::STORAGE
-                    | vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_DST,
-            );
-            self.image = Some(Image::new(&self.device, "spark glow", desc)?);
+        self.fit_image(extent)?;
+        let lists = Lists::of(bolts, &frame.camera, extent)?;
+        if let Some(too_large) = self.too_large(&lists) {
+            return Ok(Glowed::LeftOut(too_large));
         }
-        let image = self.image.as_ref().expect("made above");
-        let glow = image.handle();
-        let eye = frame.camera.eye;
-        let view = frame.camera.view;
-        // The raster camera as a pinhole, for binning: its frame from the view matrix.
-        let inverse_view = view.inverse();
-        let forward = -inverse_view.z_axis.truncate();
-        let pinhole = Camera {
-            eye,
-            target: eye + forward,
-            up: inverse_view.y_axis.truncate(),
-            fovy_deg: crate::logic::camera::Projection::default()
-                .vertical_fov
-                .to_degrees(),
-        };
-        let basis = pinhole.basis()?;
-        let tiles = bin(segments, eye, &basis, extent.width, extent.height);
-        // Every tile of the span the bolt reaches is computed (those with no segment
-        // write black), so nothing else needs clearing: the composite reads only the
-        // span.
-        let active = tiles.span_tiles();
         let uniforms = GlowUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
-            eye: eye.extend(1.0).to_array(),
+            eye: frame.camera.eye.extend(1.0).to_array(),
             size: [
                 extent.width,
                 extent.height,
-                tiles.tiles_x,
-                segments.len() as u32,
+                lists.tiles.tiles_x,
+                lists.segments.len() as u32,
             ],
             scale: [scale, 0, 0, 0],
         };
-        let gpu_segments: Vec<Segment> = segments.iter().map(Segment::of).collect();
-        let fits = [
-            self.segments.check(gpu_segments.len()),
-            self.offsets.check(tiles.offsets.len()),
-            self.indices.check(tiles.indices.len()),
-            self.active.check(active.len()),
-            self.palette.check(palette.len()),
-            self.bolt_of.check(bolt_of.len()),
-        ];
-        if let Some(too_large) = fits.into_iter().find_map(Result::err) {
-            return Ok(Glowed::LeftOut(too_large.to_string()));
-        }
-        let slot = frame.slot;
+        self.write_sets(frame, uniforms, &lists)?;
+        let image = self.image.as_ref().expect("fitted above");
+        let glow = image.handle();
         let depth = frame.targets.depth();
-        self.pass.sets().write_all(
-            slot,
-            &[
-                (
-                    binding::UNIFORMS,
-                    Resource::Buffer(self.uniforms.write(slot, &[uniforms])?),
-                ),
-                (
-                    binding::SEGMENTS,
-                    Resource::Buffer(self.segments.write(slot, &gpu_segments)?),
-                ),
-                (
-                    binding::OFFSETS,
-                    Resource::Buffer(self.offsets.write(slot, &tiles.offsets)?),
-                ),
-                (
-                    binding::INDICES,
-                    Resource::Buffer(self.indices.write(slot, &tiles.indices)?),
-                ),
-                (
-                    binding::ACTIVE,
-                    Resource::Buffer(self.active.write(slot, &active)?),
-                ),
-                (
-                    binding::PALETTE,
-                    Resource::Buffer(self.palette.write(slot, &palette)?),
-                ),
-                (
-                    binding::BOLT_OF,
-                    Resource::Buffer(self.bolt_of.write(slot, &bolt_of)?),
-                ),
-                (
-                    binding::DEPTH,
-                    Resource::Sampled {
-                        image: depth,
-                        sampler: &self.sampler,
-                        layout_use: ImageUse::DepthShaderRead,
-                    },
-                ),
-                (binding::GLOW, Resource::StorageImage(glow)),
-            ],
-        )?;
         let r = frame.recorder;
         frame.begin_pass("glow")?;
         r.transition(depth, ImageUse::DepthAttachment, ImageUse::DepthShaderRead);
@@ -265,35 +167,194 @@ impl SparkGlow {
             r.clear_color_image(glow, [0.0; 4])?;
         }
         r.use_image(image, ImageUse::General);
-        if !active.is_empty() {
-            let groups = [active.len() as u32, 1, 1];
-            self.pass.dispatch(r, &self.compute, slot, &[], groups)?;
+        if !lists.active.is_empty() {
+            let groups = [lists.active.len() as u32, 1, 1];
+            self.pass
+                .dispatch(r, &self.compute, frame.slot, &[], groups)?;
         }
         r.use_image(image, ImageUse::ShaderRead);
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
-
-        if to != GlowTo::Frame {
-            return Ok(Glowed::Drawn);
-        }
-        // Only the span is composited (on lavapipe a full-screen pass costs several
-        // milliseconds).
-        if let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) {
-            let span = vk::Rect2D {
-                offset: vk::Offset2D {
-                    x: x as i32,
-                    y: y as i32,
-                },
-                extent: vk::Extent2D { width, height },
-            };
-            self.composite.record(
-                frame,
-                "composite",
-                &[(glow_composite::binding::GLOW, glow)],
-                &self.sampler,
-                Some(span),
-            )?;
+        if to == GlowTo::Frame {
+            self.composite_span(frame, &lists.tiles, extent)?;
         }
         Ok(Glowed::Drawn)
+    }
+
+    /// Makes the glow image `extent` large, unless it is.
+    fn fit_image(&mut self, extent: vk::Extent2D) -> gpu::Result<()> {
+        if self
+            .image
+            .as_ref()
+            .is_some_and(|image| image.handle().extent() == extent)
+        {
+            return Ok(());
+        }
+        let desc = ImageDesc::new_2d(
+            extent.width,
+            extent.height,
+            GLOW_FORMAT,
+            vk::ImageUsageFlags::STORAGE
+                | vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_DST,
+        );
+        self.image = Some(Image::new(&self.device, "spark glow", desc)?);
+        Ok(())
+    }
+
+    /// Why `lists` do not fit the device's storage buffers, if they do not.
+    fn too_large(&self, lists: &Lists) -> Option<String> {
+        [
+            self.segments.check(lists.segments.len()),
+            self.offsets.check(lists.tiles.offsets.len()),
+            self.indices.check(lists.tiles.indices.len()),
+            self.active.check(lists.active.len()),
+            self.palette.check(lists.palette.len()),
+            self.bolt_of.check(lists.bolt_of.len()),
+        ]
+        .into_iter()
+        .find_map(Result::err)
+        .map(|e| e.to_string())
+    }
+
+    /// Writes this frame's descriptor set: the uniforms, the lists, the depth and
+    /// the glow image.
+    fn write_sets(
+        &mut self,
+        frame: &Frame<'_>,
+        uniforms: GlowUniforms,
+        lists: &Lists,
+    ) -> anyhow::Result<()> {
+        let slot = frame.slot;
+        let glow = self.image.as_ref().expect("fitted before").handle();
+        let buffer = Resource::Buffer;
+        self.pass.sets().write_all(
+            slot,
+            &[
+                (
+                    binding::UNIFORMS,
+                    buffer(self.uniforms.write(slot, &[uniforms])?),
+                ),
+                (
+                    binding::SEGMENTS,
+                    buffer(self.segments.write(slot, &lists.segments)?),
+                ),
+                (
+                    binding::OFFSETS,
+                    buffer(self.offsets.write(slot, &lists.tiles.offsets)?),
+                ),
+                (
+                    binding::INDICES,
+                    buffer(self.indices.write(slot, &lists.tiles.indices)?),
+                ),
+                (
+                    binding::ACTIVE,
+                    buffer(self.active.write(slot, &lists.active)?),
+                ),
+                (
+                    binding::PALETTE,
+                    buffer(self.palette.write(slot, &lists.palette)?),
+                ),
+                (
+                    binding::BOLT_OF,
+                    buffer(self.bolt_of.write(slot, &lists.bolt_of)?),
+                ),
+                (
+                    binding::DEPTH,
+                    Resource::Sampled {
+                        image: frame.targets.depth(),
+                        sampler: &self.sampler,
+                        layout_use: ImageUse::DepthShaderRead,
+                    },
+                ),
+                (binding::GLOW, Resource::StorageImage(glow)),
+            ],
+        )?;
+        Ok(())
+    }
+
+    /// Adds the glow to the frame, only over the span the tiles reach (on lavapipe a
+    /// full-screen pass costs several milliseconds).
+    fn composite_span(
+        &mut self,
+        frame: &mut Frame<'_>,
+        tiles: &TileLists,
+        extent: vk::Extent2D,
+    ) -> anyhow::Result<()> {
+        let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) else {
+            return Ok(());
+        };
+        let span = vk::Rect2D {
+            offset: vk::Offset2D {
+                x: x as i32,
+                y: y as i32,
+            },
+            extent: vk::Extent2D { width, height },
+        };
+        let glow = self.image.as_ref().expect("fitted before").handle();
+        self.composite.record(
+            frame,
+            "composite",
+            &[(glow_composite::binding::GLOW, glow)],
+            &self.sampler,
+            Some(span),
+        )?;
+        Ok(())
+    }
+}
+
+/// One frame's lists for the glow pass: every bolt's segments, the bolt of each and
+/// their colours, binned into the tiles of the frame seen as a pinhole camera.
+struct Lists {
+    segments: Vec<Segment>,
+    bolt_of: Vec<u32>,
+    palette: Vec<BoltColors>,
+    tiles: TileLists,
+    /// Every tile of the span the bolts reach: all are computed (those with no
+    /// segment write black), so nothing else needs clearing, as the composite reads
+    /// only the span.
+    active: Vec<u32>,
+}
+
+impl Lists {
+    fn of(bolts: &[GlowBolt], camera: &CameraView, extent: vk::Extent2D) -> anyhow::Result<Self> {
+        let segments: Vec<TraceSegment> = bolts
+            .iter()
+            .flat_map(|b| b.segments.iter().copied())
+            .collect();
+        let bolt_of = (0u32..)
+            .zip(bolts)
+            .flat_map(|(k, b)| std::iter::repeat_n(k, b.segments.len()))
+            .collect();
+        let palette = bolts
+            .iter()
+            .map(|b| BoltColors {
+                channel: b.channel.extend(0.0).to_array(),
+                glow: b.glow.extend(0.0).to_array(),
+            })
+            .collect();
+        let basis = pinhole(camera).basis()?;
+        let tiles = bin(&segments, camera.eye, &basis, extent.width, extent.height);
+        Ok(Self {
+            segments: segments.iter().map(Segment::of).collect(),
+            bolt_of,
+            palette,
+            active: tiles.span_tiles(),
+            tiles,
+        })
+    }
+}
+
+/// The raster camera as a pinhole, for binning: its frame from the view matrix.
+fn pinhole(camera: &CameraView) -> Camera {
+    let inverse_view = camera.view.inverse();
+    let forward = -inverse_view.z_axis.truncate();
+    Camera {
+        eye: camera.eye,
+        target: camera.eye + forward,
+        up: inverse_view.y_axis.truncate(),
+        fovy_deg: crate::logic::camera::Projection::default()
+            .vertical_fov
+            .to_degrees(),
     }
 }

@@ -332,11 +332,17 @@ impl VolumePass {
         };
         let slot = frame.slot;
         let depth = frame.targets.depth();
-        let sampled = |image, sampler, layout_use| Resource::Sampled {
+        let read = |image, sampler| Resource::Sampled {
             image,
             sampler,
-            layout_use,
+            layout_use: ImageUse::ShaderRead,
         };
+        let depth_read = Resource::Sampled {
+            image: depth,
+            sampler: &self.nearest,
+            layout_use: ImageUse::DepthShaderRead,
+        };
+        let (linear, nearest) = (&self.linear, &self.nearest);
         self.pass.sets().write_all(
             slot,
             &[
@@ -344,38 +350,15 @@ impl VolumePass {
                     binding::UNIFORMS,
                     Resource::Buffer(self.uniforms.write(slot, &[uniforms])?),
                 ),
-                (
-                    binding::MEDIUM,
-                    sampled(medium.image.handle(), &self.linear, ImageUse::ShaderRead),
-                ),
+                (binding::MEDIUM, read(medium.image.handle(), linear)),
                 (
                     binding::BOLT_LIGHT,
-                    sampled(
-                        self.lighting.bolt.handle(),
-                        &self.linear,
-                        ImageUse::ShaderRead,
-                    ),
+                    read(self.lighting.bolt.handle(), linear),
                 ),
-                (
-                    binding::GROUND,
-                    sampled(
-                        self.lighting.ground.handle(),
-                        &self.linear,
-                        ImageUse::ShaderRead,
-                    ),
-                ),
-                (
-                    binding::DEPTH,
-                    sampled(depth, &self.nearest, ImageUse::DepthShaderRead),
-                ),
-                (
-                    binding::GLOW,
-                    sampled(glow, &self.linear, ImageUse::ShaderRead),
-                ),
-                (
-                    binding::BRICKS,
-                    sampled(medium.bricks.handle(), &self.nearest, ImageUse::ShaderRead),
-                ),
+                (binding::GROUND, read(self.lighting.ground.handle(), linear)),
+                (binding::DEPTH, depth_read),
+                (binding::GLOW, read(glow, linear)),
+                (binding::BRICKS, read(medium.bricks.handle(), nearest)),
                 (binding::IMAGE, Resource::StorageImage(image.handle())),
             ],
         )?;

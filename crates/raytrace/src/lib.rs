@@ -40,7 +40,7 @@ mod shadow;
 mod tiles;
 mod tone;
 
-pub use camera::{Camera, CameraError};
+pub use camera::{Basis, Camera, CameraError};
 pub use cpu::{Method, render};
 pub use formulas::{
     CUTOFF, GLOW_PEAK, MIN_GLOW_WIDTH, channel, glow, glow_width, ray_segment, reach,

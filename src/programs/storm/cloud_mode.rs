@@ -7,6 +7,8 @@
 //! long ones (growth, threshold) as a `Job` off the frame thread, and none while a job
 //! runs.
 
+use glam::Vec3;
+
 use super::editor::RESIZE_STEP;
 use super::job::Job;
 use super::world::World;
@@ -162,4 +164,28 @@ impl CloudMode {
              +/- or wheel resize · Del · Tab next cloud · U undo · M mode · F5 save · F9 load",
         );
     }
+}
+
+/// Three circles around a ball (in the xy, yz and zx planes), as line vertices: the
+/// selected ball's outline.
+pub fn selection_rings(center: Vec3, radius: f32) -> Vec<mesh::LineVertex> {
+    const SEGMENTS: usize = 32;
+    let color = Vec3::new(1.0, 0.75, 0.2);
+    let r = radius * 1.05;
+    let mut lines = Vec::with_capacity(3 * SEGMENTS * 2);
+    for (a, b) in [(Vec3::X, Vec3::Y), (Vec3::Y, Vec3::Z), (Vec3::Z, Vec3::X)] {
+        let at = |i: usize| {
+            let t = i as f32 / SEGMENTS as f32 * std::f32::consts::TAU;
+            center + (a * t.cos() + b * t.sin()) * r
+        };
+        for i in 0..SEGMENTS {
+            for end in [at(i), at(i + 1)] {
+                lines.push(mesh::LineVertex {
+                    position: end.to_array(),
+                    color: color.to_array(),
+                });
+            }
+        }
+    }
+    lines
 }

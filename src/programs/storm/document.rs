@@ -14,8 +14,12 @@
 //! loading regenerates each and refuses a file whose bolt differs. `strikes` are
 //! bolts grown by DBM (`bolt` documents, model "dbm"), kept as they are. `clouds` is
 //! required; `splines`, `bolts` (regenerated when left out), `strikes` and `camera`
-//! may be left out. Unknown fields are refused.
+//! may be left out. Unknown fields are refused. Storm's files are read and written
+//! here too: `load_storm`, `load_cloud`, `load_spline`, `save` and `export_bolts`.
 
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
 use clouds::Cloud;
 use glam::Vec3;
 use lightning::document::BoltDocument;
@@ -23,6 +27,7 @@ use lightning::{Bolt, SplineDocument};
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
 
+use super::splines::Splines;
 use crate::logic::camera::SphericalCamera;
 
 /// The camera of a storm file: where the eye is and what it orbits.
@@ -190,6 +195,50 @@ pub fn bolt_document(spline: &SplineDocument, bolt: &Bolt) -> BoltDocument {
     let params = serde_json::value::to_raw_value(&spline.params())
         .expect("spline parameters always serialise");
     BoltDocument::new(bolt, Some(("spline", params)), Some(spline.seed))
+}
+
+/// The storm file at `path`, read bounded and interruptible (`shell::input_file`).
+pub fn load_storm(path: &Path) -> anyhow::Result<StormDocument> {
+    let text = crate::shell::input_file::read_text(path)?;
+    StormDocument::parse(&text, &path.display().to_string())
+}
+
+/// The cloud in the file at `path`.
+pub fn load_cloud(path: &Path) -> anyhow::Result<Cloud> {
+    let text = crate::shell::input_file::read_text(path)?;
+    Ok(Cloud::from_json(&text, &path.display().to_string())?)
+}
+
+/// The spline in the file at `path`.
+pub fn load_spline(path: &Path) -> anyhow::Result<SplineDocument> {
+    let text = crate::shell::input_file::read_text(path)?;
+    SplineDocument::parse(&text).with_context(|| path.display().to_string())
+}
+
+/// Writes `document` to `path` as the storm file (atomically).
+pub fn save(document: &StormDocument, path: &Path) -> anyhow::Result<()> {
+    crate::shell::files::write_bytes(path, document.to_json().as_bytes())
+        .with_context(|| format!("saving {}", path.display()))
+}
+
+/// Writes each spline's bolt, then each grown strike, into `dir` (made if missing)
+/// as `bolt-K.json`, the `bolt` program's document. Returns the paths written.
+pub fn export_bolts(splines: &Splines, dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
+    let documents = splines
+        .iter()
+        .map(|s| bolt_document(s.document(), s.bolt()))
+        .chain(splines.strikes().map(|s| s.document().clone()));
+    documents
+        .enumerate()
+        .map(|(k, document)| {
+            let path = dir.join(format!("bolt-{}.json", k + 1));
+            let text = serde_json::to_string_pretty(&document)? + "\n";
+            crate::shell::files::write_bytes(&path, text.as_bytes())
+                .with_context(|| format!("exporting {}", path.display()))?;
+            Ok(path)
+        })
+        .collect()
 }
 
 #[cfg(test)]

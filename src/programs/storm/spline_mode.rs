@@ -14,13 +14,14 @@ use lightning::SplineModel;
 
 use super::editor::Editor;
 use super::job::Job;
+use super::panel;
 use super::splines::{PICK_ANGLE, Splines, angle, on_plane};
 use super::strike::{self, GROUND_Y, Target};
 use super::world::World;
 use super::{Action, Pointer};
 use crate::logic::input::{InputEvent, Key, MouseButton};
 use crate::shell::InputContext;
-use lightning::spline_document::SplineColors;
+use lightning::spline_document::{SplineColors, SplineDocument};
 
 /// How far a pixel of vertical Shift + drag moves a point along the view axis, as a
 /// share of its distance from the eye.
@@ -213,47 +214,12 @@ impl SplineMode {
             Command::Delete => editor.edit_splines(Splines::delete_point),
             Command::Order(step) => editor.edit_splines(|s| s.step_order(step)),
             Command::Resolution(step) => editor.edit_splines(|s| s.step_resolution(step)),
-            Command::New => {
-                self.drawn += 1;
-                let seed = self.seed(editor);
-                let depth = editor.splines().placement_depth(eye, forward, centre);
-                let top = on_plane(eye, direction, forward, depth);
-                editor.edit_splines(|s| s.start(top, seed)).map(drop)
+            Command::New | Command::Reseed | Command::Strike | Command::Grow => {
+                return self.draw(command, editor, (eye, direction, forward), centre);
             }
             Command::Next => {
                 editor.splines_mut().next();
                 Ok(())
-            }
-            Command::Reseed => {
-                self.drawn += 1;
-                let seed = self.seed(editor);
-                editor.edit_splines(|s| {
-                    let params = s
-                        .selected()
-                        .map(|d| d.document().params)
-                        .unwrap_or_default();
-                    s.set_model(seed, params)
-                })
-            }
-            Command::Strike => {
-                self.drawn += 1;
-                let seed = self.seed(editor);
-                let from = editor.selected_cloud();
-                let target = self.target.filter(|&t| t != from);
-                propose(editor, from, target, seed).and_then(|d| editor.edit_splines(|s| s.push(d)))
-            }
-            Command::Grow => {
-                self.drawn += 1;
-                let seed = self.seed(editor);
-                let from = editor.selected_cloud();
-                let target = self.target.filter(|&t| t != from);
-                let e = editor.clone();
-                return Action::Start(Job::spawn("growing a strike (DBM)", move |_| {
-                    let document = grow(&e, from, target, seed)?;
-                    let mut e = e;
-                    e.edit_splines(|s| s.push_strike(document))?;
-                    Ok((e, None))
-                }));
             }
             Command::Target => {
                 let clouds = editor.clouds().count();
@@ -282,6 +248,49 @@ impl SplineMode {
                 .splines_mut()
                 .set_colors(SplineColors { channel, glow }),
             Command::Nothing => Ok(()),
+        };
+        Action::Edited(result)
+    }
+
+    /// The commands that draw a seed: a new spline, a new seed for the selected one,
+    /// a strike proposed or grown by DBM (a job).
+    fn draw(
+        &mut self,
+        command: Command,
+        editor: &mut Editor,
+        (eye, direction, forward): (Vec3, Vec3, Vec3),
+        centre: Vec3,
+    ) -> Action {
+        self.drawn += 1;
+        let seed = self.seed(editor);
+        let from = editor.selected_cloud();
+        let target = self.target.filter(|&t| t != from);
+        let result = match command {
+            Command::New => {
+                let depth = editor.splines().placement_depth(eye, forward, centre);
+                let top = on_plane(eye, direction, forward, depth);
+                editor.edit_splines(|s| s.start(top, seed)).map(drop)
+            }
+            Command::Reseed => editor.edit_splines(|s| {
+                let params = s
+                    .selected()
+                    .map(|d| d.document().params)
+                    .unwrap_or_default();
+                s.set_model(seed, params)
+            }),
+            Command::Strike => {
+                propose(editor, from, target, seed).and_then(|d| editor.edit_splines(|s| s.push(d)))
+            }
+            Command::Grow => {
+                let e = editor.clone();
+                return Action::Start(Job::spawn("growing a strike (DBM)", move |_| {
+                    let document = grow(&e, from, target, seed)?;
+                    let mut e = e;
+                    e.edit_splines(|s| s.push_strike(document))?;
+                    Ok((e, None))
+                }));
+            }
+            _ => Ok(()),
         };
         Action::Edited(result)
     }
@@ -340,8 +349,6 @@ impl SplineMode {
         let mut changed = None;
         if let Some(spline) = splines.selected() {
             let d = spline.document();
-            let (mut order, mut resolution, mut seed, mut p) =
-                (d.order, d.resolution, d.seed, d.params);
             ui.label(format!(
                 "spline {} of {}: {} points, bolt of {} segments{}",
                 splines.selected_index().unwrap_or(0) + 1,
@@ -352,73 +359,12 @@ impl SplineMode {
                     .point()
                     .map_or(String::new(), |r| format!(", point {} selected", r.point))
             ));
-            let mut edited = false;
             egui::CollapsingHeader::new("numbers")
                 .default_open(false)
                 .show(ui, |ui| {
-                    egui::Grid::new("spline numbers").show(ui, |ui| {
-                        let mut pair =
-                            |ui: &mut egui::Ui, name: &str, widget: egui::DragValue<'_>| {
-                                ui.label(name);
-                                edited |= ui.add(widget).changed();
-                            };
-                        pair(ui, "order", egui::DragValue::new(&mut order).range(2..=8));
-                        pair(
-                            ui,
-                            "resolution",
-                            egui::DragValue::new(&mut resolution).range(2..=20_000),
-                        );
-                        ui.end_row();
-                        pair(ui, "seed", egui::DragValue::new(&mut seed));
-                        pair(
-                            ui,
-                            "segment length",
-                            egui::DragValue::new(&mut p.segment_length)
-                                .range(0.005..=2.0)
-                                .speed(0.002),
-                        );
-                        ui.end_row();
-                        pair(
-                            ui,
-                            "angle mean",
-                            egui::DragValue::new(&mut p.mean_angle)
-                                .range(0.0..=180.0)
-                                .speed(0.2),
-                        );
-                        pair(
-                            ui,
-                            "angle spread",
-                            egui::DragValue::new(&mut p.angle_sd)
-                                .range(0.0..=90.0)
-                                .speed(0.05),
-                        );
-                        ui.end_row();
-                        pair(
-                            ui,
-                            "branch probability",
-                            egui::DragValue::new(&mut p.branch_prob)
-                                .range(0.0..=1.0)
-                                .speed(0.005),
-                        );
-                        pair(
-                            ui,
-                            "height share",
-                            egui::DragValue::new(&mut p.low_share)
-                                .range(0.0..=1.0)
-                                .speed(0.01),
-                        );
-                        ui.end_row();
-                    });
-                    changed = colors(ui, spline.colors());
+                    changed = numbers(ui, d);
+                    changed = colors(ui, spline.colors()).or(changed);
                 });
-            if edited {
-                changed = Some(Command::Set {
-                    order,
-                    resolution,
-                    seed,
-                    params: p,
-                });
-            }
         }
         ui.small(
             "click add · right-click select · drag move · Shift+drag depth · PageUp/PageDown \
@@ -427,6 +373,66 @@ impl SplineMode {
         );
         changed
     }
+}
+
+/// The selected spline's numbers, two to a row; the command of a change.
+fn numbers(ui: &mut egui::Ui, d: &SplineDocument) -> Option<Command> {
+    let (mut order, mut resolution, mut seed, mut p) = (d.order, d.resolution, d.seed, d.params);
+    let rows = vec![
+        vec![
+            ("order", egui::DragValue::new(&mut order).range(2..=8)),
+            (
+                "resolution",
+                egui::DragValue::new(&mut resolution).range(2..=20_000),
+            ),
+        ],
+        vec![
+            ("seed", egui::DragValue::new(&mut seed)),
+            (
+                "segment length",
+                egui::DragValue::new(&mut p.segment_length)
+                    .range(0.005..=2.0)
+                    .speed(0.002),
+            ),
+        ],
+        vec![
+            (
+                "angle mean",
+                egui::DragValue::new(&mut p.mean_angle)
+                    .range(0.0..=180.0)
+                    .speed(0.2),
+            ),
+            (
+                "angle spread",
+                egui::DragValue::new(&mut p.angle_sd)
+                    .range(0.0..=90.0)
+                    .speed(0.05),
+            ),
+        ],
+        vec![
+            (
+                "branch probability",
+                egui::DragValue::new(&mut p.branch_prob)
+                    .range(0.0..=1.0)
+                    .speed(0.005),
+            ),
+            (
+                "height share",
+                egui::DragValue::new(&mut p.low_share)
+                    .range(0.0..=1.0)
+                    .speed(0.01),
+            ),
+        ],
+    ];
+    let edited = egui::Grid::new("spline numbers")
+        .show(ui, |ui| panel::rows(ui, rows))
+        .inner;
+    edited.then_some(Command::Set {
+        order,
+        resolution,
+        seed,
+        params: p,
+    })
 }
 
 /// The channel and glow colour buttons; the command of a change.

@@ -1,10 +1,8 @@
 //! What storm's modes share: the scene and its camera, the editor (clouds and
 //! splines), the bolts, and the scene meshes that draw the clouds, kept in line with
-//! the editor chunk by chunk; the storm file's saving and loading.
+//! the editor chunk by chunk; the state of the render mode's bakes.
 
-use std::path::{Path, PathBuf};
-
-use anyhow::Context;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use clouds::volume::{Baked, BoltLight, Emitter, GroundMap, MAX_EMITTERS, Volume};
@@ -16,7 +14,7 @@ use super::bake::{Densities, Inputs, Outputs, Stale};
 use super::document::{CameraDocument, StormDocument};
 use super::editor::Editor;
 use super::flash::FlashState;
-use super::render_mode::RenderLook;
+use super::look::RenderLook;
 use crate::logic::camera::CameraView;
 use crate::logic::light::PointLight;
 use crate::logic::material::Material;
@@ -91,7 +89,7 @@ pub struct Rebaked {
 }
 
 /// How many points of the splines' bolts light the scene, and how brightly.
-const BOLT_LIGHTS: usize = crate::programs::sparks::SPARK_LIGHTS;
+const BOLT_LIGHTS: usize = crate::render::uniforms::MAX_SPARK_LIGHTS;
 const BOLT_LIGHT_POWER: f32 = 0.6;
 
 impl World {
@@ -144,7 +142,7 @@ impl World {
 
     /// The centre of the clouds' box (what the start camera frames).
     pub fn centre(&self) -> Vec3 {
-        super::framed_sphere(self.editor.clouds(), &[]).0
+        super::setup::framed_sphere(self.editor.clouds(), &[]).0
     }
 
     /// The storm as its file holds it, with `camera`.
@@ -159,12 +157,6 @@ impl World {
         }
     }
 
-    /// Writes the storm file to `path` (atomically), with `camera`.
-    pub fn save(&self, path: &Path, camera: Option<CameraDocument>) -> anyhow::Result<()> {
-        crate::shell::files::write_bytes(path, self.document(camera).to_json().as_bytes())
-            .with_context(|| format!("saving {}", path.display()))
-    }
-
     /// The camera of a storm file for `view`: its eye, and the point it looks at at
     /// the depth of the clouds' centre.
     pub fn camera_of(&self, view: &CameraView) -> CameraDocument {
@@ -174,28 +166,6 @@ impl World {
             eye: view.eye,
             target: view.eye + forward * depth,
         }
-    }
-
-    /// Writes each spline's bolt, then each grown strike, into `dir` (made if
-    /// missing) as `bolt-K.json`, the `bolt` program's document. Returns the paths
-    /// written.
-    pub fn export_bolts(&self, dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
-        let splines = self.editor.splines();
-        let documents = splines
-            .iter()
-            .map(|s| super::document::bolt_document(s.document(), s.bolt()))
-            .chain(splines.strikes().map(|s| s.document().clone()));
-        documents
-            .enumerate()
-            .map(|(k, document)| {
-                let path = dir.join(format!("bolt-{}.json", k + 1));
-                let text = serde_json::to_string_pretty(&document)? + "\n";
-                crate::shell::files::write_bytes(&path, text.as_bytes())
-                    .with_context(|| format!("exporting {}", path.display()))?;
-                Ok(path)
-            })
-            .collect()
     }
 
     /// The splines' and strikes' bolts as the glow pass takes them, each in its
@@ -291,6 +261,24 @@ impl World {
     /// re-meshed, and the selected ball outlined by three circles.
     pub fn refresh(&mut self) {
         let changes = self.editor.take_changes();
+        self.mark_stale(&changes);
+        self.refresh_meshes(changes);
+        self.refresh_lines();
+        self.refresh_background();
+        // The render mode draws the clouds as a medium, not as meshes.
+        let meshes = self.shows != Mode::Render;
+        for (_, object) in self.scene.objects_mut() {
+            object.visible = meshes;
+        }
+        self.scene.spark_lights = self.bolt_lights();
+        self.glow = self.make_glow_bolts();
+        self.generation += 1;
+    }
+
+    /// Counts the medium's bake out of date where `changes` reached it, and the
+    /// bolts' light always (the bolts may have changed with any edit; their light
+    /// is cheap to bake).
+    fn mark_stale(&mut self, changes: &[Changes]) {
         if changes.len() != self.parts.len() {
             self.bake_stale = Stale::All;
         }
@@ -303,8 +291,11 @@ impl World {
                 }),
             });
         }
-        // The bolts may have changed with any edit; their light is cheap to bake.
         self.lighting_stale = true;
+    }
+
+    /// Replaces the scene meshes of the chunks `changes` names.
+    fn refresh_meshes(&mut self, changes: Vec<Changes>) {
         while self.parts.len() > changes.len() {
             for id in self.parts.pop().into_iter().flatten().flatten() {
                 self.scene.remove_mesh(id);
@@ -345,12 +336,18 @@ impl World {
                 }
             }
         }
+    }
+
+    /// The lines over the scene: the mode's (the cloud mode's selection rings, the
+    /// spline mode's ground grid and handles) and the `--bolt` bolts.
+    fn refresh_lines(&mut self) {
+        let meshers = self.editor.meshers();
         self.scene.lines = match self.shows {
             Mode::Cloud => self
                 .editor
                 .selection()
                 .and_then(|s| meshers.get(s.cloud)?.cloud().balls.get(s.ball).copied())
-                .map(|ball| selection_rings(ball.center, ball.radius))
+                .map(|ball| super::cloud_mode::selection_rings(ball.center, ball.radius))
                 .unwrap_or_default(),
             // The render mode's march draws the ground itself.
             Mode::Spline => super::spline_lines::ground(self.centre()),
@@ -360,16 +357,7 @@ impl World {
             Mode::Cloud | Mode::Render => Vec::new(),
             Mode::Spline => super::spline_lines::handles(self.editor.splines()),
         };
-        self.refresh_background();
-        // The render mode draws the clouds as a medium, not as meshes.
-        let meshes = self.shows != Mode::Render;
-        for (_, object) in self.scene.objects_mut() {
-            object.visible = meshes;
-        }
         self.scene.lines.extend_from_slice(&self.bolt_lines);
-        self.scene.spark_lights = self.bolt_lights();
-        self.glow = self.make_glow_bolts();
-        self.generation += 1;
     }
 
     /// Whether the render mode shows a bake that is out of date.
@@ -441,7 +429,7 @@ impl World {
     fn refresh_background(&mut self) {
         self.scene.clear_color = match self.shows {
             Mode::Render => self.look.background,
-            _ => super::render_mode::DAY_SKY,
+            _ => super::look::DAY_SKY,
         };
     }
 
@@ -453,14 +441,14 @@ impl World {
             return Ok(());
         };
         let voxels = grid.len() as u64;
-        if voxels > super::render_mode::MAX_VOXELS {
+        if voxels > super::look::MAX_VOXELS {
             anyhow::bail!(
                 "a volume of {} x {} x {} = {voxels} voxels is more than the {} a bake may have: \
                  lower --volume-voxels",
                 grid.dims[0],
                 grid.dims[1],
                 grid.dims[2],
-                super::render_mode::MAX_VOXELS
+                super::look::MAX_VOXELS
             );
         }
         Ok(())
@@ -520,46 +508,4 @@ impl World {
         }
         Ok(scene)
     }
-}
-
-/// The storm file at `path`, read bounded and interruptible.
-pub fn load_storm(path: &Path) -> anyhow::Result<StormDocument> {
-    let text = crate::shell::input_file::read_text(path)?;
-    StormDocument::parse(&text, &path.display().to_string())
-}
-
-/// The cloud in the file at `path`, read bounded and interruptible
-/// (`shell::input_file`).
-pub fn load_cloud(path: &Path) -> anyhow::Result<Cloud> {
-    let text = crate::shell::input_file::read_text(path)?;
-    Ok(Cloud::from_json(&text, &path.display().to_string())?)
-}
-
-/// The spline in the file at `path`.
-pub fn load_spline(path: &Path) -> anyhow::Result<lightning::SplineDocument> {
-    let text = crate::shell::input_file::read_text(path)?;
-    lightning::SplineDocument::parse(&text).with_context(|| path.display().to_string())
-}
-
-/// Three circles around a ball (in the xy, yz and zx planes), as line vertices.
-fn selection_rings(center: Vec3, radius: f32) -> Vec<mesh::LineVertex> {
-    const SEGMENTS: usize = 32;
-    let color = Vec3::new(1.0, 0.75, 0.2);
-    let r = radius * 1.05;
-    let mut lines = Vec::with_capacity(3 * SEGMENTS * 2);
-    for (a, b) in [(Vec3::X, Vec3::Y), (Vec3::Y, Vec3::Z), (Vec3::Z, Vec3::X)] {
-        let at = |i: usize| {
-            let t = i as f32 / SEGMENTS as f32 * std::f32::consts::TAU;
-            center + (a * t.cos() + b * t.sin()) * r
-        };
-        for i in 0..SEGMENTS {
-            for end in [at(i), at(i + 1)] {
-                lines.push(mesh::LineVertex {
-                    position: end.to_array(),
-                    color: color.to_array(),
-                });
-            }
-        }
-    }
-    lines
 }
