@@ -259,8 +259,12 @@ interface! {
             }
         }
         bindings {
-            /// `VolumeUniforms`.
-            UNIFORMS = 0: uniform;
+            /// `VolumeUniforms`, in a storage buffer rather than a uniform block:
+            /// lavapipe inlines the uniforms that an `if` or a loop's end reads
+            /// (the eye's height, the ground, the octaves) and compiles the shader
+            /// again for every new value, so a moving camera cost an LLVM compile
+            /// (about a second) a frame whenever Mesa's disk cache missed.
+            UNIFORMS = 0: storage;
             /// The baked medium: r the density, g the optical depth to the sun.
             MEDIUM = 1: sampled;
             /// The bolts' in-scattered light (rgb), a coarser grid over the same box.

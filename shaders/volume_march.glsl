@@ -29,7 +29,7 @@
 
 layout(local_size_x = VOLUME_TILE, local_size_y = VOLUME_TILE) in;
 
-layout(set = 0, binding = UNIFORMS_BINDING) uniform Volume { VolumeUniforms u; };
+layout(set = 0, binding = UNIFORMS_BINDING) readonly buffer Volume { VolumeUniforms u; };
 layout(set = 0, binding = MEDIUM_BINDING) uniform sampler3D medium_volume;
 layout(set = 0, binding = BOLT_LIGHT_BINDING) uniform sampler3D bolt_volume;
 layout(set = 0, binding = GROUND_BINDING) uniform sampler2D ground_map;

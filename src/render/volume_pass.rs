@@ -8,6 +8,9 @@
 //! glow pass with its depth, is laid between them by the march: dimmed by the clouds
 //! in front of it, over those behind it.
 //!
+//! The march reads its parameters from a storage buffer, not a uniform block (see
+//! `interface::volume::UNIFORMS`: lavapipe would compile it again for each view).
+//!
 //! Headless, every frame marches every pixel. In a window (`refine::Refinement`) a
 //! changing view marches a sixteenth of the pixels at half the steps as a preview,
 //! and a still one marches every pixel at full quality over the next sixteen frames;
@@ -139,7 +142,7 @@ impl VolumePass {
             uniforms: FrameBuffer::new(
                 device,
                 "volume uniforms",
-                vk::BufferUsageFlags::UNIFORM_BUFFER,
+                vk::BufferUsageFlags::STORAGE_BUFFER,
                 1,
             ),
             pass,

@@ -18,6 +18,7 @@ mod hardening;
 mod hardening_second;
 mod overlay;
 mod raytrace;
+mod shader_variants;
 mod shell;
 mod spark_render;
 mod storm;
