@@ -582,6 +582,41 @@ fn a_wheel_notch_in_a_window_resizes_once() {
     app.quit(&x);
 }
 
+/// F6 in a window exports the medium as OpenVDB off the frame thread, and the file
+/// reads back (with `vdb-rs`) with the cloud's voxels in it.
+#[test]
+fn f6_exports_the_medium_as_openvdb_from_a_window() {
+    if !support::vulkan_available() {
+        return;
+    }
+    let _serial = serial();
+    let Some(x) = Xvfb::start() else { return };
+    let dir = support::output_dir().join("windowed-vdb-files");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cloud = ball_file(&dir, "one.json", 1, 32);
+    let vdb = dir.join("one.vdb");
+    let args = [
+        "--cloud",
+        cloud.to_str().unwrap(),
+        "--export-vdb",
+        vdb.to_str().unwrap(),
+    ];
+    let mut app = start_with(&x, "windowed-vdb", "storm", &args);
+    // The flag exported it once before the first frame: F6 must write it again.
+    std::fs::remove_file(&vdb).unwrap();
+    x.xdotool(&["key", "F6"]).unwrap();
+    wait_for("the export", Duration::from_secs(30), || {
+        let log = std::fs::read_to_string(&app.log).unwrap();
+        log.contains("storm: exported").then_some(())
+    });
+    let bytes = std::fs::read(&vdb).unwrap();
+    let mut reader = vdb_rs::VdbReader::new(std::io::Cursor::new(bytes)).unwrap();
+    let voxels = reader.read_grid::<f32>("density").unwrap().iter().count();
+    assert!(voxels > 1000, "{voxels} voxels of the ball");
+    assert!(app.alive());
+    app.quit(&x);
+}
+
 /// J on a cloud whose growth takes seconds: the window goes on drawing while it runs
 /// (a screenshot is taken meanwhile), Escape cancels it instead of quitting, and the
 /// clouds are as they were (F5 saves the 200 balls, not the grown cloud).

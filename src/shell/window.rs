@@ -278,6 +278,14 @@ impl<P: Program> ApplicationHandler for App<'_, P> {
                 self.session.controls.release_all();
                 None
             }
+            // winit makes up a press for each key held when the window gains focus
+            // (and a release when it loses it); a key pressed as the focus arrives
+            // came twice, a real press after the made-up one, and a one-shot command
+            // (F5, F6, U) ran twice. Focus loss releases every key already
+            // (`Focused(false)`), so the made-up events are dropped.
+            WindowEvent::KeyboardInput {
+                is_synthetic: true, ..
+            } => None,
             WindowEvent::KeyboardInput { event, .. } => {
                 window_keys::key(event.physical_key).map(|key| {
                     if event.state == ElementState::Pressed {

@@ -200,7 +200,7 @@ fn an_image_to_a_closed_pipe_ends_quietly() {
 #[test]
 fn storm_write_failures_are_runtime_errors() {
     let dir = support::temp_dir("second-full");
-    for flag in ["--save", "--export-obj"] {
+    for flag in ["--save", "--export-obj", "--export-vdb"] {
         let out = run(
             "storm",
             &["--headless", flag, "/dev/full", "--out", arg(&dir)],

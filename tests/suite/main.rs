@@ -24,5 +24,6 @@ mod spark_render;
 mod storm;
 mod storm_render;
 mod storm_spline;
+mod storm_vdb;
 mod storm_volume;
 mod volume_reference;

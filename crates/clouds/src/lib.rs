@@ -26,6 +26,7 @@ mod mesher;
 pub mod noise;
 mod progress;
 mod tables;
+pub mod vdb;
 pub mod volume;
 
 pub use cloud::{Cloud, CloudError, MAX_BALLS, MAX_FILE_BYTES, MAX_GRID, MAX_POINTS, Metaball};

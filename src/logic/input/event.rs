@@ -41,6 +41,7 @@ macro_rules! with_keys {
             Tab [Tab],
             U [KeyU],
             F5 [F5],
+            F6 [F6],
             F9 [F9],
             H [KeyH],
             // storm's mode key and the spline mode's: a DBM strike, a new spline,

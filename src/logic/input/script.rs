@@ -93,7 +93,7 @@ impl Script {
             }
             let key = |w: Option<&&str>| -> Result<Key, ScriptError> {
                 let name = w.ok_or_else(|| fail("missing key name"))?;
-                Key::from_name(name).ok_or_else(|| fail("unknown key (known: Escape C O L K G J R T F1 F2 F3 F4 F5 F9 F12 Left Right Up Down Ctrl Shift Alt Z S X Plus Minus PageUp PageDown Delete Tab U)"))
+                Key::from_name(name).ok_or_else(|| fail("unknown key (known: Escape C O L K G J R T F1 F2 F3 F4 F5 F6 F9 F12 Left Right Up Down Ctrl Shift Alt Z S X Plus Minus PageUp PageDown Delete Tab U)"))
             };
             let number = |w: Option<&&str>, what: &str, max: f32| -> Result<f32, ScriptError> {
                 w.and_then(|w| w.parse::<f32>().ok())

@@ -161,7 +161,7 @@ impl CloudMode {
         ui.label(selected);
         ui.small(
             "J grow · R random ball · T/Shift+T threshold · click place · \
-             +/- or wheel resize · Del · Tab next cloud · U undo · M mode · F5 save · F9 load",
+             +/- or wheel resize · Del · Tab next cloud · U undo · M mode · F5 save · F6 VDB · F9 load",
         );
     }
 }

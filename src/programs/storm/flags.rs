@@ -81,6 +81,14 @@ pub struct StormFlags {
     /// storm.json]
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
+    /// Write the render mode's medium as OpenVDB (a `density` grid on the bake's
+    /// voxels, in world units), after growth; F6 in the window exports there too
+    /// [default for F6: storm.vdb]
+    #[arg(long, value_name = "FILE")]
+    pub export_vdb: Option<PathBuf>,
+    /// With --export-vdb (and F6): the bolts' light as a second grid, `light`
+    #[arg(long)]
+    pub vdb_light: bool,
     /// Write each spline's bolt into DIR as bolt-K.json (the `bolt` program's format)
     #[arg(long, value_name = "DIR")]
     pub export_bolts: Option<PathBuf>,

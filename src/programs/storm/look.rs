@@ -190,7 +190,7 @@ pub fn ui(world: &World, ui: &mut egui::Ui) -> Option<RenderLook> {
         });
     ui.small(
         "the medium is baked after each edit (its density on the GPU, its light on the CPU) \
-         and marched on the GPU · U undo · M mode · F5 save · F9 load",
+         and marched on the GPU · U undo · M mode · F5 save · F6 VDB · F9 load",
     );
     if !edited {
         return None;

@@ -37,6 +37,7 @@ mod spline_lines;
 mod spline_mode;
 pub mod splines;
 pub mod strike;
+mod vdb_export;
 mod world;
 
 use std::path::Path;
@@ -60,6 +61,7 @@ use document::CameraDocument;
 use modes::Modes;
 use setup::StormOutputs;
 use splines::Splines;
+use vdb_export::VdbExport;
 
 use crate::logic::input::{InputEvent, Key};
 use crate::render::{Frame, GpuSetup};
@@ -226,6 +228,9 @@ impl Program for Storm {
         }
         if let Some(dir) = &self.outputs.bolts {
             document::export_bolts(self.world.editor.splines(), dir)?;
+        }
+        if let Some(path) = &self.outputs.vdb {
+            VdbExport::of(&self.world, self.world.vdb_light).write(path)?;
         }
         if let Some((path, style)) = &self.outputs.gltf {
             crate::programs::gltf::write(path, self.to_gltf(style)?)?;

@@ -33,6 +33,8 @@ pub enum Shared {
     Undo,
     Save,
     Load,
+    /// F6: the medium as OpenVDB.
+    ExportVdb,
 }
 
 /// What an event asks of a mode.
@@ -162,6 +164,7 @@ impl Modes {
             InputEvent::KeyDown(Key::U) => Some(Shared::Undo),
             InputEvent::KeyDown(Key::F5) => Some(Shared::Save),
             InputEvent::KeyDown(Key::F9) => Some(Shared::Load),
+            InputEvent::KeyDown(Key::F6) => Some(Shared::ExportVdb),
             _ => None,
         };
         match shared {
@@ -204,6 +207,18 @@ fn shared(command: Shared, world: &mut World, context: &InputContext) -> Action 
                 super::document::save(&world.document(Some(camera)), &path)
                     .map(|()| note(format_args!("storm: saved {}", path.display()))),
             )
+        }
+        Shared::ExportVdb => {
+            let path = world.vdb_path.clone();
+            let export = super::vdb_export::VdbExport::of(world, world.vdb_light);
+            let e = world.editor.clone();
+            Action::Start(Job::spawn(
+                format!("exporting {}", path.display()),
+                move |_| {
+                    export.write(&path)?;
+                    Ok((e, Some(format!("storm: exported {}", path.display()))))
+                },
+            ))
         }
         Shared::Load => {
             let path = world.save_path.clone();

@@ -116,6 +116,10 @@ impl StormSetup {
             .clone()
             .unwrap_or_else(|| PathBuf::from("storm.json"));
         let mut world = World::new(scene, editor, bolts, save_path, flags.mode);
+        if let Some(path) = &flags.export_vdb {
+            world.vdb_path.clone_from(path);
+        }
+        world.vdb_light = flags.vdb_light;
         world.set_look(flags.look.look());
         world.check_volume()?;
         say_surfaceless(&world);
@@ -127,6 +131,7 @@ impl StormSetup {
                 obj: flags.export_obj.clone(),
                 save: flags.save.clone(),
                 bolts: flags.export_bolts.clone(),
+                vdb: flags.export_vdb.clone(),
                 gltf: flags.export_gltf.clone().map(|path| (path, style)),
             },
         })
@@ -139,6 +144,7 @@ pub struct StormOutputs {
     pub obj: Option<PathBuf>,
     pub save: Option<PathBuf>,
     pub bolts: Option<PathBuf>,
+    pub vdb: Option<PathBuf>,
     pub gltf: Option<(PathBuf, export::BoltStyle)>,
 }
 

@@ -369,7 +369,7 @@ impl SplineMode {
         ui.small(
             "click add · right-click select · drag move · Shift+drag depth · PageUp/PageDown \
              plane · Del\n+/- order · ,/. resolution · N new · Tab next · R seed · S strike · \
-             D DBM strike · T target · U undo · M mode · F5 save · F9 load",
+             D DBM strike · T target · U undo · M mode · F5 save · F6 VDB · F9 load",
         );
         changed
     }

@@ -61,6 +61,9 @@ pub struct World {
     parts: Vec<Vec<Option<MeshId>>>,
     /// Where F5 saves and F9 loads the storm file.
     pub save_path: PathBuf,
+    /// Where F6 exports the medium as OpenVDB, and whether with the bolts' light.
+    pub vdb_path: PathBuf,
+    pub vdb_light: bool,
     /// The render mode's look, and its medium's bake (made when the render mode shows
     /// the clouds after an edit or a change of look).
     pub look: RenderLook,
@@ -109,6 +112,8 @@ impl World {
             bolts,
             parts: Vec::new(),
             save_path,
+            vdb_path: PathBuf::from("storm.vdb"),
+            vdb_light: false,
             look: RenderLook::default(),
             baked: None,
             bake_stale: Stale::All,
