@@ -84,6 +84,16 @@ vec3 sun_and_sky(float depth, float phases[MAX_OCTAVES], uint octaves) {
 vec3 ground_light(vec3 q) {
     vec2 uv = (q.xz - u.ground_box.xy) / (u.ground_box.zw - u.ground_box.xy);
     vec3 bolts = texture(ground_map, uv).rgb;
+    // Past the map, its edge fades as a light above the map's centre does far from it
+    // (as the cube of the distance): the clamped edge was drawn out to the horizon
+    // as wedges.
+    vec2 inside = clamp(uv, 0.0, 1.0);
+    if (uv != inside) {
+        vec2 centre = 0.5 * (u.ground_box.xy + u.ground_box.zw);
+        vec2 edge = mix(u.ground_box.xy, u.ground_box.zw, inside);
+        float fade = length(edge - centre) / max(length(q.xz - centre), 1e-6);
+        bolts *= fade * fade * fade;
+    }
     float sun = 1.0;
     vec2 span = ray_box(q, u.sun_direction.xyz);
     if (span.x < span.y) {

@@ -9,7 +9,7 @@
 
 use crate::logic::camera::{CameraView, SphericalCamera};
 use crate::logic::input::InputEvent;
-use crate::logic::scene::Scene;
+use crate::logic::scene::{Scene, ViewOptions};
 use crate::render::{Frame, GpuSetup};
 
 /// Where the camera controls start: the spherical camera and the movable light's own
@@ -18,6 +18,8 @@ use crate::render::{Frame, GpuSetup};
 pub struct Stage {
     pub camera: SphericalCamera,
     pub light: SphericalCamera,
+    /// What is drawn besides the scene at the start (O, L, K and F1 to F3 change it).
+    pub view: ViewOptions,
 }
 
 impl Stage {
@@ -26,6 +28,7 @@ impl Stage {
         Self {
             camera: scene.camera,
             light: scene.lights.movable,
+            view: ViewOptions::default(),
         }
     }
 }

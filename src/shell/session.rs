@@ -29,9 +29,11 @@ pub struct Session<P> {
 impl<P: Program> Session<P> {
     pub fn new(program: P, start: f64, script: Script, waits: bool) -> Self {
         let stage = program.stage();
+        let mut controls = Controls::new(CameraRig::new(stage.camera));
+        controls.view = stage.view;
         Self {
             program,
-            controls: Controls::new(CameraRig::new(stage.camera)),
+            controls,
             light: stage.light,
             script,
             start,

@@ -42,14 +42,8 @@ pub(super) fn render_cumulus(
     });
     let file = dir.join(format!("{name}.json"));
     std::fs::write(&file, storm.to_string()).unwrap();
-    let script = dir.join("axes.txt");
-    std::fs::write(&script, "0 key L\n").unwrap();
-    let mut args = vec![
-        "--storm",
-        file.to_str().unwrap(),
-        "--script",
-        script.to_str().unwrap(),
-    ];
+    // The render mode starts with the axes off.
+    let mut args = vec!["--storm", file.to_str().unwrap()];
     args.extend_from_slice(extra);
     render(dir, name, &args)
 }

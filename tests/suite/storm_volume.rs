@@ -215,12 +215,20 @@ fn a_medium_of_no_density_leaves_the_ground_as_it_is() {
     let image = render_cumulus(&dir, "no-density", &camera, &["--density-scale", "0"]);
     // The view is all ground, the cloud near its top: every pixel the same
     // unshadowed ground (a density scale of 0 once made the cloud a black hole: 0 / 0
-    // in the march).
+    // in the march), within the composite's dithering of one 8-bit step.
     let ground = *image.get_pixel(0, image.height() - 1);
-    let others = image.pixels().filter(|p| **p != ground).count();
+    let others = image
+        .pixels()
+        .filter(|p| (0..3).any(|c| p[c].abs_diff(ground[c]) > 1))
+        .count();
     assert_eq!(
         others, 0,
-        "{others} pixels differ from the ground {ground:?}"
+        "{others} pixels differ from the ground {ground:?} by more than a step"
+    );
+    let dithered = image.pixels().filter(|p| **p != ground).count();
+    assert!(
+        dithered > 100,
+        "the ground is dithered: {dithered} pixels of it differ"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -243,8 +243,12 @@ impl Program for Storm {
         Some((*frames, f64::from(frames - 1) / f64::from(flash::DURATION)))
     }
 
+    /// The axes are off when storm starts in the render mode (L shows them): they
+    /// would be drawn through the clouds.
     fn stage(&self) -> Stage {
-        Stage::of(&self.world.scene)
+        let mut stage = Stage::of(&self.world.scene);
+        stage.view.axes = self.world.shows != Mode::Render;
+        stage
     }
 
     fn build(&self, setup: &GpuSetup<'_>) -> anyhow::Result<StormGpu> {
