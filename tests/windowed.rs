@@ -773,19 +773,22 @@ fn the_spline_mode_edits_in_depth_in_a_window() {
     app.quit(&x);
 }
 
-/// The share of the 4 x 4 blocks of `image` within `area` (x0, y0, x1, y1) whose
-/// pixels are all alike: the render mode's preview while the view moves.
-fn uniform_blocks(image: &RgbaImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> f64 {
-    let (mut uniform, mut all) = (0, 0);
-    for by in (y0 / 4..y1 / 4).map(|b| b * 4) {
-        for bx in (x0 / 4..x1 / 4).map(|b| b * 4) {
-            let first = image.get_pixel(bx, by);
-            let same = (0..16).all(|k| image.get_pixel(bx + k % 4, by + k / 4) == first);
-            uniform += usize::from(same);
-            all += 1;
+/// How blocky `image` is within `area` (x0, y0, x1, y1): the mean step between
+/// horizontal neighbours across the edges of the 4 x 4 blocks over the mean step
+/// within them. The render mode's preview while the view moves writes a block whole
+/// (then dithered by a step at most): about 2.6 measured; a refined image about 0.8.
+fn blockiness(image: &RgbaImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> f64 {
+    let (mut across, mut within) = ((0.0, 0usize), (0.0, 0usize));
+    for y in y0..y1 {
+        for x in x0..x1 - 1 {
+            let (a, b) = (image.get_pixel(x, y), image.get_pixel(x + 1, y));
+            let step: f64 = (0..3).map(|c| f64::from(a[c].abs_diff(b[c]))).sum::<f64>() / 3.0;
+            let sum = if x % 4 == 3 { &mut across } else { &mut within };
+            sum.0 += step;
+            sum.1 += 1;
         }
     }
-    uniform as f64 / all as f64
+    (across.0 / across.1 as f64) / (within.0 / within.1 as f64 + 0.1)
 }
 
 #[test]
@@ -819,13 +822,10 @@ fn the_render_mode_previews_while_moving_refines_when_still_and_resizes() {
     x.xdotool(&["keyup", "Left"]).unwrap();
     std::thread::sleep(Duration::from_millis(1500));
     let refined = app.screenshot(&x);
-    let (preview, whole) = (
-        uniform_blocks(&moving, cloud),
-        uniform_blocks(&refined, cloud),
-    );
+    let (preview, whole) = (blockiness(&moving, cloud), blockiness(&refined, cloud));
     assert!(
-        preview > whole + 0.2,
-        "4 x 4 blocks alike while moving ({preview:.2}), not once still ({whole:.2})"
+        preview > 1.5 && preview > 1.5 * whole,
+        "4 x 4 blocks while moving ({preview:.2}), not once still ({whole:.2})"
     );
     assert!(mean_difference(&still, &refined) > 1.0, "the view turned");
     for (width, height) in [(500, 300), (1, 1), (800, 450)] {
