@@ -12,9 +12,8 @@ storm="$root/target/release/storm"
 work="$root/target/storm-docs"
 images="$root/docs/images"
 mkdir -p "$work"
-# L hides the axes.
-printf '0 key L\n' >"$work/no-axes.txt"
-render=(--headless --mode render --size 480x270 --script "$work/no-axes.txt")
+# The render mode starts with the axes off.
+render=(--headless --mode render --size 480x270)
 
 "$storm" "${render[@]}" --out "$work/day"
 cp "$work/day/storm-0000.png" "$images/volume-day.png"
