@@ -68,8 +68,14 @@ pub struct VolumePass {
     refiner: Refiner<(VolumeUniforms, u64)>,
 }
 
-fn texels<T: bytemuck::Pod>(values: &[T]) -> &[u8] {
-    bytemuck::cast_slice(values)
+/// `values` as half floats' bytes (bounded to the largest finite half). Every texture
+/// the march filters is 16-bit float: Vulkan requires linear filtering of
+/// `R16G16_SFLOAT` and `R16G16B16A16_SFLOAT`, not of their 32-bit forms.
+fn halves(values: &[f32]) -> Vec<u8> {
+    values
+        .iter()
+        .flat_map(|&v| half::f16::from_f32(v.clamp(-65504.0, 65504.0)).to_le_bytes())
+        .collect()
 }
 
 fn upload_3d(
@@ -93,7 +99,7 @@ fn upload_3d(
 
 fn upload_2d(device: &Arc<Device>, name: &str, side: u32, bytes: &[u8]) -> gpu::Result<Image> {
     let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;
-    let desc = ImageDesc::new_2d(side, side, vk::Format::R32G32B32A32_SFLOAT, usage);
+    let desc = ImageDesc::new_2d(side, side, vk::Format::R16G16B16A16_SFLOAT, usage);
     let image = Image::new(device, name, desc)?;
     image.upload(bytes, ImageUse::ShaderRead)?;
     Ok(image)
@@ -101,16 +107,16 @@ fn upload_2d(device: &Arc<Device>, name: &str, side: u32, bytes: &[u8]) -> gpu::
 
 /// No bolt light and an unshadowed ground: one texel each.
 fn unlit(device: &Arc<Device>) -> gpu::Result<Lighting> {
-    let format = vk::Format::R32G32B32A32_SFLOAT;
+    let format = vk::Format::R16G16B16A16_SFLOAT;
     Ok(Lighting {
         bolt: upload_3d(
             device,
             "no bolt light",
             [1, 1, 1],
             format,
-            texels(&[0.0f32; 4]),
+            &halves(&[0.0; 4]),
         )?,
-        ground: upload_2d(device, "no ground map", 1, texels(&[0.0f32; 4]))?,
+        ground: upload_2d(device, "no ground map", 1, &halves(&[0.0; 4]))?,
         ground_box: [-1.0, -1.0, 1.0, 1.0],
         bolts_on: false,
     })
@@ -149,7 +155,7 @@ impl VolumePass {
             compute,
             composite,
             image: None,
-            no_glow: upload_2d(device, "no glow", 1, texels(&[0.0f32; 4]))?,
+            no_glow: upload_2d(device, "no glow", 1, &halves(&[0.0; 4]))?,
             medium: None,
             lighting: unlit(device)?,
             linear: Sampler::new(device, SamplerDesc::LINEAR_CLAMP)?,
@@ -165,18 +171,18 @@ impl VolumePass {
             self.medium = None;
             return Ok(());
         };
-        let pairs: Vec<[f32; 2]> = baked
+        let pairs: Vec<f32> = baked
             .density
             .iter()
             .zip(&baked.sun_depth)
-            .map(|(&d, &s)| [d, s])
+            .flat_map(|(&d, &s)| [d, s])
             .collect();
         let image = upload_3d(
             &self.device,
             "cloud medium",
             baked.grid.dims,
-            vk::Format::R32G32_SFLOAT,
-            texels(&pairs),
+            vk::Format::R16G16_SFLOAT,
+            &halves(&pairs),
         )?;
         let (dims, cells) = baked.occupancy();
         let bricks = upload_3d(
@@ -211,14 +217,14 @@ impl VolumePass {
                 &self.device,
                 "bolt light",
                 bolt.grid.dims,
-                vk::Format::R32G32B32A32_SFLOAT,
-                texels(&bolt.light),
+                vk::Format::R16G16B16A16_SFLOAT,
+                &halves(bolt.light.as_flattened()),
             )?,
             ground: upload_2d(
                 &self.device,
                 "ground map",
                 ground.size,
-                texels(&ground.texels),
+                &halves(ground.texels.as_flattened()),
             )?,
             ground_box: [ground.lo.x, ground.lo.y, ground.hi.x, ground.hi.y],
             bolts_on: bolt.light.iter().any(|l| l[..3].iter().any(|&c| c > 0.0)),

@@ -230,6 +230,7 @@ pub(crate) fn texel_bytes(format: vk::Format) -> Result<u64> {
         | vk::Format::R8G8B8A8_SRGB
         | vk::Format::B8G8R8A8_UNORM
         | vk::Format::B8G8R8A8_SRGB
+        | vk::Format::R16G16_SFLOAT
         | vk::Format::R32_SFLOAT
         | vk::Format::R32_UINT => 4,
         vk::Format::R16G16B16A16_SFLOAT | vk::Format::R32G32_SFLOAT => 8,
