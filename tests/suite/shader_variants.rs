@@ -18,6 +18,9 @@ fn cache_entries(dir: &Path, frames: u32) -> usize {
     let out = support::bin::command("storm")
         .env("MESA_SHADER_CACHE_DIR", &cache)
         .env_remove("MESA_SHADER_CACHE_DISABLE")
+        // A file an entry, as Mesa 22 keeps it (later Mesas default to a database of
+        // a few files, whose count would not show a compile).
+        .env("MESA_DISK_CACHE_MULTI_FILE", "1")
         .args([
             "--benchmark",
             "--mode",
