@@ -138,7 +138,7 @@ impl SparkGlow {
             width: full.width.div_ceil(scale),
             height: full.height.div_ceil(scale),
         };
-        self.fit_image(extent)?;
+        let glow = self.fit_image(extent)?;
         let lists = Lists::of(bolts, &frame.camera, extent)?;
         if let Some(too_large) = self.too_large(&lists) {
             return Ok(Glowed::LeftOut(too_large));
@@ -154,9 +154,8 @@ impl SparkGlow {
             ],
             scale: [scale, 0, 0, 0],
         };
-        self.write_sets(frame, uniforms, &lists)?;
+        self.write_sets(frame, uniforms, &lists, glow)?;
         let image = self.image.as_ref().expect("fitted above");
-        let glow = image.handle();
         let depth = frame.targets.depth();
         let r = frame.recorder;
         frame.begin_pass("glow")?;
@@ -176,19 +175,17 @@ impl SparkGlow {
         r.transition(depth, ImageUse::DepthShaderRead, ImageUse::DepthAttachment);
         frame.end_pass()?;
         if to == GlowTo::Frame {
-            self.composite_span(frame, &lists.tiles, extent)?;
+            self.composite_span(frame, &lists.tiles, extent, glow)?;
         }
         Ok(Glowed::Drawn)
     }
 
-    /// Makes the glow image `extent` large, unless it is.
-    fn fit_image(&mut self, extent: vk::Extent2D) -> gpu::Result<()> {
-        if self
-            .image
-            .as_ref()
-            .is_some_and(|image| image.handle().extent() == extent)
+    /// Makes the glow image `extent` large, unless it is; the image.
+    fn fit_image(&mut self, extent: vk::Extent2D) -> gpu::Result<gpu::ImageHandle> {
+        if let Some(image) = &self.image
+            && image.handle().extent() == extent
         {
-            return Ok(());
+            return Ok(image.handle());
         }
         let desc = ImageDesc::new_2d(
             extent.width,
@@ -198,8 +195,10 @@ impl SparkGlow {
                 | vk::ImageUsageFlags::SAMPLED
                 | vk::ImageUsageFlags::TRANSFER_DST,
         );
-        self.image = Some(Image::new(&self.device, "spark glow", desc)?);
-        Ok(())
+        let image = Image::new(&self.device, "spark glow", desc)?;
+        let handle = image.handle();
+        self.image = Some(image);
+        Ok(handle)
     }
 
     /// Why `lists` do not fit the device's storage buffers, if they do not.
@@ -224,9 +223,9 @@ impl SparkGlow {
         frame: &Frame<'_>,
         uniforms: GlowUniforms,
         lists: &Lists,
+        glow: gpu::ImageHandle,
     ) -> anyhow::Result<()> {
         let slot = frame.slot;
-        let glow = self.image.as_ref().expect("fitted before").handle();
         let buffer = Resource::Buffer;
         self.pass.sets().write_all(
             slot,
@@ -280,6 +279,7 @@ impl SparkGlow {
         frame: &mut Frame<'_>,
         tiles: &TileLists,
         extent: vk::Extent2D,
+        glow: gpu::ImageHandle,
     ) -> anyhow::Result<()> {
         let Some((x, y, width, height)) = tiles.active_rect(extent.width, extent.height) else {
             return Ok(());
@@ -291,7 +291,6 @@ impl SparkGlow {
             },
             extent: vk::Extent2D { width, height },
         };
-        let glow = self.image.as_ref().expect("fitted before").handle();
         self.composite.record(
             frame,
             "composite",

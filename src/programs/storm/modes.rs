@@ -214,9 +214,14 @@ fn shared(command: Shared, world: &mut World, context: &InputContext) -> Action 
             let e = world.editor.clone();
             Action::Start(Job::spawn(
                 format!("exporting {}", path.display()),
+                // An export edits nothing: its failure is said as such, not as an
+                // edit refused, and the editor comes back as it was.
                 move |_| {
-                    export.write(&path)?;
-                    Ok((e, Some(format!("storm: exported {}", path.display()))))
+                    let said = match export.write(&path) {
+                        Ok(()) => format!("storm: exported {}", path.display()),
+                        Err(error) => format!("storm: the export failed: {error:#}"),
+                    };
+                    Ok((e, Some(said)))
                 },
             ))
         }
