@@ -238,9 +238,9 @@ interface! {
                 octaves: vec4,
                 /// xyz towards the sun (unit); w the octaves.
                 sun_direction: vec4,
-                /// rgb the sun; w what the bolts' light is multiplied by (0: none).
+                /// rgb the sun; w 1 when the bolts light the medium (0: none).
                 sun: vec4,
-                /// rgb the sky; w the exposure the light is tone mapped by.
+                /// rgb the sky.
                 sky: vec4,
                 /// x the ground's height, y 1 when there is a ground, z the share of
                 /// the sky's light on it.
@@ -276,8 +276,12 @@ interface! {
             /// The bolts' glow (`spark_glow`): rgb its light, a the distance along the
             /// ray of what it shows.
             GLOW = 5: sampled;
-            /// rgb the light scattered to the eye (premultiplied) plus the glow dimmed
-            /// by the clouds in front of it, a = 1 - transmittance.
+            /// The light scattered to the eye, linear and premultiplied by alpha, as
+            /// eight half floats (`packHalf2x16` pairs): the sun's, the sky's and
+            /// the ground's rgb and a = 1 - transmittance; the bolts' rgb at unit
+            /// power (the ground's included) and the transmittance from the eye to
+            /// the glow's depth, or -1 where the glow's texel holds no glow. The
+            /// composite scales the bolts' by the flash.
             IMAGE = 6: storage_image;
             /// Each brick of `BRICK`^3 voxels: r above 0 where a sample in it may see
             /// density.
@@ -337,10 +341,20 @@ interface! {
     /// The full-screen pass that lays the clouds over the frame (volume_composite.frag).
     mod volume_composite {
         consts {}
-        structs {}
+        structs {
+            /// The composite's push constants: what changes without a new march.
+            CompositePush {
+                /// x the exposure the light is tone mapped by; y what the bolts'
+                /// light in the clouds is multiplied by, z their glow (a flash's
+                /// moment).
+                scale: vec4,
+            }
+        }
         bindings {
-            /// The march's image.
-            IMAGE = 0: sampled;
+            /// The march's light (volume's `IMAGE`).
+            LIGHT = 0: sampled;
+            /// The bolts' glow at unit brightness: rgb its light.
+            GLOW = 1: sampled;
         }
     }
     /// The gpu crate's checks (tests/gpu_features.rs): check_fill.comp.

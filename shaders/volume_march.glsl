@@ -6,10 +6,13 @@
 // it with Wrenninge's octaves, the sky, and the bolts' light baked through the cloud's
 // own transmittance; each step integrated as Hillaire does. A ray that meets the
 // ground brings back its light (the sun through the clouds' shadow, the sky, the
-// bolts) and nothing of the frame behind. Writes the light over a = 1 -
-// transmittance, and a, for a premultiplied composite, plus the bolts' glow (the glow
-// pass's image, drawn before the march) times the transmittance from the eye to the
-// glow's depth (its alpha): the glow lies behind the clouds in front of it.
+// bolts) and nothing of the frame behind.
+//
+// Writes linear light, premultiplied, as eight half floats a pixel (`IMAGE`): the
+// sun's, the sky's and the ground's with a = 1 - transmittance, and the bolts' at
+// unit power with the transmittance from the eye to the glow's depth (the glow
+// pass's image, drawn before the march, gives the depth). The composite scales the
+// bolts' light and glow by the flash and tone maps: a flash needs no new march.
 //
 // Empty space is stepped over: at a sample of no density, if its brick of BRICK^3
 // voxels holds none within a voxel of it (`clouds::volume::Baked::occupancy`), the
@@ -40,7 +43,7 @@ layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 #endif
 layout(set = 0, binding = GLOW_BINDING) uniform sampler2D glow_image;
 layout(set = 0, binding = BRICKS_BINDING) uniform sampler3D bricks;
-layout(set = 0, binding = IMAGE_BINDING, rgba16f) uniform writeonly image2D out_image;
+layout(set = 0, binding = IMAGE_BINDING, rgba32ui) uniform writeonly uimage2D out_image;
 
 const float PI = 3.14159265;
 const float ISOTROPIC = 1.0 / (4.0 * PI);
@@ -78,10 +81,11 @@ vec3 sun_and_sky(float depth, float phases[MAX_OCTAVES], uint octaves) {
     return light + u.sky.rgb * (ISOTROPIC * exp(-extinction * 0.25 * depth));
 }
 
-// The ground's light at `q` (`clouds::volume::ground_radiance`): the bolts' from the
-// ground map, the sun's through the clouds from the baked depth to the sun where the
-// sun's ray from `q` enters the box (nothing is in the way below it).
-vec3 ground_light(vec3 q) {
+// The ground's light at `q` (`clouds::volume::ground_radiance`): the sun's through
+// the clouds from the baked depth to the sun where the sun's ray from `q` enters the
+// box (nothing is in the way below it) and the sky's, and in `bolt_light` the bolts'
+// at unit power, from the ground map.
+vec3 ground_light(vec3 q, out vec3 bolt_light) {
     vec2 uv = (q.xz - u.ground_box.xy) / (u.ground_box.zw - u.ground_box.xy);
     vec3 bolts = texture(ground_map, uv).rgb;
     // Past the map, its edge fades as a light above the map's centre does far from it
@@ -102,12 +106,14 @@ vec3 ground_light(vec3 q) {
         sun = exp(-u.medium.y * depth);
     }
     float cos_sun = max(u.sun_direction.y, 0.0);
-    return u.ground_albedo.rgb * ((u.sun.rgb * (sun * cos_sun) + bolts * u.sun.w) / PI + u.sky.rgb * u.ground.z);
+    bolt_light = u.ground_albedo.rgb * bolts * (u.sun.w / PI);
+    return u.ground_albedo.rgb * (u.sun.rgb * (sun * cos_sun) / PI + u.sky.rgb * u.ground.z);
 }
 
-// What a ray brings back: the light (premultiplied, tone mapped) with the glow
-// through the clouds in front of it, and alpha.
-vec4 march(uvec2 pixel) {
+// What a ray brings back, packed (`IMAGE`): the sun's, sky's and ground's light
+// (premultiplied) and alpha, and the bolts' light at unit power and the
+// transmittance to the glow's depth (-1: no glow at the pixel).
+uvec4 march(uvec2 pixel) {
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(u.size.xy) * 2.0 - 1.0;
     vec3 o = u.eye.xyz;
     vec3 d = normalize(world(ndc, 1.0) - o);
@@ -121,16 +127,16 @@ vec4 march(uvec2 pixel) {
     if (u.ground.y > 0.0 && o.y > u.ground.x && d.y < 0.0) {
         ground = (u.ground.x - o.y) / d.y;
     }
-    // The glow may be kept at a lower resolution than the frame: its colour is
-    // filtered, its depth (alpha) taken from the one texel holding the pixel, since
-    // depths blended across the bolt's edge are no surface's.
+    // The glow may be kept at a lower resolution than the frame: its depth (alpha)
+    // is taken from the one texel holding the pixel, since depths blended across the
+    // bolt's edge are no surface's.
     vec2 glow_uv = (vec2(pixel) + 0.5) / vec2(u.size.xy);
-    vec3 glow = texture(glow_image, glow_uv).rgb;
     ivec2 glow_texel = ivec2(glow_uv * vec2(textureSize(glow_image, 0)));
     float glow_depth = texelFetch(glow_image, glow_texel, 0).a;
     vec2 span = ray_box(o, d);
     span.y = min(span.y, min(limit, ground));
     vec3 light = vec3(0.0);
+    vec3 bolt_light = vec3(0.0);
     float transmittance = 1.0;
     float front = -1.0;
     if (span.x < span.y) {
@@ -180,15 +186,15 @@ vec4 march(uvec2 pixel) {
                 continue;
             }
             float sigma = u.medium.y * m.r;
-            vec3 scattered = sun_and_sky(m.g, phases, octaves);
-            if (bolts) {
-                scattered += texture(bolt_volume, uvw).rgb * u.sun.w;
-            }
-            vec3 source = scattered * (u.medium.x * m.r);
             float step_t = exp(-sigma * dt);
-            // A medium of no extinction (a density scale, scattering and absorption
-            // of 0): the limit of (1 - exp(-sigma dt)) / sigma, dt.
-            light += transmittance * (sigma > 1e-6 ? (source - source * step_t) / sigma : source * dt);
+            // What a unit of source light gives over the step: (1 - exp(-sigma dt)) /
+            // sigma, or its limit dt in a medium of no extinction (a density scale,
+            // scattering and absorption of 0).
+            float gain = transmittance * u.medium.x * m.r * (sigma > 1e-6 ? (1.0 - step_t) / sigma : dt);
+            light += gain * sun_and_sky(m.g, phases, octaves);
+            if (bolts) {
+                bolt_light += gain * texture(bolt_volume, uvw).rgb;
+            }
             transmittance *= step_t;
             if (transmittance < 1e-4) {
                 break;
@@ -199,16 +205,22 @@ vec4 march(uvec2 pixel) {
         front = transmittance;
     }
     if (ground < limit) {
-        light += transmittance * ground_light(o + d * ground);
+        vec3 ground_bolts;
+        light += transmittance * ground_light(o + d * ground, ground_bolts);
+        bolt_light += transmittance * ground_bolts;
         transmittance = 0.0;
         if (glow_depth > ground) {
             front = 0.0;
         }
     }
-    float alpha = 1.0 - transmittance;
-    // Tone mapped by exposure (the frame's own colours are in [0, 1] already).
-    vec3 colour = alpha > 1e-5 ? 1.0 - exp(-light / alpha * u.sky.w) : vec3(0.0);
-    return vec4(colour * alpha + front * glow, alpha);
+    if (glow_depth <= 0.0) {
+        front = -1.0;
+    }
+    return uvec4(
+        packHalf2x16(light.rg),
+        packHalf2x16(vec2(light.b, 1.0 - transmittance)),
+        packHalf2x16(bolt_light.rg),
+        packHalf2x16(vec2(bolt_light.b, front)));
 }
 
 void main() {
@@ -217,7 +229,7 @@ void main() {
     if (block.x >= u.size.x || block.y >= u.size.y) {
         return;
     }
-    vec4 result = march(pixel);
+    uvec4 result = march(pixel);
     if (u.pattern.w == 0u) {
         if (pixel == block + u.pattern.yz) {
             imageStore(out_image, ivec2(pixel), result);

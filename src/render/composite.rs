@@ -19,17 +19,18 @@ pub struct Composite {
 
 impl Composite {
     /// The pass of `fragment` (SPIR-V), whose one set is `bindings` (sampled
-    /// images), blended by `blend`.
+    /// images) and whose push constants are `push_size` bytes, blended by `blend`.
     pub fn new(
         setup: &GpuSetup<'_>,
         bindings: &'static [Binding],
         fragment: &[u8],
+        push_size: u32,
         blend: Blend,
     ) -> gpu::Result<Self> {
         let device = setup.device;
         let stage = vk::ShaderStageFlags::FRAGMENT;
         let sets = BindingSets::new(device, bindings, stage, FRAMES_IN_FLIGHT)?;
-        let layout = PipelineLayout::new(device, &[sets.layout()], 0, stage)?;
+        let layout = PipelineLayout::new(device, &[sets.layout()], push_size, stage)?;
         let vert = ShaderModule::new(device, shaders::FULLSCREEN_VERT)?;
         let frag = ShaderModule::new(device, fragment)?;
         let desc = GraphicsPipelineDesc::new(&vert, &frag, 0, &[])
@@ -45,20 +46,22 @@ impl Composite {
         })
     }
 
-    /// Records pass `name`: `images` (each at its binding, in `ShaderRead` use) over
-    /// the frame's output (in `ColorAttachment` use), only within `scissor` when given.
+    /// Records pass `name`: `images` (each at its binding through its sampler, in
+    /// `ShaderRead` use) over
+    /// the frame's output (in `ColorAttachment` use) with `push` as the push
+    /// constants, only within `scissor` when given.
     pub fn record(
         &self,
         frame: &mut Frame<'_>,
         name: &'static str,
-        images: &[(u32, ImageHandle)],
-        sampler: &Sampler,
+        push: &[u32],
+        images: &[(u32, ImageHandle, &Sampler)],
         scissor: Option<vk::Rect2D>,
     ) -> anyhow::Result<()> {
         let slot = frame.slot;
         let resources: Vec<(u32, Resource<'_>)> = images
             .iter()
-            .map(|&(binding, image)| {
+            .map(|&(binding, image, sampler)| {
                 (
                     binding,
                     Resource::Sampled {
@@ -84,6 +87,9 @@ impl Composite {
         }
         r.bind_graphics_pipeline(&self.pipeline);
         r.bind_graphics_set(&self.layout, 0, self.sets.set(slot)?);
+        if !push.is_empty() {
+            r.push_words(&self.layout, push)?;
+        }
         r.draw(3, 0)?;
         r.end_rendering()?;
         frame.end_pass()?;

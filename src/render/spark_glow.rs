@@ -89,6 +89,7 @@ impl SparkGlow {
             setup,
             glow_composite::BINDINGS,
             shaders::GLOW_COMPOSITE_FRAG,
+            0,
             Blend::Additive,
         )?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -294,8 +295,8 @@ impl SparkGlow {
         self.composite.record(
             frame,
             "composite",
-            &[(glow_composite::binding::GLOW, glow)],
-            &self.sampler,
+            &[],
+            &[(glow_composite::binding::GLOW, glow, &self.sampler)],
             Some(span),
         )?;
         Ok(())

@@ -1,12 +1,14 @@
 //! storm's volumetric clouds over the raster frame. The medium baked on the CPU
 //! (`clouds::volume`: density and the depth towards the sun, which also gives the
 //! clouds' shadow on the ground; the bolts' light; their light on the ground) is
-//! uploaded as textures when it is baked; each frame a
-//! compute pass marches rays through them, stopped at the raster depth, into a
-//! storage image that a full-screen pass lays over the frame, alpha-blended so that
-//! the frame shows through by the clouds' transmittance. The bolts' glow, kept by the
-//! glow pass with its depth, is laid between them by the march: dimmed by the clouds
-//! in front of it, over those behind it.
+//! uploaded as textures when it is baked; a compute pass marches rays through them,
+//! stopped at the raster depth, into two storage images of linear light (the sun's
+//! and sky's, and the bolts' at unit power) that a full-screen pass scales by the
+//! flash, tone maps and lays over the frame, alpha-blended so that the frame shows
+//! through by the clouds' transmittance. The bolts' glow, kept by the glow pass with
+//! its depth, is laid between them: the march finds the transmittance to its depth,
+//! so it is dimmed by the clouds in front of it and over those behind it. A flash
+//! changes only the composite, so a still view is marched once however it flashes.
 //!
 //! The march reads its parameters from a storage buffer, not a uniform block (see
 //! `interface::volume::UNIFORMS`: lavapipe would compile it again for each view).
@@ -27,11 +29,12 @@ use gpu::{
 use super::composite::Composite;
 use super::frame::{Frame, GpuSetup};
 use super::interface::volume::{BINDINGS, VOLUME_TILE, VolumeUniforms, binding};
-use super::interface::volume_composite;
+use super::interface::volume_composite::{self, CompositePush};
 use super::refine::{Pattern, Refinement, Refiner};
 use super::shaders;
 
-const IMAGE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// The march's light: eight half floats a pixel (`interface::volume::binding::IMAGE`).
+const IMAGE_FORMAT: vk::Format = vk::Format::R32G32B32A32_UINT;
 
 /// The baked medium's grid on the GPU, and which of its bricks hold density.
 struct Medium {
@@ -49,13 +52,31 @@ struct Lighting {
     bolts_on: bool,
 }
 
+/// The bolts' glow kept by the glow pass (`ShaderRead` use) for a frame: the one
+/// whose depths the march reads, and the one laid over the clouds, which differ
+/// while a flash's leader grows (the march's is the whole bolt's).
+#[derive(Clone, Copy)]
+pub struct KeptGlow {
+    pub depth: gpu::ImageHandle,
+    pub shown: gpu::ImageHandle,
+}
+
+/// What the composite scales the march's light by (a flash's moment): the exposure,
+/// the bolts' light in the clouds and their glow.
+#[derive(Clone, Copy, Debug)]
+pub struct Brightness {
+    pub exposure: f32,
+    pub light: f32,
+    pub glow: f32,
+}
+
 pub struct VolumePass {
     device: Arc<Device>,
     uniforms: FrameBuffer<VolumeUniforms>,
     pass: ComputePass,
     compute: ComputePipeline,
     composite: Composite,
-    /// The march's light (with the glow) and alpha, at the frame's size.
+    /// The march's light at the frame's size.
     image: Option<Image>,
     /// A black glow, for frames with none.
     no_glow: Image,
@@ -136,6 +157,7 @@ impl VolumePass {
             setup,
             volume_composite::BINDINGS,
             shaders::VOLUME_COMPOSITE_FRAG,
+            std::mem::size_of::<CompositePush>() as u32,
             Blend::Premultiplied,
         )?;
         let refinement = if setup.interactive {
@@ -234,19 +256,17 @@ impl VolumePass {
 
     /// Records the clouds over the frame, after the raster pass (the output in
     /// `ColorAttachment` use, the depth as the raster pass left it), with the bolts'
-    /// light times `bolt_light` and `glow` (the glow pass's kept image, in
-    /// `ShaderRead` use) between them: the march (the pixels the refinement asks for)
-    /// and the composite; nothing when nothing is uploaded. `shown` changes whenever
-    /// the raster frame or the glow shows something new other than by the view (an
-    /// edit, a view option, the glow drawn or not), which the march reads: the
-    /// refinement starts again.
+    /// `glow` between them, scaled by `brightness`: the march (the pixels the
+    /// refinement asks for) and the composite; nothing when nothing is uploaded.
+    /// `shown` changes whenever the raster frame or the glow's depths show something
+    /// new other than by the view (an edit, a view option, the glow drawn or not),
+    /// which the march reads: the refinement starts again.
     pub fn record(
         &mut self,
         frame: &mut Frame<'_>,
         params: &VolumeParams,
-        exposure: f32,
-        bolt_light: f32,
-        glow: Option<gpu::ImageHandle>,
+        brightness: Brightness,
+        glow: Option<KeptGlow>,
         shown: u64,
     ) -> anyhow::Result<()> {
         let Some(medium) = &self.medium else {
@@ -266,10 +286,46 @@ impl VolumePass {
         if image.last_use() == ImageUse::Undefined {
             self.refiner.reset();
         }
-        let glow = glow.unwrap_or_else(|| self.no_glow.handle());
+        let glow = glow.unwrap_or(KeptGlow {
+            depth: self.no_glow.handle(),
+            shown: self.no_glow.handle(),
+        });
+        let key = self.uniforms_for(frame, medium, params);
+        if let Some(pattern) = self.refiner.next((key, shown)) {
+            self.march(frame, key, pattern, glow.depth)?;
+        }
+        let image = self.image.as_ref().expect("made above");
+        let push = CompositePush {
+            scale: [brightness.exposure, brightness.light, brightness.glow, 0.0],
+        };
+        self.composite.record(
+            frame,
+            "volume composite",
+            bytemuck::cast_slice(&[push]),
+            &[
+                (
+                    volume_composite::binding::LIGHT,
+                    image.handle(),
+                    &self.nearest,
+                ),
+                (volume_composite::binding::GLOW, glow.shown, &self.linear),
+            ],
+            None,
+        )?;
+        Ok(())
+    }
+
+    /// The march's uniforms for the frame's view of `medium` (its pattern left 0).
+    fn uniforms_for(
+        &self,
+        frame: &Frame<'_>,
+        medium: &Medium,
+        params: &VolumeParams,
+    ) -> VolumeUniforms {
+        let extent = frame.extent();
         let v4 = |v: glam::Vec3, w: f32| v.extend(w).to_array();
         let l = &self.lighting;
-        let key = VolumeUniforms {
+        VolumeUniforms {
             inverse_view_proj: frame.camera.view_proj().inverse().to_cols_array_2d(),
             eye: v4(frame.camera.eye, 1.0),
             lo: v4(medium.lo, 0.0),
@@ -287,8 +343,8 @@ impl VolumePass {
                 params.octave_phase,
             ],
             sun_direction: v4(params.sun_direction, params.octaves as f32),
-            sun: v4(params.sun, if l.bolts_on { bolt_light } else { 0.0 }),
-            sky: v4(params.sky, exposure),
+            sun: v4(params.sun, if l.bolts_on { 1.0 } else { 0.0 }),
+            sky: v4(params.sky, 0.0),
             ground: [
                 params.ground.unwrap_or(0.0),
                 if params.ground.is_some() { 1.0 } else { 0.0 },
@@ -304,19 +360,7 @@ impl VolumePass {
                 (params.seed as u32).wrapping_mul(0x9E37_79B9),
             ],
             pattern: [0; 4],
-        };
-        if let Some(pattern) = self.refiner.next((key, shown)) {
-            self.march(frame, key, pattern, glow)?;
         }
-        let image = self.image.as_ref().expect("made above");
-        self.composite.record(
-            frame,
-            "volume composite",
-            &[(volume_composite::binding::IMAGE, image.handle())],
-            &self.nearest,
-            None,
-        )?;
-        Ok(())
     }
 
     /// The march of `pattern`'s pixels into the image, as the pattern's pass.

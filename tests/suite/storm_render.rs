@@ -108,7 +108,12 @@ fn the_cumulus_as_a_medium_lit_by_a_bolt_inside_it() {
             )
         })
         .collect();
-    assert!(raised.iter().all(|&(_, _, d)| d >= 0), "light only adds");
+    // Light only adds, to within one 8-bit step: lavapipe compiles the march for the
+    // textures bound (a bolt's light volume, or one black texel), and the two
+    // compilations may round the sun's light differently in the last bit.
+    let lower = raised.iter().filter(|&&(_, _, d)| d < 0).count();
+    assert!(raised.iter().all(|&(_, _, d)| d >= -1), "light only adds");
+    assert!(lower * 100 < raised.len(), "{lower} pixels darker");
     let total: i64 = raised.iter().map(|r| r.2).sum();
     assert!(total > 2000, "the bolt lights the cloud: {total}");
     std::fs::remove_dir_all(&dir).unwrap();

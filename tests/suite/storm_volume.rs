@@ -344,3 +344,43 @@ fn the_ground_and_the_clouds_shadow_on_it_agree_with_the_reference() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_flashing_still_view_is_marched_once_then_only_composited() {
+    if !support::vulkan_available() {
+        return;
+    }
+    // A benchmark refines as a window does. Its 30 warm-up frames hold the preview
+    // and the sixteen frames of refinement; the 120 measured ones (2.5 s of the
+    // flash's frames, two flashes) must march nothing, only lay the clouds again.
+    let args = [
+        "--benchmark",
+        "--mode",
+        "render",
+        "--night",
+        "--strike",
+        "ground",
+        "--animate",
+        "30",
+        "--size",
+        "160x90",
+        "--frames",
+        "150",
+    ];
+    let run = support::bin::run("storm", &args);
+    support::bin::assert_success(&run);
+    let table = String::from_utf8_lossy(&run.stdout);
+    let passes: Vec<&str> = table
+        .lines()
+        .filter_map(|l| l.strip_prefix("| GPU pass `"))
+        .filter_map(|l| l.split('`').next())
+        .collect();
+    assert!(passes.contains(&"volume composite"), "{table}");
+    assert!(passes.contains(&"glow"), "the leader's glow grows: {table}");
+    assert!(
+        !passes
+            .iter()
+            .any(|p| p.starts_with("volume") && *p != "volume composite"),
+        "a march while only the flash changed: {table}"
+    );
+}

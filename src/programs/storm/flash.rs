@@ -3,7 +3,10 @@
 //! strokes, each a flash that is at its peak at once and fades over a few tens of
 //! milliseconds, the first the brightest, 40 to 120 ms apart (return strokes are tens
 //! of milliseconds apart, a flash about half a second in all); between them the
-//! channel keeps a faint glow. In a window the flash comes again every `PERIOD`.
+//! channel keeps a faint glow. In a window the flash comes again every `PERIOD`. The
+//! render mode scales its bolts' light by the moment's brightness without marching
+//! the clouds again; the leader's glow grows there, but its light reaches the clouds
+//! only with the first stroke (`World::set_flash`).
 
 use crate::logic::random::SplitMix64;
 

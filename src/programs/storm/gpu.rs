@@ -16,6 +16,9 @@ use super::world::World;
 pub struct StormGpu {
     pub raster: RasterPass,
     glow: SparkGlow,
+    /// The render mode's glow of a flash's leader while it grows, kept beside the
+    /// whole bolts' (whose depths the march reads).
+    leader: SparkGlow,
     /// Frames drawn without the glow because its lists did not fit (said once).
     glow_left_out: u64,
     pub volume: VolumePass,
@@ -38,6 +41,7 @@ impl StormGpu {
         Ok(Self {
             raster: RasterPass::new(setup, &world.scene)?,
             glow: SparkGlow::new(setup)?,
+            leader: SparkGlow::new(setup)?,
             glow_left_out: 0,
             volume: VolumePass::new(setup)?,
             field: Arc::new(Mutex::new(FieldBake::new(setup.device)?)),
@@ -53,16 +57,33 @@ impl StormGpu {
         bolts: &[GlowBolt],
         to: GlowTo,
     ) -> anyhow::Result<bool> {
-        if let Glowed::LeftOut(why) = self.glow.record(frame, bolts, to)? {
+        let glowed = self.glow.record(frame, bolts, to)?;
+        Ok(self.drawn(glowed))
+    }
+
+    /// Records the glow of a flash's leader, kept at 1 / `scale` of the frame's
+    /// resolution: its image, if it was drawn.
+    pub fn leader_glow(
+        &mut self,
+        frame: &mut Frame<'_>,
+        bolts: &[GlowBolt],
+        scale: u32,
+    ) -> anyhow::Result<Option<gpu::ImageHandle>> {
+        let glowed = self.leader.record(frame, bolts, GlowTo::Kept(scale))?;
+        Ok(self.drawn(glowed).then(|| self.leader.kept()).flatten())
+    }
+
+    fn drawn(&mut self, glowed: Glowed) -> bool {
+        if let Glowed::LeftOut(why) = glowed {
             self.glow_left_out += 1;
             if self.glow_left_out == 1 {
                 note(format_args!(
                     "storm: the glow is left out of this frame, and of later ones like it: {why}"
                 ));
             }
-            return Ok(false);
+            return false;
         }
-        Ok(true)
+        true
     }
 
     /// The glow kept by the last frame, for the march to lay by depth.

@@ -10,6 +10,7 @@ use std::hash::{DefaultHasher, Hash, Hasher};
 use crate::logic::input::InputEvent;
 use crate::render::Frame;
 use crate::render::spark_glow::GlowTo;
+use crate::render::volume_pass::{Brightness, KeptGlow};
 use crate::shell::InputContext;
 use crate::shell::stdout::note;
 
@@ -119,6 +120,22 @@ impl RenderMode {
         }
         Ok(drawn)
     }
+
+    /// The glow of a flash's leader while it grows, at the kept glow's scale: drawn
+    /// every frame (it grows every frame), laid in place of the whole bolts' glow.
+    fn record_leader(
+        &self,
+        world: &World,
+        gpu: &mut StormGpu,
+        frame: &mut Frame<'_>,
+    ) -> anyhow::Result<Option<gpu::ImageHandle>> {
+        let bolts = world.leader_bolts();
+        if bolts.is_empty() {
+            return Ok(None);
+        }
+        let scale = self.glow_shown.map_or(1, |(_, scale)| scale);
+        gpu.leader_glow(frame, bolts, scale)
+    }
 }
 
 impl StormMode for RenderMode {
@@ -155,17 +172,28 @@ impl StormMode for RenderMode {
         if uploads.lighting {
             gpu.volume.upload_lighting(world.lighting())?;
         }
-        let glow = glowed.then(|| gpu.kept_glow()).flatten();
+        let glow = match glowed.then(|| gpu.kept_glow()).flatten() {
+            Some(depth) => Some(KeptGlow {
+                depth,
+                shown: self.record_leader(world, gpu, frame)?.unwrap_or(depth),
+            }),
+            None => None,
+        };
         // What the march reads beyond the view: the raster frame and the glow.
         let mut shown = DefaultHasher::new();
         (world.generation, frame.view, glow.is_some()).hash(&mut shown);
-        gpu.volume.record(
-            frame,
-            &world.look.volume,
-            world.look.exposure,
-            world.bolt_brightness(),
-            glow,
-            shown.finish(),
-        )
+        // A leader lights the clouds not at all (see `World::set_flash`).
+        let flash = world.flash();
+        let brightness = Brightness {
+            exposure: world.look.exposure,
+            light: if flash.grown < 1.0 {
+                0.0
+            } else {
+                flash.brightness
+            },
+            glow: flash.brightness,
+        };
+        gpu.volume
+            .record(frame, &world.look.volume, brightness, glow, shown.finish())
     }
 }

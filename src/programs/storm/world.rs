@@ -76,6 +76,8 @@ pub struct World {
     /// raster frame under them were made again (a glow already drawn of the same
     /// count and view needs no drawing again).
     glow: Vec<GlowBolt>,
+    /// The render mode's glow of a flash's leader as it grows (`leader_bolts`).
+    leader: Vec<GlowBolt>,
     pub generation: u64,
     /// The bolts' moment in an animated flash (`--animate`): grown part and light.
     flash: Option<FlashState>,
@@ -120,6 +122,7 @@ impl World {
             lighting: None,
             lighting_stale: true,
             glow: Vec::new(),
+            leader: Vec::new(),
             generation: 0,
             flash: None,
         };
@@ -174,20 +177,47 @@ impl World {
     }
 
     /// The splines' and strikes' bolts as the glow pass takes them, each in its
-    /// colours (made again by `refresh`, after an edit, not every frame).
+    /// colours (made again by `refresh`, after an edit, not every frame): in the
+    /// render mode whole and at unit brightness (the march takes their depths, the
+    /// composite scales their light by the flash), elsewhere as the flash shows them.
     pub fn glow_bolts(&self) -> &[GlowBolt] {
         &self.glow
     }
 
+    /// The render mode's glow of the part of the bolts a flash's leader has grown, at
+    /// unit brightness, laid in place of the whole bolts' while it grows; none once
+    /// they are whole.
+    pub fn leader_bolts(&self) -> &[GlowBolt] {
+        &self.leader
+    }
+
     fn make_glow_bolts(&self) -> Vec<GlowBolt> {
+        let grown = self.flash().grown;
+        match self.shows {
+            Mode::Render => self.glow_of(1.0, 1.0),
+            _ => self.glow_of(grown, self.flash().brightness),
+        }
+    }
+
+    fn make_leader_bolts(&self) -> Vec<GlowBolt> {
+        match self.flash {
+            Some(flash) if self.shows == Mode::Render && flash.grown < 1.0 => {
+                self.glow_of(flash.grown, 1.0)
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// The glow of the bolts `grown` of the way, at `light` times their colours.
+    fn glow_of(&self, grown: f32, light: f32) -> Vec<GlowBolt> {
         // The render mode's bolt intensity is the channel's and glow's too: at 0 a
         // bolt is not there.
         let intensity = match self.shows {
             Mode::Render => self.look.bolt_power / RenderLook::default().bolt_power,
             _ => 1.0,
         };
-        let light = self.flash.map_or(1.0, |f| f.brightness) * intensity;
-        self.shown_bolts()
+        let light = light * intensity;
+        self.shown_bolts(grown)
             .iter()
             .map(|(bolt, colors)| GlowBolt {
                 segments: raytrace::segments_of([bolt], None),
@@ -197,9 +227,12 @@ impl World {
             .collect()
     }
 
-    /// The splines' and strikes' bolts in their colours, as much of them as a flash
-    /// has grown.
-    fn shown_bolts(&self) -> Vec<(lightning::Bolt, lightning::spline_document::SplineColors)> {
+    /// The splines' and strikes' bolts in their colours, `grown` of the way from
+    /// their starts (1: whole).
+    fn shown_bolts(
+        &self,
+        grown: f32,
+    ) -> Vec<(lightning::Bolt, lightning::spline_document::SplineColors)> {
         let (bolts, colors): (
             Vec<lightning::Bolt>,
             Vec<lightning::spline_document::SplineColors>,
@@ -209,28 +242,43 @@ impl World {
             .colored_bolts()
             .map(|(b, c)| (b.clone(), c))
             .unzip();
-        let bolts = match self.flash {
-            Some(flash) if flash.grown < 1.0 => raytrace::Growth::new(&bolts, 1).at(flash.grown),
-            _ => bolts,
+        let bolts = if grown < 1.0 {
+            raytrace::Growth::new(&bolts, 1).at(grown)
+        } else {
+            bolts
         };
         bolts.into_iter().zip(colors).collect()
     }
 
-    /// Puts the bolts at `flash`'s moment (`None`: whole and steady).
+    /// Puts the bolts at `flash`'s moment (`None`: whole and steady). The render mode
+    /// changes only the leader's glow: the flash scales the composite's bolt light,
+    /// which is the whole bolts'. A leader's glow grows, but it lights the clouds
+    /// and the ground not at all: its light, a tenth of a stroke's for a tenth of a
+    /// second, would need a new bake and march every frame it grows, and the whole
+    /// bolts' light would show where it has not yet reached.
     pub fn set_flash(&mut self, flash: Option<FlashState>) {
         if flash == self.flash {
             return;
         }
         let grown = |f: Option<FlashState>| f.map_or(1.0, |f| f.grown);
-        self.lighting_stale |= grown(flash) != grown(self.flash);
+        let grew = grown(flash) != grown(self.flash);
         self.flash = flash;
+        if self.shows == Mode::Render {
+            if grew {
+                self.leader = self.make_leader_bolts();
+            }
+            return;
+        }
         self.glow = self.make_glow_bolts();
         self.generation += 1;
     }
 
-    /// How bright the bolts' light is now, 0 to 1 (a flash's moment).
-    pub fn bolt_brightness(&self) -> f32 {
-        self.flash.map_or(1.0, |f| f.brightness)
+    /// The bolts' moment in a flash: whole and at full light when none is animated.
+    pub fn flash(&self) -> FlashState {
+        self.flash.unwrap_or(FlashState {
+            grown: 1.0,
+            brightness: 1.0,
+        })
     }
 
     /// Points along the bolts' main channels that light the scene, each in its
@@ -277,6 +325,7 @@ impl World {
         }
         self.scene.spark_lights = self.bolt_lights();
         self.glow = self.make_glow_bolts();
+        self.leader = self.make_leader_bolts();
         self.generation += 1;
     }
 
@@ -473,7 +522,7 @@ impl World {
     /// branches dimmer, as at most `MAX_EMITTERS` chords.
     pub fn emitters(&self) -> Vec<Emitter> {
         let power = self.look.bolt_power;
-        let shown = self.shown_bolts();
+        let shown = self.shown_bolts(1.0);
         let colored = shown
             .iter()
             .map(|(bolt, colors)| (bolt, colors.glow))
