@@ -1,11 +1,11 @@
 #version 460
 // The clouds' density at each voxel of a box of the bake's grid, from their balls:
 // each invocation sums the balls binned to its voxel's brick, cloud by cloud, takes
-// the densest cloud's density (a smoothstep past its threshold) and erodes it by the
-// detail noise (`clouds::volume::Volume::densities` is the reference).
+// the densest cloud's density (a smoothstep past its threshold): the clouds' coarse
+// shape, which the march erodes at each sample (`clouds::volume::Volume::densities`
+// is the reference).
 #extension GL_GOOGLE_include_directive : require
 #include "interface/field_bake.glsl"
-#include "detail_noise.glsl"
 
 layout(local_size_x = FIELD_TILE, local_size_y = FIELD_TILE, local_size_z = FIELD_TILE) in;
 
@@ -66,11 +66,6 @@ void main() {
     }
     if (cloud != 0xFFFFFFFFu) {
         d = max(d, density_of_field(sum, threshold, edge));
-    }
-    float erosion = given.voxel.w;
-    if (d > 0.0 && erosion > 0.0) {
-        float n = detail_noise(p * given.noise.x, given.seed.xy);
-        d = clamp(noise_remap(d, erosion * n, 1.0, 0.0, 1.0), 0.0, 1.0);
     }
     uvec3 e = given.extent.xyz;
     density[local.x + e.x * (local.y + e.y * local.z)] = d;

@@ -221,6 +221,14 @@ interface! {
             /// The side, in voxels, of the bricks the march skips when empty
             /// (`clouds::volume::BRICK`).
             BRICK: uint = 8;
+            /// The erosion's constants (`clouds::volume::erosion`): the detail's
+            /// tile and erosion as shares of the base's, how far the base noise
+            /// pushes the detail, the base's fade and the billows' height.
+            DETAIL_SHARE: float = 0.2;
+            DETAIL: float = 1.0;
+            DISTORTION: float = 0.15;
+            BASE_FADE: float = 0.12;
+            BILLOW_HEIGHT: float = 0.6;
         }
         structs {
             VolumeUniforms {
@@ -251,6 +259,9 @@ interface! {
                 ground_box: vec4,
                 /// The width, height, the steps a ray and the jitter's seed.
                 size: uvec4,
+                /// x the erosion's strength (0: none), y the base noise's tiles per
+                /// unit length, z the clouds' lowest point.
+                erosion: vec4,
                 /// Which pixels this dispatch marches: each invocation takes a block
                 /// of x by x pixels and marches the one at offset (y, z) in it; w 1
                 /// when it writes its result over the whole block (a preview, at half
@@ -286,6 +297,10 @@ interface! {
             /// Each brick of `BRICK`^3 voxels: r above 0 where a sample in it may see
             /// density.
             BRICKS = 7: sampled;
+            /// The erosion's base noise (Perlin-Worley) and detail noise (Worley),
+            /// tiles sampled with repeat (`clouds::volume::erosion::NoiseTile`).
+            BASE_NOISE = 8: sampled;
+            DETAIL_NOISE = 9: sampled;
         }
     }
     /// The clouds' density baked from their balls (field_bake.comp), the CPU
@@ -303,7 +318,7 @@ interface! {
                 /// xyz: the grid's low corner; w: the edge the density rises over,
                 /// as a share of the threshold.
                 lo: vec4,
-                /// xyz: a voxel's size; w: the erosion (0: none).
+                /// xyz: a voxel's size.
                 voxel: vec4,
                 /// xyz: the first voxel baked; w: the balls.
                 origin: uvec4,
@@ -311,10 +326,6 @@ interface! {
                 extent: uvec4,
                 /// xyz: the grid's bricks along each axis.
                 bricks: uvec4,
-                /// x: the noise's cells per unit length.
-                noise: vec4,
-                /// xy: the noise's seed, low and high words.
-                seed: uvec4,
             }
             /// A ball (`clouds::volume::BinnedBall`).
             FieldBall {

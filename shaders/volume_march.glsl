@@ -43,6 +43,8 @@ layout(set = 0, binding = DEPTH_BINDING) uniform sampler2D depth_image;
 #endif
 layout(set = 0, binding = GLOW_BINDING) uniform sampler2D glow_image;
 layout(set = 0, binding = BRICKS_BINDING) uniform sampler3D bricks;
+layout(set = 0, binding = BASE_NOISE_BINDING) uniform sampler3D base_noise;
+layout(set = 0, binding = DETAIL_NOISE_BINDING) uniform sampler3D detail_noise;
 layout(set = 0, binding = IMAGE_BINDING, rgba32ui) uniform writeonly uimage2D out_image;
 
 const float PI = 3.14159265;
@@ -66,6 +68,27 @@ vec2 ray_box(vec3 o, vec3 d) {
     float near = max(max(max(min(a.x, b.x), min(a.y, b.y)), min(a.z, b.z)), 0.0);
     float far = min(min(max(a.x, b.x), max(a.y, b.y)), max(a.z, b.z));
     return near < far ? vec2(near, far) : vec2(1.0, 0.0);
+}
+
+// `value` moved from [lo, 1] to [0, 1] (Nubis's remap), within [0, 1].
+float erode_by(float value, float lo) {
+    return clamp((value - lo) / max(1.0 - lo, 1e-6), 0.0, 1.0);
+}
+
+// The coarse density `coarse` at `p` eroded (`clouds::volume::erosion::Erosion::erode`):
+// the base noise, the detail (wisps near the base, billows above, its coordinates
+// pushed by the base noise) and the flat base.
+float eroded(float coarse, vec3 p) {
+    float strength = u.erosion.x;
+    float height = p.y - u.erosion.z;
+    float fade = clamp(height / BASE_FADE, 0.0, 1.0);
+    float n = texture(base_noise, p * u.erosion.y).r;
+    float d = erode_by(coarse * fade, strength * n);
+    vec3 q = p * (u.erosion.y / DETAIL_SHARE) + vec3((n - 0.5) * DISTORTION * 2.0);
+    float cellular = texture(detail_noise, q).r;
+    float billows = clamp(height / BILLOW_HEIGHT, 0.0, 1.0);
+    float detail = cellular + (1.0 - 2.0 * cellular) * (1.0 - billows);
+    return d <= 0.0 ? 0.0 : erode_by(d, strength * DETAIL * detail);
 }
 
 // The sun's light through each octave (the phase worked out once a ray) and the
@@ -156,19 +179,22 @@ uvec4 march(uvec2 pixel) {
         float jitter = unit_float(hash(pixel.x + u.size.x * pixel.y + u.size.w));
         vec3 inverse_span = 1.0 / (u.hi.xyz - u.lo.xyz);
         bool bolts = u.sun.w > 0.0;
+        float strength = u.erosion.x;
         for (uint k = 0u; k < steps; k++) {
             float t = span.x + (float(k) + jitter) * dt;
             if (front < 0.0 && t > glow_depth) {
                 front = transmittance;
             }
             vec3 p = o + d * t;
-            // Each sample is moved by up to half a voxel along each axis, seeded by
-            // the pixel and the step: the trilinear interpolation's creases at the
-            // voxels' planes, which showed as contour rings on curved clouds, become
-            // a fine grain.
+            // Each sample of the coarse shape is moved by up to a quarter of a voxel
+            // along each axis, seeded by the pixel and the step: the trilinear
+            // interpolation's creases at the voxels' planes, which showed as contour
+            // rings on curved clouds, become a fine grain (half a voxel, before the
+            // erosion's detail hid most of them, left a grain of its own on the
+            // denser clouds).
             uint h = hash(pixel.x * 73856093u ^ pixel.y * 19349663u ^ k * 83492791u ^ u.size.w);
             vec3 wobble = vec3(unit_float(h), unit_float(hash(h)), unit_float(hash(h + 1u))) - 0.5;
-            vec3 uvw = (p - u.lo.xyz) * inverse_span + wobble / voxels;
+            vec3 uvw = (p - u.lo.xyz) * inverse_span + wobble / (2.0 * voxels);
             vec2 m = texture(medium_volume, uvw).rg;
             if (m.r <= 0.0) {
                 ivec3 brick = ivec3(clamp(uvw, 0.0, 1.0) * voxels) / int(BRICK);
@@ -185,12 +211,16 @@ uvec4 march(uvec2 pixel) {
                 }
                 continue;
             }
-            float sigma = u.medium.y * m.r;
+            float density = strength > 0.0 ? eroded(m.r, p) : m.r;
+            if (density <= 0.0) {
+                continue;
+            }
+            float sigma = u.medium.y * density;
             float step_t = exp(-sigma * dt);
             // What a unit of source light gives over the step: (1 - exp(-sigma dt)) /
             // sigma, or its limit dt in a medium of no extinction (a density scale,
             // scattering and absorption of 0).
-            float gain = transmittance * u.medium.x * m.r * (sigma > 1e-6 ? (1.0 - step_t) / sigma : dt);
+            float gain = transmittance * u.medium.x * density * (sigma > 1e-6 ? (1.0 - step_t) / sigma : dt);
             light += gain * sun_and_sky(m.g, phases, octaves);
             if (bolts) {
                 bolt_light += gain * texture(bolt_volume, uvw).rgb;

@@ -125,18 +125,15 @@ impl FieldBake {
             )?);
         }
         let voxel = (grid.hi - grid.lo) / glam::UVec3::from(grid.dims).as_vec3();
-        let seed = params.seed;
         let uniforms = FieldParams {
             lo: grid.lo.extend(params.edge).to_array(),
-            voxel: voxel.extend(params.erosion).to_array(),
+            voxel: voxel.extend(0.0).to_array(),
             origin: [part.lo[0], part.lo[1], part.lo[2], balls.len() as u32],
             extent: {
                 let [x, y, z] = part.dims();
                 [x, y, z, 0]
             },
             bricks: [bins.bricks[0], bins.bricks[1], bins.bricks[2], 0],
-            noise: [params.noise_frequency, 0.0, 0.0, 0.0],
-            seed: [seed as u32, (seed >> 32) as u32, 0, 0],
         };
         let density = self.density.as_ref().expect("made above");
         self.pass.sets().write_all(

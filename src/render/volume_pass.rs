@@ -20,6 +20,7 @@
 
 use std::sync::Arc;
 
+use clouds::volume::erosion::{self, Erosion};
 use clouds::volume::{Baked, BoltLight, GroundMap, VolumeParams};
 use gpu::{
     Blend, ComputePass, ComputePipeline, Device, FRAMES_IN_FLIGHT, FrameBuffer, Image, ImageDesc,
@@ -28,10 +29,19 @@ use gpu::{
 
 use super::composite::Composite;
 use super::frame::{Frame, GpuSetup};
-use super::interface::volume::{BINDINGS, VOLUME_TILE, VolumeUniforms, binding};
+use super::interface::volume::{self, BINDINGS, VOLUME_TILE, VolumeUniforms, binding};
 use super::interface::volume_composite::{self, CompositePush};
 use super::refine::{Pattern, Refinement, Refiner};
 use super::shaders;
+
+// The erosion's constants are the CPU reference's.
+const _: () = assert!(
+    volume::DETAIL_SHARE == erosion::DETAIL_SHARE
+        && volume::DETAIL == erosion::DETAIL
+        && volume::DISTORTION == erosion::DISTORTION
+        && volume::BASE_FADE == erosion::BASE_FADE
+        && volume::BILLOW_HEIGHT == erosion::BILLOW_HEIGHT
+);
 
 /// The march's light: eight half floats a pixel (`interface::volume::binding::IMAGE`).
 const IMAGE_FORMAT: vk::Format = vk::Format::R32G32B32A32_UINT;
@@ -42,6 +52,28 @@ struct Medium {
     bricks: Image,
     lo: glam::Vec3,
     hi: glam::Vec3,
+}
+
+/// The erosion's noise tiles on the GPU, and the seed they are of.
+struct Noise {
+    seed: u64,
+    base: Image,
+    detail: Image,
+}
+
+impl Noise {
+    fn new(device: &Arc<Device>, seed: u64) -> gpu::Result<Self> {
+        let tiles = Erosion::new(seed);
+        let side = erosion::TILE;
+        let upload = |name, tile: &erosion::NoiseTile| {
+            upload_3d(device, name, [side; 3], vk::Format::R8_UNORM, &tile.bytes())
+        };
+        Ok(Self {
+            seed,
+            base: upload("erosion base noise", &tiles.base)?,
+            detail: upload("erosion detail noise", &tiles.detail)?,
+        })
+    }
 }
 
 /// The bolts' light and the ground's, on the GPU.
@@ -82,7 +114,9 @@ pub struct VolumePass {
     no_glow: Image,
     medium: Option<Medium>,
     lighting: Lighting,
+    noise: Option<Noise>,
     linear: Sampler,
+    repeat: Sampler,
     nearest: Sampler,
     /// What the march was for: its uniforms and what the frame and the glow show
     /// beyond the view (`record`'s `shown`).
@@ -180,7 +214,9 @@ impl VolumePass {
             no_glow: upload_2d(device, "no glow", 1, &halves(&[0.0; 4]))?,
             medium: None,
             lighting: unlit(device)?,
+            noise: None,
             linear: Sampler::new(device, SamplerDesc::LINEAR_CLAMP)?,
+            repeat: Sampler::new(device, SamplerDesc::LINEAR_REPEAT)?,
             nearest: Sampler::new(device, SamplerDesc::NEAREST_CLAMP)?,
             refiner: Refiner::new(refinement),
         })
@@ -286,6 +322,9 @@ impl VolumePass {
         if image.last_use() == ImageUse::Undefined {
             self.refiner.reset();
         }
+        if self.noise.as_ref().is_none_or(|n| n.seed != params.seed) {
+            self.noise = Some(Noise::new(&self.device, params.seed)?);
+        }
         let glow = glow.unwrap_or(KeptGlow {
             depth: self.no_glow.handle(),
             shown: self.no_glow.handle(),
@@ -353,6 +392,12 @@ impl VolumePass {
             ],
             ground_albedo: v4(params.ground_albedo, 0.0),
             ground_box: l.ground_box,
+            erosion: [
+                params.erosion,
+                1.0 / erosion::base_span(params),
+                medium.lo.y,
+                0.0,
+            ],
             size: [
                 extent.width,
                 extent.height,
@@ -371,7 +416,8 @@ impl VolumePass {
         pattern: Pattern,
         glow: gpu::ImageHandle,
     ) -> anyhow::Result<()> {
-        let (Some(medium), Some(image)) = (&self.medium, &self.image) else {
+        let (Some(medium), Some(image), Some(noise)) = (&self.medium, &self.image, &self.noise)
+        else {
             return Ok(());
         };
         let uniforms = VolumeUniforms {
@@ -412,6 +458,11 @@ impl VolumePass {
                 (binding::DEPTH, depth_read),
                 (binding::GLOW, read(glow, linear)),
                 (binding::BRICKS, read(medium.bricks.handle(), nearest)),
+                (binding::BASE_NOISE, read(noise.base.handle(), &self.repeat)),
+                (
+                    binding::DETAIL_NOISE,
+                    read(noise.detail.handle(), &self.repeat),
+                ),
                 (binding::IMAGE, Resource::StorageImage(image.handle())),
             ],
         )?;

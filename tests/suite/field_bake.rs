@@ -1,9 +1,9 @@
 //! The clouds' field baked by a compute pass (`render::FieldBake`) against the CPU
-//! reference's densities (`Volume::densities`): every field function, several clouds,
-//! the detail noise's erosion, a whole grid and a box of it, and a re-bake after an
-//! edit equal to a whole bake. The GPU sums the same balls in the same order; its
-//! noise hashes are the same bits: it measured 0 apart without erosion and 2.5e-7
-//! with it (the noise's float arithmetic), against 1e-5 allowed.
+//! reference's densities (`Volume::densities`, the coarse shape: the march erodes it
+//! at each sample): every field function, several clouds, a whole grid and a box of
+//! it, and a re-bake after an edit equal to a whole bake, whatever the erosion. The
+//! GPU sums the same balls in the same order: it measured 0 apart, against 1e-5
+//! allowed.
 
 use clouds::volume::{Grid, Volume, VolumeParams};
 use clouds::{Cloud, FieldFunction, Metaball};

@@ -1,7 +1,9 @@
 //! Seeded 3-D detail noise for eroding cloud edges: Perlin-Worley, as Schneider's
 //! Nubis builds it (gradient noise remapped by the inverse of cellular noise, so that
-//! its billows are round), summed over octaves. Pure functions of the point and the
-//! seed, periodic over `PERIOD` cells, with values in [0, 1].
+//! its billows are round), and Worley's cellular noise, each summed over octaves.
+//! Pure functions of the point and the seed, periodic over a number of cells of the
+//! lowest octave (`PERIOD` by default), with values in [0, 1]. The erosion's tiles
+//! (`volume::erosion`) are made from them.
 
 use glam::{IVec3, Vec3};
 
@@ -14,6 +16,7 @@ const OCTAVES: u32 = 3;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DetailNoise {
     seed: u64,
+    period: i32,
 }
 
 /// Salts that keep the gradients and the feature points apart.
@@ -22,9 +25,9 @@ const FEATURES: u64 = 0x4645_4154;
 
 /// A 64-bit mix of a lattice point (wrapped to the octave's period), an octave, a salt
 /// and the seed (SplitMix64's finaliser).
-fn hash(c: IVec3, octave: u32, salt: u64, seed: u64) -> u64 {
+fn hash(c: IVec3, octave: u32, salt: u64, (seed, period): (u64, i32)) -> u64 {
     let wrap = |v: i32, period: i32| v.rem_euclid(period) as u64;
-    let period = PERIOD << octave;
+    let period = period << octave;
     let mut z = seed
         ^ wrap(c.x, period).wrapping_mul(0x9E37_79B9_7F4A_7C15)
         ^ wrap(c.y, period).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
@@ -49,7 +52,19 @@ fn fade(t: Vec3) -> Vec3 {
 
 impl DetailNoise {
     pub fn new(seed: u64) -> Self {
-        Self { seed }
+        Self::tiling(seed, PERIOD)
+    }
+
+    /// The noise of `seed`, periodic over `period` cells of its lowest octave.
+    pub fn tiling(seed: u64, period: i32) -> Self {
+        Self {
+            seed,
+            period: period.max(1),
+        }
+    }
+
+    fn key(&self) -> (u64, i32) {
+        (self.seed, self.period)
     }
 
     /// Gradient noise at `p` (in cells) for `octave`, in about [-1, 1].
@@ -60,7 +75,7 @@ impl DetailNoise {
         let w = fade(f);
         let corner = |dx: i32, dy: i32, dz: i32| {
             let o = IVec3::new(dx, dy, dz);
-            let g = unit3(hash(c + o, octave, GRADIENTS, self.seed)) * 2.0 - 1.0;
+            let g = unit3(hash(c + o, octave, GRADIENTS, self.key())) * 2.0 - 1.0;
             g.dot(f - o.as_vec3())
         };
         let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
@@ -81,7 +96,7 @@ impl DetailNoise {
             for dy in -1..=1 {
                 for dx in -1..=1 {
                     let o = IVec3::new(dx, dy, dz);
-                    let jitter = unit3(hash(c + o, octave, FEATURES, self.seed));
+                    let jitter = unit3(hash(c + o, octave, FEATURES, self.key()));
                     let feature = cell + o.as_vec3() + jitter;
                     nearest = nearest.min(feature.distance_squared(p));
                 }
@@ -100,6 +115,19 @@ impl DetailNoise {
             let perlin = (self.perlin(q, octave) * 0.5 + 0.5).clamp(0.0, 1.0);
             let worley = 1.0 - self.worley(q, octave);
             sum += weight * remap(perlin, worley - 1.0, 1.0, 0.0, 1.0).clamp(0.0, 1.0);
+            total += weight;
+            weight *= 0.5;
+        }
+        sum / total
+    }
+
+    /// Worley's cellular noise inverted (1 at the feature points, round billows), its
+    /// octaves summed with halving weights, in [0, 1].
+    pub fn cellular(&self, p: Vec3) -> f32 {
+        let (mut sum, mut weight, mut total) = (0.0, 1.0, 0.0);
+        for octave in 0..OCTAVES {
+            let q = p * (1 << octave) as f32;
+            sum += weight * (1.0 - self.worley(q, octave));
             total += weight;
             weight *= 0.5;
         }

@@ -18,6 +18,11 @@ impl SamplerDesc {
         filter: vk::Filter::LINEAR,
         address_mode: vk::SamplerAddressMode::CLAMP_TO_EDGE,
     };
+    /// Bilinear, repeating: tiling textures (the clouds' erosion noise).
+    pub const LINEAR_REPEAT: Self = Self {
+        filter: vk::Filter::LINEAR,
+        address_mode: vk::SamplerAddressMode::REPEAT,
+    };
     /// Nearest texel, clamped: depth and exact lookups.
     pub const NEAREST_CLAMP: Self = Self {
         filter: vk::Filter::NEAREST,

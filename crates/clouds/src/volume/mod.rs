@@ -7,9 +7,12 @@
 //! - **Density** is 0 wherever the field is at most the threshold (outside the
 //!   surface, so none of the seed's "positive lip" outside it) and rises smoothly and
 //!   monotonically inside: a smoothstep of how far the field is past the threshold,
-//!   over `VolumeParams::edge` times the threshold. Seeded Perlin-Worley noise
-//!   (`noise`) erodes the edges: the density is remapped from [erosion x noise, 1] to
-//!   [0, 1], which leaves it 0 where it was and keeps it monotone in the field.
+//!   over `VolumeParams::edge` times the threshold: the coarse shape, which the bake
+//!   holds. Each sample of a march erodes it (`erosion`: tiling Perlin-Worley and
+//!   Worley noises in world space, finer than the bake's voxels, and a flat base):
+//!   the density is remapped from [erosion x noise, 1] to [0, 1], which leaves it 0
+//!   where it was. The light's depths (to the sun, to the bolts, the shadows) go
+//!   through the coarse shape, as the GPU's bakes do.
 //! - **Extinction** is Beer-Lambert, sigma_t = (scattering + absorption) x density x
 //!   the density scale.
 //! - **Phase**: two Henyey-Greenstein lobes, forward and back, mixed.
@@ -31,6 +34,7 @@
 mod bake;
 mod bins;
 mod emitter;
+pub mod erosion;
 
 use glam::Vec3;
 
@@ -40,8 +44,8 @@ pub use bake::{
 pub use bins::{BinnedBall, FieldBins};
 pub use emitter::{Emitter, MAX_EMITTERS, chords};
 
-use crate::noise::{DetailNoise, remap};
 use crate::{Cloud, Mesher};
+use erosion::Erosion;
 
 /// The most steps a view ray may take.
 pub const MAX_STEPS: u32 = 1024;
@@ -201,7 +205,8 @@ impl Field<'_> {
 pub struct Volume<'a> {
     fields: Vec<Field<'a>>,
     params: VolumeParams,
-    noise: DetailNoise,
+    /// Made when a density is first asked for (a bake needs only the coarse shape).
+    erosion: std::sync::OnceLock<Erosion>,
     lo: Vec3,
     hi: Vec3,
 }
@@ -268,7 +273,7 @@ impl<'a> Volume<'a> {
         Self {
             fields,
             params,
-            noise: DetailNoise::new(params.seed),
+            erosion: std::sync::OnceLock::new(),
             lo,
             hi,
         }
@@ -353,30 +358,35 @@ impl<'a> Volume<'a> {
     /// The density at the centre of each voxel of `voxels` of `grid`, x fastest: what
     /// a GPU bake of the same voxels is tested against.
     pub fn densities(&self, grid: &Grid, voxels: VoxelBox) -> Vec<f32> {
-        voxels.fill(grid, |p| self.density(p))
+        voxels.fill(grid, |p| self.coarse_density(p))
     }
 
-    /// The density at `p`: the densest cloud's there, eroded.
-    pub fn density(&self, p: Vec3) -> f32 {
-        let d = self
-            .fields
+    /// The coarse density at `p`: the densest cloud's there (what the bake holds).
+    pub fn coarse_density(&self, p: Vec3) -> f32 {
+        self.fields
             .iter()
             .map(|f| density_of_field(f.value(p), f.threshold(), self.params.edge))
-            .fold(0.0, f32::max);
-        if d <= 0.0 || self.params.erosion <= 0.0 {
-            return d;
-        }
-        let n = self.noise.sample(p * self.params.noise_frequency);
-        remap(d, self.params.erosion * n, 1.0, 0.0, 1.0).clamp(0.0, 1.0)
+            .fold(0.0, f32::max)
     }
 
-    /// The optical depth (density x length) from `from` to `to` in `steps` midpoint
-    /// steps.
+    /// The density at `p`: the coarse density eroded (`erosion`).
+    pub fn density(&self, p: Vec3) -> f32 {
+        let coarse = self.coarse_density(p);
+        self.erosion().erode(&self.params, coarse, p, self.lo.y)
+    }
+
+    /// The erosion's noise tiles (of the params' seed).
+    pub fn erosion(&self) -> &Erosion {
+        self.erosion.get_or_init(|| Erosion::new(self.params.seed))
+    }
+
+    /// The optical depth (coarse density x length) from `from` to `to` in `steps`
+    /// midpoint steps.
     fn optical_depth(&self, from: Vec3, to: Vec3, steps: u32) -> f32 {
         let steps = steps.max(1);
         let dt = from.distance(to) / steps as f32;
         (0..steps)
-            .map(|k| self.density(from.lerp(to, (k as f32 + 0.5) / steps as f32)))
+            .map(|k| self.coarse_density(from.lerp(to, (k as f32 + 0.5) / steps as f32)))
             .sum::<f32>()
             * dt
     }
@@ -582,7 +592,7 @@ mod tests {
         let (from, to) = (Vec3::new(-0.3, 0.0, 0.0), Vec3::new(0.3, 0.0, 0.0));
         assert_eq!(volume.density(from), 1.0, "the core is saturated");
         let t = volume.transmittance(from, to, 16, 1.0);
-        let expected = (-(params.scattering + params.absorption) * 0.6f32).exp();
+        let expected = (-params.extinction() * 0.6f32).exp();
         assert!((t - expected).abs() < 1e-4, "{t} against {expected}");
     }
 
@@ -617,7 +627,7 @@ mod tests {
         assert_eq!(baked.density.len(), (w * h * d) as usize);
         for (i, &density) in baked.density.iter().enumerate() {
             let p = baked.grid.centre(baked.grid.at(i));
-            assert_eq!(density, volume.density(p), "{p}");
+            assert_eq!(density, volume.coarse_density(p), "the coarse shape at {p}");
         }
         let middle = (w / 2 + w * (h / 2 + h * (d / 2))) as usize;
         let top = (w / 2 + w * (h - 1 + h * (d / 2))) as usize;
@@ -740,6 +750,7 @@ mod tests {
         let clouds = [ball(FieldFunction::ModifiedWyvill, 3.0)];
         let params = VolumeParams {
             erosion: 0.0,
+            edge: 0.8,
             sun_direction: Vec3::new(0.5, 0.8, -0.3).normalize(),
             ..VolumeParams::default()
         };
