@@ -77,18 +77,27 @@ float erode_by(float value, float lo) {
 
 // The coarse density `coarse` at `p` eroded (`clouds::volume::erosion::Erosion::erode`):
 // the base noise, the detail (wisps near the base, billows above, its coordinates
-// pushed by the base noise) and the flat base.
+// pushed by the base noise) and the flat base. A preview leaves out the detail (the
+// CPU reference has no preview).
 float eroded(float coarse, vec3 p) {
     float strength = u.erosion.x;
     float height = p.y - u.erosion.z;
-    float fade = clamp(height / BASE_FADE, 0.0, 1.0);
+    float shape = coarse * clamp(height / BASE_FADE, 0.0, 1.0);
+    // A saturated core stays 1 through both remaps: no noise to fetch.
+    if (shape >= 1.0) {
+        return 1.0;
+    }
     float n = texture(base_noise, p * u.erosion.y).r;
-    float d = erode_by(coarse * fade, strength * n);
+    float d = erode_by(shape, strength * n);
+    // A preview (moving, at half the steps) leaves out the detail.
+    if (d <= 0.0 || u.pattern.w == 1u) {
+        return d;
+    }
     vec3 q = p * (u.erosion.y / DETAIL_SHARE) + vec3((n - 0.5) * DISTORTION * 2.0);
     float cellular = texture(detail_noise, q).r;
     float billows = clamp(height / BILLOW_HEIGHT, 0.0, 1.0);
     float detail = cellular + (1.0 - 2.0 * cellular) * (1.0 - billows);
-    return d <= 0.0 ? 0.0 : erode_by(d, strength * DETAIL * detail);
+    return erode_by(d, strength * DETAIL * detail);
 }
 
 // The sun's light through each octave (the phase worked out once a ray) and the
