@@ -6,7 +6,8 @@
 // it with Wrenninge's octaves, the sky, and the bolts' light baked through the cloud's
 // own transmittance; each step integrated as Hillaire does. A ray that meets the
 // ground brings back its light (the sun through the clouds' shadow, the sky, the
-// bolts) and nothing of the frame behind.
+// bolts) and nothing of the frame behind. Each sample erodes the baked coarse shape
+// with two tiling noise textures (`eroded`), so its detail is finer than the voxels.
 //
 // Writes linear light, premultiplied, as eight half floats a pixel (`IMAGE`): the
 // sun's, the sky's and the ground's with a = 1 - transmittance, and the bolts' at

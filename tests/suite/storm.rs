@@ -251,6 +251,32 @@ fn hostile_cloud_files_and_modes_are_refused() {
             "{name}: {err}"
         );
     }
+    // A storm file given as a cloud, and a cloud file as a storm: each says what it
+    // is and which flag loads it.
+    let (storm_file, cloud_file) = (dir.join("storm.json"), dir.join("cloud.json"));
+    let cloud = r#"{"function": "wyvill", "balls": [{"center": [0, 0, 0], "radius": 1}]}"#;
+    std::fs::write(&cloud_file, cloud).unwrap();
+    std::fs::write(&storm_file, format!(r#"{{"clouds": [{cloud}]}}"#)).unwrap();
+    for (flag, file, says) in [
+        ("--cloud", &storm_file, "is a storm file"),
+        ("--storm", &cloud_file, "is a cloud file"),
+    ] {
+        let out = storm(&[
+            "--headless",
+            flag,
+            file.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flag}: {err}");
+        let other = if flag == "--cloud" {
+            "--storm"
+        } else {
+            "--cloud"
+        };
+        assert!(err.contains(says) && err.contains(other), "{flag}: {err}");
+    }
     let out = storm(&[
         "--headless",
         "--mode",

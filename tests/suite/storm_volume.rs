@@ -251,6 +251,19 @@ fn the_render_modes_bad_input_is_refused_and_writes_nothing() {
             "expected a number from 0 to 100",
         ),
         (&["--volume-voxels", "1000"], "lower --volume-voxels"),
+        // Negative numbers are values, refused by their range.
+        (
+            &["--density-scale", "-1"],
+            "expected a number from 0 to 100",
+        ),
+        (&["--absorption", "-1"], "expected a number from 0 to 50"),
+        (&["--scattering", "-0.5"], "expected a number from 0 to 50"),
+        (&["--phase-g", "-0.5"], "expected a number from 0 to 0.95"),
+        (
+            &["--bolt-intensity", "-3"],
+            "expected a number from 0 to 1000",
+        ),
+        (&["--exposure", "-2"], "expected a number from 0.01 to 100"),
         (&["--sun", "400,10"], "expected AZ,EL"),
         (&["--animate", "1"], "2..=10000"),
         (&["--bolt", huge], "a storm holds at most 200000"),

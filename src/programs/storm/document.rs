@@ -197,16 +197,41 @@ pub fn bolt_document(spline: &SplineDocument, bolt: &Bolt) -> BoltDocument {
     BoltDocument::new(bolt, Some(("spline", params)), Some(spline.seed))
 }
 
+/// Which kind of file `text` looks like, by its top level's keys: a storm file holds
+/// "clouds", a cloud file "balls".
+fn kind_of(text: &str) -> Option<&'static str> {
+    let value: serde_json::Value =
+        serde_json::from_str(text.trim_start_matches('\u{feff}')).ok()?;
+    let object = value.as_object()?;
+    if object.contains_key("clouds") {
+        Some("storm")
+    } else if object.contains_key("balls") {
+        Some("cloud")
+    } else {
+        None
+    }
+}
+
 /// The storm file at `path`, read bounded and interruptible (`shell::input_file`).
 pub fn load_storm(path: &Path) -> anyhow::Result<StormDocument> {
     let text = crate::shell::input_file::read_text(path)?;
-    StormDocument::parse(&text, &path.display().to_string())
+    let file = path.display().to_string();
+    if kind_of(&text) == Some("cloud") {
+        anyhow::bail!("{file} is a cloud file (it has \"balls\"): load it with --cloud");
+    }
+    StormDocument::parse(&text, &file)
 }
 
 /// The cloud in the file at `path`.
 pub fn load_cloud(path: &Path) -> anyhow::Result<Cloud> {
     let text = crate::shell::input_file::read_text(path)?;
-    Ok(Cloud::from_json(&text, &path.display().to_string())?)
+    let file = path.display().to_string();
+    if kind_of(&text) == Some("storm") {
+        anyhow::bail!(
+            "{file} is a storm file (it has \"clouds\", as --save writes): load it with --storm"
+        );
+    }
+    Ok(Cloud::from_json(&text, &file)?)
 }
 
 /// The spline in the file at `path`.

@@ -54,7 +54,9 @@ impl Default for RenderLook {
     }
 }
 
-/// The render mode's look on the command line.
+/// The render mode's look on the command line. Its numbers take a leading minus as
+/// part of the value, so that a negative one is refused by its range, not read as a
+/// flag.
 #[derive(clap::Args, Clone, Debug, PartialEq)]
 pub struct RenderFlags {
     /// Render mode at night: no sun, a dark sky; the strikes light the clouds
@@ -64,25 +66,25 @@ pub struct RenderFlags {
     #[arg(long, value_name = "AZ,EL", value_parser = sun, allow_hyphen_values = true)]
     pub sun: Option<(f32, f32)>,
     /// Render mode: the clouds' density times F (0 to 100) [default: 1]
-    #[arg(long, value_name = "F", value_parser = at_most(100.0))]
+    #[arg(long, value_name = "F", value_parser = at_most(100.0), allow_hyphen_values = true)]
     pub density_scale: Option<f32>,
     /// Render mode: scattering per unit length at density 1 (0 to 50) [default: 2.5]
-    #[arg(long, value_name = "F", value_parser = at_most(50.0))]
+    #[arg(long, value_name = "F", value_parser = at_most(50.0), allow_hyphen_values = true)]
     pub scattering: Option<f32>,
     /// Render mode: absorption per unit length at density 1 (0 to 50) [default: 0.05]
-    #[arg(long, value_name = "F", value_parser = at_most(50.0))]
+    #[arg(long, value_name = "F", value_parser = at_most(50.0), allow_hyphen_values = true)]
     pub absorption: Option<f32>,
     /// Render mode: the forward Henyey-Greenstein lobe's g (0 to 0.95) [default: 0.6]
-    #[arg(long, value_name = "G", value_parser = at_most(0.95))]
+    #[arg(long, value_name = "G", value_parser = at_most(0.95), allow_hyphen_values = true)]
     pub phase_g: Option<f32>,
     /// Render mode: steps along a view ray (1 to 1024) [default: 64]
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_STEPS)))]
     pub steps: Option<u32>,
     /// Render mode: the bolts' light, power per unit length (0 to 1000) [default: 6]
-    #[arg(long, value_name = "F", value_parser = at_most(1000.0))]
+    #[arg(long, value_name = "F", value_parser = at_most(1000.0), allow_hyphen_values = true)]
     pub bolt_intensity: Option<f32>,
     /// Render mode: the exposure the light is tone mapped by (0.01 to 100) [default: 1]
-    #[arg(long, value_name = "F", value_parser = exposure)]
+    #[arg(long, value_name = "F", value_parser = exposure, allow_hyphen_values = true)]
     pub exposure: Option<f32>,
     /// Render mode: voxels along the baked volume's longest side (2 to 16384; the
     /// device's 3-D images and 33,554,432 voxels in all bound it) [default: 96]
