@@ -251,6 +251,32 @@ fn hostile_cloud_files_and_modes_are_refused() {
             "{name}: {err}"
         );
     }
+    // Forty clouds of a 300-point grid each (5.2 GB once meshed), and 65 small ones:
+    // refused before any is meshed.
+    let big =
+        r#"{"function": "wyvill", "grid": 300, "balls": [{"center": [0, 0, 0], "radius": 1}]}"#;
+    let small =
+        r#"{"function": "wyvill", "grid": 8, "balls": [{"center": [0, 0, 0], "radius": 1}]}"#;
+    for (name, cloud, count) in [("forty.json", big, 40), ("many.json", small, 65)] {
+        let path = dir.join(name);
+        let clouds = vec![cloud; count].join(",");
+        std::fs::write(&path, format!(r#"{{"clouds": [{clouds}]}}"#)).unwrap();
+        let started = std::time::Instant::now();
+        let out = storm(&[
+            "--headless",
+            "--storm",
+            path.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains("a storm holds at most"), "{name}: {err}");
+        assert!(
+            started.elapsed().as_secs() < 30,
+            "{name}: refused before meshing"
+        );
+    }
     // A storm file given as a cloud, and a cloud file as a storm: each says what it
     // is and which flag loads it.
     let (storm_file, cloud_file) = (dir.join("storm.json"), dir.join("cloud.json"));

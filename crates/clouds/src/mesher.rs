@@ -185,6 +185,11 @@ fn grid_of(cloud: &Cloud) -> (Vec3, f32, [u32; 3]) {
 }
 
 impl Mesher {
+    /// The field points meshing `cloud` takes (its grid's), before any is made.
+    pub fn points_of(cloud: &Cloud) -> u64 {
+        grid_of(cloud).2.iter().map(|&d| u64::from(d)).product()
+    }
+
     /// The field and mesh of `cloud`, from scratch.
     pub fn new(cloud: &Cloud) -> Result<Self, CloudError> {
         Self::with_progress(cloud, &Progress::new())
@@ -195,7 +200,7 @@ impl Mesher {
     pub fn with_progress(cloud: &Cloud, progress: &Progress) -> Result<Self, CloudError> {
         cloud.validate()?;
         let (origin, cell, dims) = grid_of(cloud);
-        let points: u64 = dims.iter().map(|&d| u64::from(d)).product();
+        let points = Self::points_of(cloud);
         if points > MAX_POINTS {
             return Err(CloudError::Invalid(format!(
                 "the grid would need {points} points; at most {MAX_POINTS}"

@@ -168,6 +168,7 @@ fn clouds_and_splines(
     for path in &flags.splines {
         documents.push(document::load_spline(path)?);
     }
+    fits_a_storm(&clouds)?;
     let strikes = storm.map_or_else(Vec::new, |s| s.strikes.clone());
     let splines = Splines::new(documents, strikes)?;
     if flags.strike == Some(StrikeTo::Cloud) && clouds.len() < 2 {
@@ -177,6 +178,28 @@ fn clouds_and_splines(
         );
     }
     Ok((clouds, splines))
+}
+
+/// The most clouds a storm holds.
+pub const MAX_CLOUDS: usize = 64;
+/// The most field points all of a storm's clouds take together (each cloud's own cap
+/// is `clouds::MAX_POINTS`, half of this): about 300 MB of field and meshes.
+pub const MAX_STORM_POINTS: u64 = 2 * clouds::MAX_POINTS;
+
+/// Refuses clouds past `MAX_CLOUDS` or `MAX_STORM_POINTS`, before any is meshed.
+fn fits_a_storm(clouds: &[Cloud]) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        clouds.len() <= MAX_CLOUDS,
+        "{} clouds: a storm holds at most {MAX_CLOUDS}",
+        clouds.len()
+    );
+    let points: u64 = clouds.iter().map(clouds::Mesher::points_of).sum();
+    anyhow::ensure!(
+        points <= MAX_STORM_POINTS,
+        "the clouds' grids would need {points} field points in all; a storm holds at most \
+         {MAX_STORM_POINTS} (lower the clouds' \"grid\", or give fewer clouds)"
+    );
+    Ok(())
 }
 
 /// The `--bolt` bolts, at most `splines::MAX_SEGMENTS` segments in all.
