@@ -82,7 +82,10 @@ pub enum DocumentError {
     Json(serde_json::Error),
     #[error("segment {index} has a number that is not finite, or past {MAX_COORDINATE:e}")]
     Coordinate { index: usize },
-    #[error("segment {index} has a radius of {radius}, which is not finite or not more than 0")]
+    #[error(
+        "segment {index} has a radius of {radius}, which is not finite, not more than 0, or \
+         past {MAX_COORDINATE:e}"
+    )]
     Radius { index: usize, radius: f32 },
     #[error("segment {index} grows from segment {parent}, which is not an earlier one")]
     Parent { index: usize, parent: usize },
@@ -118,7 +121,7 @@ impl BoltDocument {
             if !(coordinate(s.start) && coordinate(s.end)) {
                 return Err(DocumentError::Coordinate { index });
             }
-            if !(s.radius.is_finite() && s.radius > 0.0) {
+            if !(s.radius.is_finite() && s.radius > 0.0 && s.radius <= MAX_COORDINATE) {
                 return Err(DocumentError::Radius {
                     index,
                     radius: s.radius,
@@ -197,6 +200,17 @@ mod tests {
         assert!(
             refuse(r#"{"start": [0, 0, 0], "end": [0, 1, 0], "radius": 0}"#)
                 .contains("radius of 0")
+        );
+        // Lengths are bounded by 1e6, radii too.
+        assert!(
+            refuse(r#"{"start": [0, 0, 0], "end": [0, 1, 0], "radius": 1e30}"#)
+                .contains("past 1e6")
+        );
+        assert!(
+            BoltDocument::parse(
+                r#"{"segments": [{"start": [0, 0, 0], "end": [0, 1, 0], "radius": 1e6}]}"#
+            )
+            .is_ok()
         );
         assert!(
             refuse(r#"{"start": [0, 0, 0], "end": [0, 1, 0], "parent": 0}"#)
