@@ -259,12 +259,7 @@ impl Mesher {
         let f = g - base;
         let [x, y, z] = base.to_array().map(|v| v as u32);
         let at = |dx: u32, dy: u32, dz: u32| self.values[self.index([x + dx, y + dy, z + dz])];
-        let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
-        let x00 = lerp(at(0, 0, 0), at(1, 0, 0), f.x);
-        let x10 = lerp(at(0, 1, 0), at(1, 1, 0), f.x);
-        let x01 = lerp(at(0, 0, 1), at(1, 0, 1), f.x);
-        let x11 = lerp(at(0, 1, 1), at(1, 1, 1), f.x);
-        lerp(lerp(x00, x10, f.y), lerp(x01, x11, f.y), f.z)
+        crate::noise::trilinear(at, f)
     }
 
     /// The threshold the mesh is at.

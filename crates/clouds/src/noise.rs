@@ -2,13 +2,11 @@
 //! Nubis builds it (gradient noise remapped by the inverse of cellular noise, so that
 //! its billows are round), and Worley's cellular noise, each summed over octaves.
 //! Pure functions of the point and the seed, periodic over a number of cells of the
-//! lowest octave (`PERIOD` by default), with values in [0, 1]. The erosion's tiles
-//! (`volume::erosion`) are made from them.
+//! lowest octave, with values in [0, 1]. The erosion's tiles (`volume::erosion`) are
+//! made from them.
 
-use glam::{IVec3, Vec3};
+use glam::{IVec3, UVec3, Vec3};
 
-/// The noise repeats every this many cells on each axis (of its lowest octave).
-pub const PERIOD: i32 = 32;
 /// Octaves summed, each of twice the frequency and half the weight.
 const OCTAVES: u32 = 3;
 
@@ -51,12 +49,8 @@ fn fade(t: Vec3) -> Vec3 {
 }
 
 impl DetailNoise {
-    pub fn new(seed: u64) -> Self {
-        Self::tiling(seed, PERIOD)
-    }
-
     /// The noise of `seed`, periodic over `period` cells of its lowest octave.
-    pub fn tiling(seed: u64, period: i32) -> Self {
+    pub fn new(seed: u64, period: i32) -> Self {
         Self {
             seed,
             period: period.max(1),
@@ -73,17 +67,12 @@ impl DetailNoise {
         let f = p - cell;
         let c = cell.as_ivec3();
         let w = fade(f);
-        let corner = |dx: i32, dy: i32, dz: i32| {
-            let o = IVec3::new(dx, dy, dz);
+        let corner = |dx: u32, dy: u32, dz: u32| {
+            let o = UVec3::new(dx, dy, dz).as_ivec3();
             let g = unit3(hash(c + o, octave, GRADIENTS, self.key())) * 2.0 - 1.0;
             g.dot(f - o.as_vec3())
         };
-        let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
-        let x00 = lerp(corner(0, 0, 0), corner(1, 0, 0), w.x);
-        let x10 = lerp(corner(0, 1, 0), corner(1, 1, 0), w.x);
-        let x01 = lerp(corner(0, 0, 1), corner(1, 0, 1), w.x);
-        let x11 = lerp(corner(0, 1, 1), corner(1, 1, 1), w.x);
-        lerp(lerp(x00, x10, w.y), lerp(x01, x11, w.y), w.z) * 1.6
+        trilinear(corner, w) * 1.6
     }
 
     /// Cellular (Worley) noise at `p` for `octave`: the distance to the nearest of one
@@ -135,6 +124,17 @@ impl DetailNoise {
     }
 }
 
+/// The trilinear blend of a cell's eight corners (`corner(dx, dy, dz)`, each 0 or 1)
+/// at fractions `f` along each axis.
+pub(crate) fn trilinear(c: impl Fn(u32, u32, u32) -> f32, f: Vec3) -> f32 {
+    let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
+    let x00 = lerp(c(0, 0, 0), c(1, 0, 0), f.x);
+    let x10 = lerp(c(0, 1, 0), c(1, 1, 0), f.x);
+    let x01 = lerp(c(0, 0, 1), c(1, 0, 1), f.x);
+    let x11 = lerp(c(0, 1, 1), c(1, 1, 1), f.x);
+    lerp(lerp(x00, x10, f.y), lerp(x01, x11, f.y), f.z)
+}
+
 /// `value` moved from [lo, hi] to [new_lo, new_hi], linearly (Nubis's remap).
 pub fn remap(value: f32, lo: f32, hi: f32, new_lo: f32, new_hi: f32) -> f32 {
     let span = (hi - lo).max(1e-6);
@@ -147,7 +147,8 @@ mod tests {
 
     #[test]
     fn seeded_periodic_and_within_zero_and_one() {
-        let (a, b) = (DetailNoise::new(1), DetailNoise::new(2));
+        const PERIOD: i32 = 32;
+        let (a, b) = (DetailNoise::new(1, PERIOD), DetailNoise::new(2, PERIOD));
         let mut differs = 0;
         let mut spread = (1.0f32, 0.0f32);
         for k in 0..500 {
@@ -160,7 +161,7 @@ mod tests {
             assert!((0.0..=1.0).contains(&v), "{v} at {p}");
             assert_eq!(
                 v,
-                DetailNoise::new(1).sample(p),
+                DetailNoise::new(1, PERIOD).sample(p),
                 "the same seed, the same value"
             );
             let shifted = a.sample(p + Vec3::splat(PERIOD as f32));

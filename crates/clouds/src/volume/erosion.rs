@@ -22,7 +22,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::VolumeParams;
-use crate::noise::{DetailNoise, remap};
+use crate::noise::{DetailNoise, remap, trilinear};
 
 /// Texels along each side of a noise tile.
 pub const TILE: u32 = 32;
@@ -87,17 +87,12 @@ impl NoiseTile {
         let base = q.floor();
         let f = q - base;
         let b = base.as_ivec3();
-        let at = |dx: i32, dy: i32, dz: i32| {
-            let w = |v: i32| v.rem_euclid(n) as usize;
-            let (x, y, z) = (w(b.x + dx), w(b.y + dy), w(b.z + dz));
+        let at = |dx: u32, dy: u32, dz: u32| {
+            let w = |v: i32, d: u32| (v + d as i32).rem_euclid(n) as usize;
+            let (x, y, z) = (w(b.x, dx), w(b.y, dy), w(b.z, dz));
             self.texels[x + TILE as usize * (y + TILE as usize * z)]
         };
-        let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
-        let x00 = lerp(at(0, 0, 0), at(1, 0, 0), f.x);
-        let x10 = lerp(at(0, 1, 0), at(1, 1, 0), f.x);
-        let x01 = lerp(at(0, 0, 1), at(1, 0, 1), f.x);
-        let x11 = lerp(at(0, 1, 1), at(1, 1, 1), f.x);
-        lerp(lerp(x00, x10, f.y), lerp(x01, x11, f.y), f.z)
+        trilinear(at, f)
     }
 }
 
@@ -110,8 +105,8 @@ pub struct Erosion {
 
 impl Erosion {
     pub fn new(seed: u64) -> Self {
-        let base = DetailNoise::tiling(seed, TILE_CELLS);
-        let detail = DetailNoise::tiling(seed ^ 0xD37A_11ED, TILE_CELLS);
+        let base = DetailNoise::new(seed, TILE_CELLS);
+        let detail = DetailNoise::new(seed ^ 0xD37A_11ED, TILE_CELLS);
         Self {
             base: NoiseTile::of(|p| base.sample(p)),
             detail: NoiseTile::of(|p| detail.cellular(p)),
