@@ -198,7 +198,8 @@ pub fn bolt_document(spline: &SplineDocument, bolt: &Bolt) -> BoltDocument {
 }
 
 /// Which kind of file `text` looks like, by its top level's keys: a storm file holds
-/// "clouds", a cloud file "balls".
+/// "clouds", a cloud file "balls" (asked only once a file failed to load as the
+/// other, to say why).
 fn kind_of(text: &str) -> Option<&'static str> {
     let value: serde_json::Value =
         serde_json::from_str(text.trim_start_matches('\u{feff}')).ok()?;
@@ -216,22 +217,24 @@ fn kind_of(text: &str) -> Option<&'static str> {
 pub fn load_storm(path: &Path) -> anyhow::Result<StormDocument> {
     let text = crate::shell::input_file::read_text(path)?;
     let file = path.display().to_string();
-    if kind_of(&text) == Some("cloud") {
-        anyhow::bail!("{file} is a cloud file (it has \"balls\"): load it with --cloud");
-    }
-    StormDocument::parse(&text, &file)
+    StormDocument::parse(&text, &file).map_err(|e| match kind_of(&text) {
+        Some("cloud") => {
+            anyhow::anyhow!("{file} is a cloud file (it has \"balls\"): load it with --cloud")
+        }
+        _ => e,
+    })
 }
 
 /// The cloud in the file at `path`.
 pub fn load_cloud(path: &Path) -> anyhow::Result<Cloud> {
     let text = crate::shell::input_file::read_text(path)?;
     let file = path.display().to_string();
-    if kind_of(&text) == Some("storm") {
-        anyhow::bail!(
+    Cloud::from_json(&text, &file).map_err(|e| match kind_of(&text) {
+        Some("storm") => anyhow::anyhow!(
             "{file} is a storm file (it has \"clouds\", as --save writes): load it with --storm"
-        );
-    }
-    Ok(Cloud::from_json(&text, &file)?)
+        ),
+        _ => e.into(),
+    })
 }
 
 /// The spline in the file at `path`.
